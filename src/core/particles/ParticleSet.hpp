@@ -1,0 +1,83 @@
+// ParticleSet: the host copy of a particle set, structure of arrays, as in a particles.vtu.
+// The solver keeps its own arrays on the backend; this is what files, generators and
+// function objects exchange.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/Vec3.hpp"
+
+namespace pcisph {
+
+/// Particle roles stored in the `type` array.
+enum class ParticleType : std::int32_t
+{
+    fluid = 0,
+    boundary = 1
+};
+
+struct ParticleSet
+{
+    // Field data
+    double time = 0;      ///< s
+    double dp = 0;        ///< initial lattice spacing, m
+    double h = 0;         ///< smoothing length, m
+    int dimension = 3;    ///< 2 or 3; in 2D z is 0
+
+    // Point data, one entry per particle
+    std::vector<float> x, y, z;     ///< position, m
+    std::vector<float> ux, uy, uz;  ///< velocity U, m/s
+    std::vector<float> p;           ///< pressure, Pa
+    std::vector<float> rho;         ///< density, kg/m3
+    std::vector<std::int32_t> type; ///< ParticleType
+    std::vector<std::int64_t> id;   ///< identity, stable across the times of a run
+
+    std::size_t size() const { return x.size(); }
+    bool empty() const { return x.empty(); }
+
+    void reserve(std::size_t n)
+    {
+        for (auto* v : {&x, &y, &z, &ux, &uy, &uz, &p, &rho}) v->reserve(n);
+        type.reserve(n);
+        id.reserve(n);
+    }
+
+    void resize(std::size_t n)
+    {
+        for (auto* v : {&x, &y, &z, &ux, &uy, &uz, &p, &rho}) v->resize(n);
+        type.resize(n);
+        id.resize(n);
+    }
+
+    /// Appends one particle; the id is the caller's.
+    void push_back(Vec3 position, Vec3 velocity, float pressure, float density, ParticleType t,
+                   std::int64_t identity)
+    {
+        x.push_back(float(position.x));
+        y.push_back(float(position.y));
+        z.push_back(float(position.z));
+        ux.push_back(float(velocity.x));
+        uy.push_back(float(velocity.y));
+        uz.push_back(float(velocity.z));
+        p.push_back(pressure);
+        rho.push_back(density);
+        type.push_back(static_cast<std::int32_t>(t));
+        id.push_back(identity);
+    }
+
+    Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
+    Vec3 velocity(std::size_t i) const { return {ux[i], uy[i], uz[i]}; }
+    bool isFluid(std::size_t i) const { return type[i] == std::int32_t(ParticleType::fluid); }
+
+    std::size_t count(ParticleType t) const
+    {
+        std::size_t n = 0;
+        for (auto v : type) n += (v == std::int32_t(t));
+        return n;
+    }
+};
+
+} // namespace pcisph

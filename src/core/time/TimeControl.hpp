@@ -1,0 +1,92 @@
+// TimeControl: the case's clock, as OpenFOAM's Time: start, stop, write times, time
+// directory names, purgeWrite and run-time modification of system/controlDict.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/dictionary/Dictionary.hpp"
+
+namespace pcisph {
+
+/// Time directories of a case: names that parse as numbers, oldest first.
+struct TimeDirectory
+{
+    double value;
+    std::string name;
+};
+std::vector<TimeDirectory> listTimeDirectories(const std::filesystem::path& caseDir);
+
+/// Formats a time as OpenFOAM does with timeFormat (general|fixed|scientific) and
+/// timePrecision: 0.1, never 0.100000000001.
+std::string formatTimeName(double t, const std::string& timeFormat = "general",
+                           int timePrecision = 6);
+
+class TimeControl
+{
+public:
+    /// Reads <caseDir>/system/controlDict (every key of case-format.md, checked: a wrong
+    /// value or an unknown keyword is an InputError naming file and line) and resolves
+    /// startFrom against the time directories present.
+    explicit TimeControl(const std::filesystem::path& caseDir);
+
+    const std::filesystem::path& caseDir() const { return caseDir_; }
+    const Dictionary& controlDict() const { return controlDict_; }
+
+    // ---- the clock ---------------------------------------------------------------------
+    double startTime() const;             ///< resolved from startFrom
+    std::string startTimeName() const;    ///< the directory the run starts from
+    double endTime() const;
+    double value() const;                 ///< current time, s
+    std::string timeName() const;         ///< directory name of the current time
+    long timeIndex() const;               ///< steps taken since the start
+    double deltaT() const;                ///< the last step's dt
+
+    /// The controlDict's deltaT (the fixed step, or the first step when adjustable).
+    double requestedDeltaT() const;
+    bool adjustTimeStep() const;
+    double maxCo() const;
+    double maxDeltaT() const;
+
+    /// Given the dt the solver wants, the dt to take: shrunk so that the step lands exactly
+    /// on the next write time (writeControl adjustableRunTime) or on endTime. Never grows
+    /// it beyond `wanted`.
+    double limitDeltaT(double wanted) const;
+
+    /// Takes a step of dt (s): advances the time and the index, and decides writeTime().
+    void advance(double dt);
+    /// True while the run should go on (time < endTime, no stop requested).
+    bool running() const;
+    /// Whether the state after the last advance() must be written.
+    bool writeTime() const;
+
+    // ---- stopping and changing the run ---------------------------------------------------
+    /// Re-reads controlDict when runTimeModifiable is on and the file changed (endTime,
+    /// writeInterval, stopAt...). A broken edit is reported and the old settings kept.
+    /// Returns true if something changed.
+    bool readIfModified();
+    /// As stopAt writeNow: the current step is written and the run stops.
+    void requestWriteNow();
+    /// As stopAt noWriteNow.
+    void requestStopNow();
+
+    // ---- writing -----------------------------------------------------------------------
+    /// Time directories to delete after the current time was written (purgeWrite N keeps the
+    /// newest N written by this run; never the one just written).
+    std::vector<std::filesystem::path> purgeList();
+    /// Seconds since construction (ExecutionTime) and wall clock (ClockTime).
+    double elapsedCpuTime() const;
+    double elapsedClockTime() const;
+
+    /// Time names follow timeFormat / timePrecision.
+    std::string timeName(double t) const;
+
+private:
+    std::filesystem::path caseDir_;
+    Dictionary controlDict_;
+    struct State;
+    std::shared_ptr<State> state_;
+};
+
+} // namespace pcisph

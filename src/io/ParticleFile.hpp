@@ -1,0 +1,51 @@
+// Particle files: <time>/particles.vtu (VTK XML UnstructuredGrid, one vertex per particle,
+// appended binary, zlib) and the case's particles.vtu.series.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/particles/ParticleSet.hpp"
+
+namespace pcisph {
+
+/// Writes `particles` to `file` through a temporary name in the same folder and a rename,
+/// so that a reader never sees half a file. Creates the folder. Throws std::runtime_error
+/// naming the path when the disk is full or the folder unwritable (nothing else touched).
+void writeParticles(const std::filesystem::path& file, const ParticleSet& particles);
+
+/// Reads a particles.vtu; arrays U, p, rho, type, id and field data TimeValue, dp, h,
+/// dimension. A missing, truncated or malformed file, or a missing array, is an InputError
+/// naming the file and what was expected.
+ParticleSet readParticles(const std::filesystem::path& file);
+
+/// The case's particles.vtu.series: every written time, oldest first.
+class ParticleSeries
+{
+public:
+    struct Entry
+    {
+        std::string name; ///< relative to the case, e.g. "0.05/particles.vtu"
+        double time;
+    };
+
+    /// Reads <caseDir>/particles.vtu.series; an absent file gives an empty series.
+    static ParticleSeries read(const std::filesystem::path& caseDir);
+
+    /// Adds or replaces the entry of a time (kept sorted by time).
+    void add(const std::string& timeName, double time);
+    /// Drops the entries after `time` (a restart from an earlier time).
+    void dropAfter(double time);
+    /// Drops the entry of a time directory that was removed (purgeWrite).
+    void remove(const std::string& timeName);
+    const std::vector<Entry>& entries() const { return entries_; }
+
+    /// Writes <caseDir>/particles.vtu.series atomically (temporary file and rename).
+    void write(const std::filesystem::path& caseDir) const;
+
+private:
+    std::vector<Entry> entries_;
+};
+
+} // namespace pcisph

@@ -1,0 +1,118 @@
+// ParticleSolver: what an application sees of the SPH solver, on any backend.
+// Host-only header: no Thrust, no CUDA. The backends implement it (src/backends/).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/Vec3.hpp"
+#include "core/particles/ParticleSet.hpp"
+
+namespace pcisph {
+
+/// The physics settings of a case, read from system/sphSchemes, system/sphSolution,
+/// constant/transportProperties and constant/g (see readSphSettings).
+struct SphSettings
+{
+    int dimension = 3;
+    double dp = 0;             ///< lattice spacing, m
+    double hByDp = 1.15;       ///< h = hByDp dp
+    double h() const { return hByDp * dp; }
+
+    std::string kernel = "LiuQuartic"; ///< LiuQuartic | cubicSpline | WendlandC2
+
+    double rho0 = 1000;        ///< rest density, kg/m3
+    double nu = 1e-6;          ///< kinematic viscosity, m2/s
+    Vec3 g{0, -9.81, 0};       ///< gravity, m/s2
+
+    std::string viscosity = "laminar"; ///< laminar (Morris) | artificial (Monaghan) | none
+    double artificialAlpha = 0.02;     ///< Monaghan alpha, when viscosity is artificial
+
+    std::string solver = "PCISPH";     ///< PCISPH | WCSPH
+    // PCISPH
+    int minIterations = 3;
+    int maxIterations = 18;
+    double maxDensityError = 0.01;     ///< fraction of rho0
+    // WCSPH (Tait)
+    double soundSpeed = 0;             ///< c0, m/s; 0: 10 sqrt(2 g H) from the particle set
+    double gamma = 7;
+
+    /// Mass calibration: "lattice" (interior lattice particle has rho0) or "volume"
+    /// (m = rho0 dp^D).
+    std::string massCalibration = "lattice";
+
+    std::array<bool, 3> periodic{false, false, false};
+    /// Domain: particles outside are removed. Defaults to the bounding box of the initial
+    /// set grown by `domainMargin` support radii on each side (not along periodic axes,
+    /// where the box is the period).
+    bool domainGiven = false;
+    Vec3 domainMin, domainMax;
+    double domainMargin = 4;
+
+    /// Body force per unit mass added to g (e.g. a pressure gradient for channel flows).
+    Vec3 bodyForce{0, 0, 0};
+};
+
+/// What one step did.
+struct StepReport
+{
+    int iterations = 0;            ///< PCISPH prediction-correction iterations (0 for WCSPH)
+    double maxDensityError = 0;    ///< max |rho* - rho0| / rho0 over fluid, final iteration
+    bool converged = true;         ///< maxDensityError <= settings.maxDensityError
+    double maxSpeed = 0;           ///< m/s, fluid, after the step
+    double maxAcceleration = 0;    ///< m/s2, fluid, total
+    std::int64_t removedParticles = 0; ///< left the domain in this step
+    int neighbourListWidth = 0;    ///< max_n after the step (grows on overflow)
+    bool neighbourListGrew = false;
+    double meanNeighbours = 0;     ///< fluid particles, self included
+    int maxNeighbours = 0;
+    bool finite = true;            ///< no NaN/Inf in positions, velocities, densities
+};
+
+class ParticleSolver
+{
+public:
+    virtual ~ParticleSolver() = default;
+
+    /// Advances the particles by dt (s).
+    virtual StepReport step(double dt) = 0;
+
+    /// Copies the current state to the host (positions, velocities, p, rho, type, id).
+    virtual void download(ParticleSet& out) const = 0;
+
+    /// Particle mass, kg (the same for every particle).
+    virtual double particleMass() const = 0;
+    virtual std::size_t fluidCount() const = 0;
+    virtual std::size_t boundaryCount() const = 0;
+
+    /// "cpu (OpenMP, 2 threads)" or "cuda (NVIDIA H100 80GB HBM3)".
+    virtual std::string backendDescription() const = 0;
+
+    /// The largest stable time step from the CFL condition (maxCo h / vmax) and the force
+    /// criterion (0.25 sqrt(h / amax)), from the current state.
+    virtual double stableDeltaT(double maxCo) const = 0;
+
+    /// Saves / restores the full state on the backend, for retrying a step with a smaller dt.
+    virtual void saveState() = 0;
+    virtual void restoreState() = 0;
+};
+
+enum class Backend
+{
+    cpu,
+    cuda
+};
+
+/// Whether this binary was built with the CUDA backend and a device is present.
+bool cudaBackendAvailable(std::string* whyNot = nullptr);
+
+/// Makes a solver on the given backend for the initial particle set.
+/// Throws InputError for settings that do not fit the particles, std::runtime_error for
+/// backend failures (no device, out of memory with the number of particles that fit).
+std::unique_ptr<ParticleSolver> makeParticleSolver(Backend, const SphSettings&,
+                                                   const ParticleSet& initial);
+
+} // namespace pcisph
