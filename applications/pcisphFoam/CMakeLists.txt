@@ -1,0 +1,2 @@
+add_executable(pcisphFoam pcisphFoam.cpp)
+target_link_libraries(pcisphFoam PRIVATE pcisphSph pcisphIO pcisphSampling pcisphCore pcisph_warnings)
