@@ -4,8 +4,10 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/Vec3.hpp"
@@ -72,6 +74,14 @@ struct StepReport
     bool finite = true;            ///< no NaN/Inf in positions, velocities, densities
 };
 
+/// A particle with a non-finite or otherwise broken state, for error messages.
+struct BadParticle
+{
+    std::int64_t id = -1;  ///< the particle's id
+    Vec3 position;         ///< m (may hold NaN)
+    std::string what;      ///< e.g. "velocity is NaN"
+};
+
 class ParticleSolver
 {
 public:
@@ -98,6 +108,23 @@ public:
     /// Saves / restores the full state on the backend, for retrying a step with a smaller dt.
     virtual void saveState() = 0;
     virtual void restoreState() = 0;
+
+    /// The first maxCount particles whose position, velocity, density or pressure is not
+    /// finite (empty when all are finite). Costs a copy to the host: for error messages.
+    virtual std::vector<BadParticle> badParticles(std::size_t maxCount) const = 0;
+
+    /// Phase timing for benchmarks: off by default (a normal run pays nothing). When on,
+    /// each phase is timed (CUDA events on the GPU, std::chrono on the CPU) and accumulated.
+    virtual void setPhaseTiming(bool on) = 0;
+    /// Milliseconds per phase accumulated since the last reset, in step order: "hash+sort",
+    /// "neighbour list", "density", "non-pressure forces", "pressure iterations",
+    /// "integration".
+    virtual std::vector<std::pair<std::string, double>> phaseTimes() const = 0;
+    virtual void resetPhaseTimes() = 0;
+
+    /// The PCISPH pressure coefficient delta of the prototype particle for the last dt,
+    /// Pa per (kg/m3) (0 before the first PCISPH step).
+    virtual double pcisphDelta() const = 0;
 };
 
 enum class Backend
@@ -108,6 +135,12 @@ enum class Backend
 
 /// Whether this binary was built with the CUDA backend and a device is present.
 bool cudaBackendAvailable(std::string* whyNot = nullptr);
+
+/// Reads the physics of a case: system/sphSchemes (kernel, hByDp, viscosity and its
+/// coefficients), system/sphSolution (solver, its sub-dictionary, periodic, domain),
+/// constant/transportProperties (rho0, nu) and constant/g (value). dimension and dp come
+/// from the particle file. Bad or missing input throws InputError naming file and line.
+SphSettings readSphSettings(const std::filesystem::path& caseDir, int dimension, double dp);
 
 /// Makes a solver on the given backend for the initial particle set.
 /// Throws InputError for settings that do not fit the particles, std::runtime_error for
