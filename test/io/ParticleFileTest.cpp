@@ -1,0 +1,455 @@
+// Tests of particles.vtu writing/reading (exact round trip, atomic replacement, every kind of
+// bad file) and of the particles.vtu.series index.
+#define BOOST_TEST_MODULE ioParticleFile
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkIntArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkSmartPointer.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include "core/error/InputError.hpp"
+#include "io/ParticleFile.hpp"
+
+namespace fs = std::filesystem;
+using namespace pcisph;
+
+namespace {
+
+/// A fresh, empty folder below the build tree for one test.
+fs::path scratch(const std::string& name)
+{
+    fs::path dir = fs::path(PCISPH_BINARY_DIR) / "test" / "scratch" / "io" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+/// Particles whose values exercise signs, tiny and huge magnitudes and every array.
+ParticleSet sample(std::size_t n, double time = 0.125)
+{
+    ParticleSet s;
+    s.time = time;
+    s.dp = 0.01;
+    s.h = 0.0115;
+    s.dimension = 2;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double a = double(i);
+        s.push_back({0.1 * a + 1e-7, -0.3 * a, 0}, {std::sin(a), -1.5e-30 * a, 3e30 - a},
+                    float(1000.0 + 0.001 * a * a), float(999.5 + 1e-3 * a),
+                    i % 3 ? ParticleType::fluid : ParticleType::boundary,
+                    std::int64_t(i) * 4000000000LL + 7);
+    }
+    s.type[n > 1 ? 1 : 0] = 5; // a reserved role is kept as written
+    return s;
+}
+
+void checkEqual(const ParticleSet& a, const ParticleSet& b)
+{
+    BOOST_TEST(a.time == b.time);
+    BOOST_TEST(a.dp == b.dp);
+    BOOST_TEST(a.h == b.h);
+    BOOST_TEST(a.dimension == b.dimension);
+    BOOST_REQUIRE_EQUAL(a.size(), b.size());
+    // Exact equality, element by element: the file stores the very bits we hold.
+    BOOST_TEST(a.x == b.x, boost::test_tools::per_element());
+    BOOST_TEST(a.y == b.y, boost::test_tools::per_element());
+    BOOST_TEST(a.z == b.z, boost::test_tools::per_element());
+    BOOST_TEST(a.ux == b.ux, boost::test_tools::per_element());
+    BOOST_TEST(a.uy == b.uy, boost::test_tools::per_element());
+    BOOST_TEST(a.uz == b.uz, boost::test_tools::per_element());
+    BOOST_TEST(a.p == b.p, boost::test_tools::per_element());
+    BOOST_TEST(a.rho == b.rho, boost::test_tools::per_element());
+    BOOST_TEST(a.type == b.type, boost::test_tools::per_element());
+    BOOST_TEST(a.id == b.id, boost::test_tools::per_element());
+}
+
+std::string slurp(const fs::path& f)
+{
+    std::ifstream in(f, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void spit(const fs::path& f, const std::string& text)
+{
+    std::ofstream out(f, std::ios::binary | std::ios::trunc);
+    out << text;
+}
+
+/// Whether `f` throws an InputError whose message holds every one of `parts`.
+template <class F> void requireInputError(F f, std::vector<std::string> parts)
+{
+    try {
+        f();
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        for (const auto& part : parts)
+            BOOST_TEST(what.find(part) != std::string::npos, "'" << what << "' lacks '" << part << "'");
+        return;
+    }
+    BOOST_FAIL("no InputError thrown");
+}
+
+/// Runs f with stderr redirected to a file and returns what was printed there.
+template <class F> std::string stderrOf(F f)
+{
+    std::fflush(stderr);
+    const fs::path tmp = fs::path(PCISPH_BINARY_DIR) / "test" / "scratch" / "io" / "stderr.txt";
+    const int saved = ::dup(2);
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 2);
+    ::close(fd);
+    try {
+        f();
+    } catch (...) {
+    }
+    std::fflush(stderr);
+    ::dup2(saved, 2);
+    ::close(saved);
+    return slurp(tmp);
+}
+
+/// A VTU written with VTK directly, with one array changed, to check the reader's checks.
+enum class Flaw { none, noRho, pFloat64, uTwoComponents, idInt32, noTimeValue, pointsFloat64 };
+void writeFlawed(const fs::path& file, Flaw flaw)
+{
+    const vtkIdType n = 4;
+    auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    points->SetDataType(flaw == Flaw::pointsFloat64 ? VTK_DOUBLE : VTK_FLOAT);
+    for (vtkIdType i = 0; i < n; ++i) points->InsertNextPoint(double(i), 0, 0);
+    grid->SetPoints(points);
+    grid->Allocate(n);
+    for (vtkIdType i = 0; i < n; ++i) grid->InsertNextCell(VTK_VERTEX, 1, &i);
+
+    auto addFloat = [&](const char* name, int comps) {
+        auto a = vtkSmartPointer<vtkFloatArray>::New();
+        a->SetName(name);
+        a->SetNumberOfComponents(comps);
+        a->SetNumberOfTuples(n);
+        a->Fill(1.0);
+        grid->GetPointData()->AddArray(a);
+    };
+    addFloat("U", flaw == Flaw::uTwoComponents ? 2 : 3);
+    if (flaw == Flaw::pFloat64) {
+        auto a = vtkSmartPointer<vtkDoubleArray>::New();
+        a->SetName("p");
+        a->SetNumberOfTuples(n);
+        a->Fill(1.0);
+        grid->GetPointData()->AddArray(a);
+    } else {
+        addFloat("p", 1);
+    }
+    if (flaw != Flaw::noRho) addFloat("rho", 1);
+    auto type = vtkSmartPointer<vtkIntArray>::New();
+    type->SetName("type");
+    type->SetNumberOfTuples(n);
+    type->Fill(0);
+    grid->GetPointData()->AddArray(type);
+    if (flaw == Flaw::idInt32) {
+        auto id = vtkSmartPointer<vtkIntArray>::New();
+        id->SetName("id");
+        id->SetNumberOfTuples(n);
+        id->Fill(0);
+        grid->GetPointData()->AddArray(id);
+    } else {
+        auto id = vtkSmartPointer<vtkTypeInt64Array>::New();
+        id->SetName("id");
+        id->SetNumberOfTuples(n);
+        id->Fill(0);
+        grid->GetPointData()->AddArray(id);
+    }
+    for (const char* name : {"TimeValue", "dp", "h", "dimension"}) {
+        if (flaw == Flaw::noTimeValue && std::string(name) == "TimeValue") continue;
+        auto a = vtkSmartPointer<vtkDoubleArray>::New();
+        a->SetName(name);
+        a->SetNumberOfTuples(1);
+        a->SetValue(0, std::string(name) == "dimension" ? 3.0 : 0.5);
+        grid->GetFieldData()->AddArray(a);
+    }
+    auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
+    writer->SetInputData(grid);
+    writer->SetFileName(file.c_str());
+    BOOST_REQUIRE(writer->Write() == 1);
+}
+
+} // namespace
+
+BOOST_AUTO_TEST_SUITE(vtu)
+
+BOOST_AUTO_TEST_CASE(roundTripKeepsEveryArrayAndFieldExactly)
+{
+    const fs::path dir = scratch("roundTrip");
+    const ParticleSet written = sample(1000);
+    writeParticles(dir / "0.125" / "particles.vtu", written); // creates the folder
+    const ParticleSet read = readParticles(dir / "0.125" / "particles.vtu");
+    checkEqual(written, read);
+    BOOST_TEST(read.type[1] == 5);
+    BOOST_TEST(read.id[999] == 999LL * 4000000000LL + 7);
+}
+
+BOOST_AUTO_TEST_CASE(fileIsAppendedRawCompressedWithVertexCells)
+{
+    const fs::path dir = scratch("format");
+    writeParticles(dir / "particles.vtu", sample(200));
+    const std::string text = slurp(dir / "particles.vtu");
+    BOOST_TEST(text.find("type=\"UnstructuredGrid\"") != std::string::npos);
+    BOOST_TEST(text.find("compressor=\"vtkZLibDataCompressor\"") != std::string::npos);
+    BOOST_TEST(text.find("<AppendedData encoding=\"raw\">") != std::string::npos);
+    BOOST_TEST(text.find("format=\"appended\"") != std::string::npos);
+    for (const char* array : {"Name=\"U\" NumberOfComponents=\"3\"", "type=\"Float32\" Name=\"p\"",
+                              "type=\"Float32\" Name=\"rho\"", "type=\"Int32\" Name=\"type\"",
+                              "type=\"Int64\" Name=\"id\"", "Name=\"TimeValue\"", "Name=\"dp\"",
+                              "Name=\"h\"", "Name=\"dimension\""})
+        BOOST_TEST(text.find(array) != std::string::npos, "no " << array);
+    // Compressed: well below the 200 * (12 + 12 + 4 + 4 + 4 + 8) bytes of raw point data
+    // plus the cells; the ids and cells compress to almost nothing.
+    BOOST_TEST(text.size() < 200u * 44u);
+}
+
+BOOST_AUTO_TEST_CASE(emptySetRoundTrips)
+{
+    const fs::path dir = scratch("empty");
+    ParticleSet s;
+    s.time = 2.5;
+    s.dp = 0.02;
+    s.h = 0.023;
+    s.dimension = 3;
+    writeParticles(dir / "particles.vtu", s);
+    checkEqual(s, readParticles(dir / "particles.vtu"));
+}
+
+BOOST_AUTO_TEST_CASE(writeReplacesAtomicallyAndLeavesNoTemporary)
+{
+    const fs::path dir = scratch("atomic");
+    writeParticles(dir / "particles.vtu", sample(10, 1.0));
+    writeParticles(dir / "particles.vtu", sample(20, 2.0));
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    BOOST_TEST(names == std::vector<std::string>{"particles.vtu"}, boost::test_tools::per_element());
+    const ParticleSet s = readParticles(dir / "particles.vtu");
+    BOOST_TEST(s.size() == 20u);
+    BOOST_TEST(s.time == 2.0);
+}
+
+BOOST_AUTO_TEST_CASE(failedWriteThrowsNamingThePathAndKeepsTheOldFile)
+{
+    const fs::path dir = scratch("failedWrite");
+    const fs::path file = dir / "particles.vtu";
+    writeParticles(file, sample(10, 1.0));
+    const std::string before = slurp(file);
+
+    // The temporary name is taken by a folder: the writer cannot create its file (we run
+    // as root, so permissions cannot make the folder unwritable).
+    const fs::path blocker = dir / (".particles.vtu.tmp" + std::to_string(::getpid()));
+    fs::create_directory(blocker);
+    std::string message;
+    BOOST_CHECK_THROW(
+        try { writeParticles(file, sample(20, 2.0)); } catch (const std::runtime_error& e) {
+            message = e.what();
+            throw;
+        },
+        std::runtime_error);
+    BOOST_TEST(message.find(file.string()) != std::string::npos, message);
+    BOOST_TEST(slurp(file) == before);
+    BOOST_TEST(fs::is_directory(blocker));
+
+    // A folder that cannot be created: its parent is a regular file.
+    spit(dir / "plainFile", "x");
+    const fs::path impossible = dir / "plainFile" / "0.1" / "particles.vtu";
+    message.clear();
+    BOOST_CHECK_THROW(
+        try { writeParticles(impossible, sample(5)); } catch (const std::runtime_error& e) {
+            message = e.what();
+            throw;
+        },
+        std::runtime_error);
+    BOOST_TEST(message.find((dir / "plainFile" / "0.1").string()) != std::string::npos, message);
+    BOOST_TEST(slurp(dir / "plainFile") == "x");
+}
+
+BOOST_AUTO_TEST_CASE(missingFileIsAnInputError)
+{
+    const fs::path dir = scratch("missing");
+    requireInputError([&] { readParticles(dir / "0.5" / "particles.vtu"); },
+                      {(dir / "0.5" / "particles.vtu").string(), "missing particle file"});
+    fs::create_directory(dir / "isAFolder.vtu");
+    requireInputError([&] { readParticles(dir / "isAFolder.vtu"); }, {"isAFolder.vtu", "not a regular file"});
+}
+
+BOOST_AUTO_TEST_CASE(garbageAndForeignFilesAreInputErrors)
+{
+    const fs::path dir = scratch("garbage");
+    std::string bytes;
+    for (int i = 0; i < 4096; ++i) bytes += char((i * 7919) % 251);
+    spit(dir / "garbage.vtu", bytes);
+    requireInputError([&] { readParticles(dir / "garbage.vtu"); }, {"garbage.vtu", "not a VTK XML file"});
+    spit(dir / "empty.vtu", "");
+    requireInputError([&] { readParticles(dir / "empty.vtu"); }, {"empty.vtu", "empty"});
+    spit(dir / "poly.vtu", "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\">\n</VTKFile>\n");
+    requireInputError([&] { readParticles(dir / "poly.vtu"); }, {"poly.vtu", "UnstructuredGrid"});
+}
+
+BOOST_AUTO_TEST_CASE(truncatedAndCorruptedFilesAreInputErrorsWithoutVtkNoise)
+{
+    const fs::path dir = scratch("truncated");
+    writeParticles(dir / "good.vtu", sample(5000));
+    const std::string good = slurp(dir / "good.vtu");
+    for (double fraction : {0.1, 0.5, 0.9, 0.999}) {
+        spit(dir / "cut.vtu", good.substr(0, std::size_t(double(good.size()) * fraction)));
+        requireInputError([&] { readParticles(dir / "cut.vtu"); }, {"cut.vtu", "truncated"});
+    }
+    // Same length and a proper ending, but the compressed blocks are scrambled.
+    std::string scrambled = good;
+    const std::size_t start = good.find("<AppendedData encoding=\"raw\">") + 40;
+    for (std::size_t i = start; i < good.size() - 200; i += 3) scrambled[i] = char(scrambled[i] ^ 0x5a);
+    spit(dir / "scrambled.vtu", scrambled);
+    requireInputError([&] { readParticles(dir / "scrambled.vtu"); }, {"scrambled.vtu", "unreadable particle file"});
+    // VTK's own messages are kept off the terminal: the InputError is the one message.
+    const std::string noise = stderrOf([&] { readParticles(dir / "scrambled.vtu"); });
+    BOOST_TEST(noise.empty(), "VTK printed: " << noise);
+}
+
+BOOST_AUTO_TEST_CASE(missingOrWrongArraysAreInputErrors)
+{
+    const fs::path dir = scratch("arrays");
+    writeFlawed(dir / "ok.vtu", Flaw::none);
+    BOOST_TEST(readParticles(dir / "ok.vtu").size() == 4u);
+    writeFlawed(dir / "noRho.vtu", Flaw::noRho);
+    requireInputError([&] { readParticles(dir / "noRho.vtu"); }, {"noRho.vtu", "missing point-data array 'rho'", "Float32"});
+    writeFlawed(dir / "p64.vtu", Flaw::pFloat64);
+    requireInputError([&] { readParticles(dir / "p64.vtu"); }, {"p64.vtu", "'p' is Float64, expected Float32"});
+    writeFlawed(dir / "u2.vtu", Flaw::uTwoComponents);
+    requireInputError([&] { readParticles(dir / "u2.vtu"); }, {"u2.vtu", "'U' has 2 components, expected 3"});
+    writeFlawed(dir / "id32.vtu", Flaw::idInt32);
+    requireInputError([&] { readParticles(dir / "id32.vtu"); }, {"id32.vtu", "'id' is Int32, expected Int64"});
+    writeFlawed(dir / "noTime.vtu", Flaw::noTimeValue);
+    requireInputError([&] { readParticles(dir / "noTime.vtu"); }, {"noTime.vtu", "missing field-data value 'TimeValue'"});
+    writeFlawed(dir / "pts64.vtu", Flaw::pointsFloat64);
+    requireInputError([&] { readParticles(dir / "pts64.vtu"); }, {"pts64.vtu", "Points are Float64, expected Float32"});
+}
+
+BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE(series)
+
+BOOST_AUTO_TEST_CASE(absentSeriesIsEmpty)
+{
+    BOOST_TEST(ParticleSeries::read(scratch("seriesAbsent")).entries().empty());
+}
+
+BOOST_AUTO_TEST_CASE(addKeepsTimesSortedAndReplaces)
+{
+    ParticleSeries s;
+    s.add("0.1", 0.1);
+    s.add("0", 0);
+    s.add("0.05", 0.05);
+    s.add("0.1", 0.1); // rewritten time: one entry
+    BOOST_REQUIRE_EQUAL(s.entries().size(), 3u);
+    BOOST_TEST(s.entries()[0].name == "0/particles.vtu");
+    BOOST_TEST(s.entries()[1].name == "0.05/particles.vtu");
+    BOOST_TEST(s.entries()[2].name == "0.1/particles.vtu");
+    BOOST_TEST(s.entries()[2].time == 0.1);
+}
+
+BOOST_AUTO_TEST_CASE(dropAfterAndRemove)
+{
+    ParticleSeries s;
+    for (int k = 0; k <= 5; ++k) s.add(std::to_string(k), k * 0.1);
+    // A restart from the time directory "0.3": the entry of 0.1*3 = 0.30000000000000004 is
+    // the start itself and stays; later ones go.
+    s.dropAfter(0.3);
+    BOOST_REQUIRE_EQUAL(s.entries().size(), 4u);
+    BOOST_TEST(s.entries().back().name == "3/particles.vtu");
+    s.remove("1");
+    BOOST_REQUIRE_EQUAL(s.entries().size(), 3u);
+    BOOST_TEST(s.entries()[1].name == "2/particles.vtu");
+    s.remove("7"); // absent: nothing happens
+    BOOST_TEST(s.entries().size() == 3u);
+}
+
+BOOST_AUTO_TEST_CASE(writeProducesTheParaViewShapeAndReadsBack)
+{
+    const fs::path dir = scratch("seriesWrite");
+    ParticleSeries s;
+    s.add("0", 0);
+    s.add("0.05", 0.05);
+    s.add("1e-05", 1e-5);
+    s.write(dir);
+    const std::string text = slurp(dir / "particles.vtu.series");
+    BOOST_TEST(text == "{\n"
+                       "  \"file-series-version\" : \"1.0\",\n"
+                       "  \"files\" : [\n"
+                       "    { \"name\" : \"0/particles.vtu\", \"time\" : 0 },\n"
+                       "    { \"name\" : \"1e-05/particles.vtu\", \"time\" : 1e-05 },\n"
+                       "    { \"name\" : \"0.05/particles.vtu\", \"time\" : 0.05 }\n"
+                       "  ]\n"
+                       "}\n");
+    const ParticleSeries back = ParticleSeries::read(dir);
+    BOOST_REQUIRE_EQUAL(back.entries().size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+        BOOST_TEST(back.entries()[i].name == s.entries()[i].name);
+        BOOST_TEST(back.entries()[i].time == s.entries()[i].time);
+    }
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    BOOST_TEST(names == std::vector<std::string>{"particles.vtu.series"}, boost::test_tools::per_element());
+
+    ParticleSeries().write(dir); // an empty series is still valid JSON
+    BOOST_TEST(ParticleSeries::read(dir).entries().empty());
+}
+
+BOOST_AUTO_TEST_CASE(readsParaViewsCompactForm)
+{
+    const fs::path dir = scratch("seriesCompact");
+    spit(dir / "particles.vtu.series",
+         R"({"file-series-version":"1.0","files":[{"name":"0.2/particles.vtu","time":0.2},{"name":"0/particles.vtu","time":0}]})");
+    const ParticleSeries s = ParticleSeries::read(dir);
+    BOOST_REQUIRE_EQUAL(s.entries().size(), 2u);
+    BOOST_TEST(s.entries()[0].name == "0/particles.vtu"); // sorted on reading
+    BOOST_TEST(s.entries()[1].time == 0.2);
+}
+
+BOOST_AUTO_TEST_CASE(malformedSeriesIsAnInputErrorWithLine)
+{
+    const fs::path dir = scratch("seriesBad");
+    const std::string file = (dir / "particles.vtu.series").string();
+    spit(dir / "particles.vtu.series", "{\n  \"files\" : [\n    { \"name\" : \"0/particles.vtu\", \"time\" : }\n  ]\n}\n");
+    requireInputError([&] { ParticleSeries::read(dir); }, {file + " line 3", "expected a JSON value"});
+    spit(dir / "particles.vtu.series", "{\n  \"files\" : [\n    { \"name\" : 3, \"time\" : 0 }\n  ]\n}\n");
+    requireInputError([&] { ParticleSeries::read(dir); }, {file + " line 3", "\"name\""});
+    spit(dir / "particles.vtu.series", "[]");
+    requireInputError([&] { ParticleSeries::read(dir); }, {file, "expected a JSON object"});
+    spit(dir / "particles.vtu.series", "{\"files\": [");
+    requireInputError([&] { ParticleSeries::read(dir); }, {file, "unexpected end"});
+}
+
+BOOST_AUTO_TEST_CASE(seriesWriteIntoImpossibleFolderThrows)
+{
+    const fs::path dir = scratch("seriesImpossible");
+    spit(dir / "plainFile", "x");
+    ParticleSeries s;
+    s.add("0", 0);
+    BOOST_CHECK_THROW(s.write(dir / "plainFile"), std::runtime_error);
+    BOOST_TEST(slurp(dir / "plainFile") == "x");
+}
+
+BOOST_AUTO_TEST_SUITE_END()

@@ -1,0 +1,54 @@
+// Writes a small, known particles.vtu for the meshio test (and, with a count, times the
+// writer and the reader on that many particles).
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+
+#include "io/ParticleFile.hpp"
+
+using namespace pcisph;
+
+int main(int argc, char** argv)
+{
+    if (argc < 2) {
+        std::cerr << "usage: writeSampleParticles FILE [N]\n"
+                     "  writes N (default 7) particles with known values; with N given, prints\n"
+                     "  the seconds taken to write and to read them back\n";
+        return 1;
+    }
+    const long n = argc > 2 ? std::atol(argv[2]) : 7;
+    ParticleSet s;
+    s.time = 0.25;
+    s.dp = 0.01;
+    s.h = 0.0115;
+    s.dimension = 3;
+    s.reserve(std::size_t(n));
+    // Particle i: position (i, 2i, -i)/8, velocity (0.5i, -0.25, 1), p = 100 i, rho = 1000 + i,
+    // type i % 2, id 10^10 + i (beyond Int32).
+    for (long i = 0; i < n; ++i)
+        s.push_back({i / 8.0, 2 * i / 8.0, -i / 8.0}, {0.5 * double(i), -0.25, 1}, 100.0f * float(i),
+                    1000.0f + float(i), i % 2 ? ParticleType::boundary : ParticleType::fluid,
+                    10000000000LL + i);
+    try {
+        if (argc <= 2) {
+            writeParticles(argv[1], s);
+            return 0;
+        }
+        // Three rounds: the first pays for the process's first touch of its memory.
+        for (int round = 0; round < 3; ++round) {
+            const auto t0 = std::chrono::steady_clock::now();
+            writeParticles(argv[1], s);
+            const auto t1 = std::chrono::steady_clock::now();
+            const ParticleSet back = readParticles(argv[1]);
+            const auto t2 = std::chrono::steady_clock::now();
+            std::cout << n << " particles: write " << std::chrono::duration<double>(t1 - t0).count()
+                      << " s, read " << std::chrono::duration<double>(t2 - t1).count() << " s\n";
+            if (back.size() != s.size() || back.id.back() != s.id.back()) return 2;
+        }
+    } catch (const std::exception& e) {
+        std::cerr << e.what() << '\n';
+        return 1;
+    }
+    return 0;
+}
