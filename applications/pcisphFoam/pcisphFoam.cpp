@@ -16,7 +16,6 @@
 #include "io/ParticleFile.hpp"
 #include "sampling/FunctionObjectList.hpp"
 #include "sph/ParticleSolver.hpp"
-#include "sph/SphSettings.hpp"
 #include "sph/TimeStepControl.hpp"
 
 namespace fs = std::filesystem;

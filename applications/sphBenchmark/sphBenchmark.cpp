@@ -1,0 +1,255 @@
+// sphBenchmark: times the solver on a case or on one of the paper's cases built in memory,
+// and prints a table and a JSON report (ms per step and per PCISPH iteration, phases,
+// particle-steps per second, wall seconds per simulated second).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include "core/args/ArgList.hpp"
+#include "core/error/InputError.hpp"
+#include "core/time/TimeControl.hpp"
+#include "geometry/BlockParticles.hpp"
+#include "io/ParticleFile.hpp"
+#include "sph/ParticleSolver.hpp"
+#include "sph/TimeStepControl.hpp"
+
+namespace fs = std::filesystem;
+using namespace pcisph;
+
+static const char* const usage = R"(Usage:
+  sphBenchmark [-case DIR | -preset damBreak2D|damBreak3D -dp X] -steps N -warmup M
+               -backend cpu|cuda [-threads T] [-dt DT | -adaptive] [-json FILE]
+
+-case DIR runs the case's start-time particles with its dictionaries; -preset builds one of
+the tutorials (tutorials/<name>, found through $PCISPH_PROJECT_DIR) in memory at spacing X.
+The time step is -dt, else controlDict's deltaT; -adaptive uses the adaptive step of
+pcisphFoam (maxCo, force criterion, iteration feedback) instead.
+
+Examples:
+  sphBenchmark -preset damBreak3D -dp 0.01 -steps 200 -warmup 20 -backend cuda -adaptive -json b.json
+  sphBenchmark -preset damBreak2D -dp 0.25 -steps 50 -backend cpu -threads 1
+)";
+
+namespace {
+
+double median(std::vector<double> v)
+{
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+fs::path presetCase(const std::string& name)
+{
+    if (name != "damBreak2D" && name != "damBreak3D")
+        throw InputError("-preset '" + name + "': expected damBreak2D or damBreak3D");
+    std::vector<fs::path> roots;
+    if (const char* p = std::getenv("PCISPH_PROJECT_DIR")) roots.emplace_back(p);
+    roots.emplace_back(PCISPH_SOURCE_DIR);
+    for (const auto& r : roots)
+        if (fs::exists(r / "tutorials" / name / "system" / "blockParticlesDict"))
+            return r / "tutorials" / name;
+    throw InputError("-preset " + name + ": tutorials/" + name +
+                     " not found; source etc/bashrc of pcisphFoam");
+}
+
+struct Json
+{
+    std::ostringstream os;
+    bool first = true;
+    void key(const std::string& k)
+    {
+        os << (first ? "\n  " : ",\n  ") << '"' << k << "\": ";
+        first = false;
+    }
+    void num(const std::string& k, double v)
+    {
+        key(k);
+        if (std::isfinite(v)) os << std::setprecision(10) << v;
+        else os << "null";
+    }
+    void str(const std::string& k, const std::string& v)
+    {
+        key(k);
+        os << '"';
+        for (char c : v) os << (c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c));
+        os << '"';
+    }
+    void raw(const std::string& k, const std::string& v)
+    {
+        key(k);
+        os << v;
+    }
+    std::string text() const { return "{" + os.str() + "\n}\n"; }
+};
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    return runApplication("sphBenchmark", [&]() -> int {
+        ArgList args("sphBenchmark", "times the SPH solver and reports per-step figures", usage);
+        args.addOption("preset", "NAME", "damBreak2D or damBreak3D, built in memory");
+        args.addOption("dp", "X", "particle spacing of the preset, m");
+        args.addOption("steps", "N", "timed steps", "100");
+        args.addOption("warmup", "M", "untimed steps first", "10");
+        args.addOption("backend", "cpu|cuda", "backend (default: cuda when present)");
+        args.addOption("threads", "T", "OpenMP threads of the cpu backend");
+        args.addOption("dt", "DT", "fixed time step, s (default: controlDict deltaT)");
+        args.addBoolOption("adaptive", "adaptive time step as pcisphFoam takes it");
+        args.addOption("json", "FILE", "write the report as JSON");
+        if (!args.parse(argc, argv)) return 0;
+        // Before the OpenMP runtime starts: it reads the variable once.
+        if (args.found("threads")) setenv("OMP_NUM_THREADS", args.get("threads").c_str(), 1);
+
+        // ---- the particles and physics
+        fs::path caseDir = args.caseDir();
+        ParticleSet particles;
+        std::string caseName;
+        if (args.found("preset")) {
+            caseDir = presetCase(args.get("preset"));
+            BlockSpec spec = readBlockSpec(caseDir.string());
+            if (args.found("dp")) spec.dp = args.getDouble("dp");
+            particles = generateParticles(spec).particles;
+            std::ostringstream n;
+            n << args.get("preset") << " dp " << spec.dp;
+            caseName = n.str();
+        } else {
+            TimeControl runTime(caseDir);
+            particles = readParticles(caseDir / runTime.startTimeName() / "particles.vtu");
+            caseName = caseDir.string();
+        }
+        const SphSettings settings = readSphSettings(caseDir, particles.dimension, particles.dp);
+        const Dictionary controlDict = Dictionary::read(caseDir / "system" / "controlDict");
+        TimeStepControl::Settings dtSettings;
+        dtSettings.adjustTimeStep = args.found("adaptive");
+        dtSettings.deltaT = args.found("dt") ? args.getDouble("dt") : controlDict.get<double>("deltaT");
+        dtSettings.maxCo = controlDict.getOrDefault<double>("maxCo", 0.4);
+        dtSettings.maxDeltaT = controlDict.getOrDefault<double>("maxDeltaT", 1e30);
+        dtSettings.iterationFeedback = settings.solver == "PCISPH";
+        dtSettings.minIterations = settings.minIterations;
+        dtSettings.maxIterations = settings.maxIterations;
+        TimeStepControl dtControl(dtSettings);
+
+        Backend backend = cudaBackendAvailable() ? Backend::cuda : Backend::cpu;
+        if (args.found("backend")) {
+            const std::string b = args.get("backend");
+            if (b == "cpu") backend = Backend::cpu;
+            else if (b == "cuda") {
+                std::string why;
+                if (!cudaBackendAvailable(&why)) throw InputError("-backend cuda: " + why);
+                backend = Backend::cuda;
+            } else throw InputError("-backend '" + b + "': expected cpu or cuda");
+        }
+        const long steps = args.getLong("steps"), warmup = args.getLong("warmup");
+        if (steps < 1 || warmup < 0) throw InputError("-steps must be >= 1 and -warmup >= 0");
+
+        auto solver = makeParticleSolver(backend, settings, particles);
+        std::cout << "sphBenchmark: " << caseName << ", " << solver->fluidCount() << " fluid + "
+                  << solver->boundaryCount() << " boundary particles on "
+                  << solver->backendDescription() << '\n';
+
+        // ---- warm up, then time every step
+        auto stepOnce = [&](StepReport& r) {
+            const double dt = dtControl.next(solver->stableDeltaT(dtSettings.maxCo));
+            r = solver->step(dt);
+            dtControl.accept(dt, r.iterations, r.converged);
+            if (!r.finite) throw std::runtime_error("the benchmark case blew up (NaN)");
+            return dt;
+        };
+        StepReport r;
+        for (long i = 0; i < warmup; ++i) stepOnce(r);
+        solver->setPhaseTiming(true);
+        solver->resetPhaseTimes();
+        std::vector<double> msPerStep;
+        std::vector<int> iterations;
+        double simulated = 0, maxError = 0;
+        int notConverged = 0;
+        for (long i = 0; i < steps; ++i) {
+            const auto t0 = std::chrono::steady_clock::now();
+            simulated += stepOnce(r);
+            const auto t1 = std::chrono::steady_clock::now();
+            msPerStep.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+            iterations.push_back(r.iterations);
+            maxError = std::max(maxError, r.maxDensityError);
+            notConverged += !r.converged;
+        }
+        solver->setPhaseTiming(false);
+
+        // ---- figures
+        const double totalMs = std::accumulate(msPerStep.begin(), msPerStep.end(), 0.0);
+        const double itMean = std::accumulate(iterations.begin(), iterations.end(), 0.0) / steps;
+        const int itMax = *std::max_element(iterations.begin(), iterations.end());
+        const double medMs = median(msPerStep);
+        const std::size_t n = solver->fluidCount() + solver->boundaryCount();
+        const auto phases = solver->phaseTimes();
+        // Per iteration: the pressure-iteration phase when timed, else the whole step.
+        double msPerIteration = itMean > 0 ? medMs / itMean : 0;
+        for (const auto& [name, ms] : phases)
+            if (name == "pressure iterations" && itMean > 0) msPerIteration = ms / steps / itMean;
+
+        std::cout << std::fixed << std::setprecision(3)
+                  << "\n  particles            " << n << " (" << solver->fluidCount() << " fluid, "
+                  << solver->boundaryCount() << " boundary)"
+                  << "\n  steps                " << steps << " after " << warmup << " warm-up"
+                  << "\n  dt mean              " << std::setprecision(6) << simulated / steps << " s"
+                  << std::setprecision(3)
+                  << "\n  iterations per step  mean " << itMean << ", max " << itMax
+                  << " (not converged: " << notConverged << ", max density error "
+                  << 100 * maxError << "%)"
+                  << "\n  ms per step          median " << medMs << ", mean " << totalMs / steps
+                  << "\n  ms per iteration     " << msPerIteration
+                  << "\n  particle-steps/s     " << std::scientific << n * steps / (totalMs * 1e-3)
+                  << std::fixed
+                  << "\n  wall s per sim. s    " << totalMs * 1e-3 / simulated << "\n  phases (ms per step):";
+        for (const auto& [name, ms] : phases) std::cout << "\n    " << std::setw(22) << std::left << name << ms / steps;
+        std::cout << std::right << "\n";
+
+        if (args.found("json")) {
+            Json j;
+            j.str("case", caseName);
+            j.str("backend", backend == Backend::cuda ? "cuda" : "cpu");
+            j.str("device", solver->backendDescription());
+            j.num("particles", double(n));
+            j.num("fluidParticles", double(solver->fluidCount()));
+            j.num("boundaryParticles", double(solver->boundaryCount()));
+            j.num("steps", double(steps));
+            j.num("warmup", double(warmup));
+            j.num("dtMean", simulated / steps);
+            j.num("msPerStep", medMs);
+            j.num("msPerStepMean", totalMs / steps);
+            j.num("msPerIteration", msPerIteration);
+            j.raw("iterationsPerStep", "{\"mean\": " + std::to_string(itMean) + ", \"max\": " +
+                                           std::to_string(itMax) + "}");
+            j.num("notConvergedSteps", notConverged);
+            j.num("maxDensityError", maxError);
+            j.num("particleStepsPerSecond", n * steps / (totalMs * 1e-3));
+            j.num("wallSecondsPerSimulatedSecond", totalMs * 1e-3 / simulated);
+            std::ostringstream ph;
+            ph << "{";
+            for (std::size_t i = 0; i < phases.size(); ++i)
+                ph << (i ? ", " : "") << '"' << phases[i].first << "\": " << phases[i].second / steps;
+            ph << "}";
+            j.raw("phases", ph.str());
+            const fs::path out = args.get("json");
+            const fs::path tmp = out.string() + ".tmp";
+            {
+                std::ofstream f(tmp);
+                f << j.text();
+                if (!f) throw std::runtime_error("cannot write " + tmp.string());
+            }
+            fs::rename(tmp, out);
+            std::cout << "Wrote " << out.string() << '\n';
+        }
+        return 0;
+    });
+}
