@@ -1,0 +1,375 @@
+// BlockParticles: lattice filling, boundary layers, overlap rules, initial pressure and the
+// summary (the convention is documented in BlockParticles.hpp).
+#include "geometry/BlockParticles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "core/error/InputError.hpp"
+#include "geometry/PointGrid.hpp"
+
+namespace pcisph {
+
+namespace {
+
+/// Geometric tolerance in units of dp: far below any length that matters, far above the
+/// round-off of lattice positions and of STL's float vertices.
+constexpr double tolByDp = 1e-4;
+
+class Lattice
+{
+public:
+    Lattice(const BlockSpec& s) : dp_(s.dp), origin_(s.origin), dim_(s.dimension) {}
+
+    /// Indices of the nodes in [lo, hi] along axis a (tolerance included).
+    std::pair<long, long> range(int a, double lo, double hi) const
+    {
+        if (a >= dim_) return {0, 0};
+        return {long(std::ceil((lo - origin_[a]) / dp_ - tolByDp)),
+                long(std::floor((hi - origin_[a]) / dp_ + tolByDp))};
+    }
+    double coord(int a, long i) const { return a >= dim_ ? 0.0 : origin_[a] + double(i) * dp_; }
+
+    /// Calls f(p) for every node in the bounds, in lattice order.
+    template <class F> void forEachNode(const Bounds& b, F&& f) const
+    {
+        const auto rx = range(0, b.min.x, b.max.x), ry = range(1, b.min.y, b.max.y),
+                   rz = range(2, b.min.z, b.max.z);
+        for (long k = rz.first; k <= rz.second; ++k)
+            for (long j = ry.first; j <= ry.second; ++j)
+                for (long i = rx.first; i <= rx.second; ++i)
+                    f(Vec3{coord(0, i), coord(1, j), coord(2, k)});
+    }
+
+private:
+    double dp_;
+    Vec3 origin_;
+    int dim_;
+};
+
+bool latticeLess(const Vec3& a, const Vec3& b)
+{
+    if (a.z != b.z) return a.z < b.z;
+    if (a.y != b.y) return a.y < b.y;
+    return a.x < b.x;
+}
+
+Bounds grow(Bounds b, double d, int dim)
+{
+    for (int a = 0; a < dim; ++a) b.min[a] -= d, b.max[a] += d;
+    return b;
+}
+
+/// Coordinates along one axis of a box boundary: wall planes and the lattice between.
+struct AxisCoords
+{
+    std::vector<double> c;
+    std::vector<bool> wall;
+};
+
+AxisCoords boxAxisCoords(const BlockSpec& s, const Lattice& lat, const Region& r,
+                         const BoxShape& box, int a)
+{
+    AxisCoords out;
+    if (a >= s.dimension) {
+        out.c = {0.0};
+        out.wall = {false};
+        return out;
+    }
+    const double dp = s.dp, tol = tolByDp * dp, lo = box.min()[a], hi = box.max()[a];
+    const bool outside = r.solid == SolidSide::outside;
+    auto farFromAll = [&](double x) {
+        for (double c : out.c)
+            if (std::abs(c - x) < 0.5 * dp - tol) return false;
+        return true;
+    };
+    for (int side = 0; side < 2; ++side) {
+        if (!r.faces[2 * a + side]) continue;
+        const double face = side == 0 ? lo : hi;
+        const double into = (side == 0) == outside ? -1.0 : 1.0; // direction into the solid
+        for (int k = 0; k < r.layers; ++k) {
+            const double x = face + into * k * dp;
+            if (!outside && (x < lo - tol || x > hi + tol)) break;
+            if (!farFromAll(x)) continue; // a thin obstacle: the other face's layers are there
+            out.c.push_back(x);
+            out.wall.push_back(true);
+        }
+    }
+    const auto [i0, i1] = lat.range(a, lo, hi);
+    for (long i = i0; i <= i1; ++i) {
+        const double x = lat.coord(a, i);
+        if (!farFromAll(x)) continue;
+        out.c.push_back(x);
+        out.wall.push_back(false);
+    }
+    // Sort, keeping the wall flags with their coordinates.
+    std::vector<std::size_t> order(out.c.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](auto p, auto q) { return out.c[p] < out.c[q]; });
+    AxisCoords sorted;
+    for (auto i : order) sorted.c.push_back(out.c[i]), sorted.wall.push_back(out.wall[i]);
+    return sorted;
+}
+
+std::vector<Vec3> boxBoundary(const BlockSpec& s, const Lattice& lat, const Region& r,
+                              const BoxShape& box)
+{
+    const AxisCoords cx = boxAxisCoords(s, lat, r, box, 0), cy = boxAxisCoords(s, lat, r, box, 1),
+                     cz = boxAxisCoords(s, lat, r, box, 2);
+    std::vector<Vec3> pts;
+    for (std::size_t k = 0; k < cz.c.size(); ++k)
+        for (std::size_t j = 0; j < cy.c.size(); ++j)
+            for (std::size_t i = 0; i < cx.c.size(); ++i)
+                if (cx.wall[i] || cy.wall[j] || cz.wall[k]) pts.push_back({cx.c[i], cy.c[j], cz.c[k]});
+    return pts;
+}
+
+/// Depth of p in the solid of a boundary region (positive in the solid), m.
+double solidDepth(const Region& r, const Vec3& p)
+{
+    const double sd = r.shape->signedDistance(p);
+    return r.solid == SolidSide::inside ? -sd : sd;
+}
+
+std::vector<Vec3> shapeBoundary(const BlockSpec& s, const Lattice& lat, const Region& r)
+{
+    const double dp = s.dp, tol = tolByDp * dp;
+    const Bounds b = grow(r.shape->bounds(), (r.layers + 1) * dp, s.dimension);
+    // First layer: lattice nodes within dp/2 of the surface (either side), projected onto it
+    // and thinned to no two closer than dp/2.
+    std::vector<Vec3> surface, shell;
+    PointGrid surfaceGrid(dp);
+    lat.forEachNode(b, [&](const Vec3& p) {
+        const double depth = solidDepth(r, p);
+        if (std::abs(depth) < 0.5 * dp - tol) {
+            Vec3 q = r.shape->closestPoint(p);
+            if (s.dimension == 2) q.z = 0;
+            if (!surfaceGrid.anyCloserThan(q, 0.5 * dp - tol)) {
+                surfaceGrid.add(q, surface.size());
+                surface.push_back(q);
+            }
+        } else if (depth > 0 && depth <= (r.layers - 1) * dp + tol) {
+            shell.push_back(p);
+        }
+    });
+    for (const Vec3& p : shell)
+        if (!surfaceGrid.anyCloserThan(p, 0.5 * dp - tol)) surface.push_back(p);
+    return surface;
+}
+
+/// Whether p lies in the solid of a boundary region (strictly, by more than the tolerance).
+bool inSolid(const BlockSpec& s, const Region& r, const Vec3& p)
+{
+    const double tol = tolByDp * s.dp;
+    const auto* box = dynamic_cast<const BoxShape*>(r.shape.get());
+    if (!box || r.solid == SolidSide::inside) return solidDepth(r, p) > tol;
+    // A tank: the solid is what lies beyond a wall face, up to the open faces' planes.
+    bool inClosedBox = true;
+    for (int a = 0; a < s.dimension; ++a) {
+        const bool belowMin = p[a] < box->min()[a] - tol, aboveMax = p[a] > box->max()[a] + tol;
+        if (belowMin || aboveMax) inClosedBox = false;
+        if ((belowMin && !r.faces[2 * a]) || (aboveMax && !r.faces[2 * a + 1])) return false;
+    }
+    return !inClosedBox;
+}
+
+[[noreturn]] void regionError(const BlockSpec& s, const Region& r, const std::string& what)
+{
+    throw InputError(s.file, r.line, "region '" + r.name + "': " + what);
+}
+
+std::string format(double v)
+{
+    std::ostringstream os;
+    os << std::setprecision(6) << v;
+    return os.str();
+}
+
+} // namespace
+
+int expectedNeighbours(int dimension, double hByDp)
+{
+    const double r = 2 * hByDp;
+    const int n = int(std::ceil(r));
+    int count = 0;
+    for (int k = (dimension == 3 ? -n : 0); k <= (dimension == 3 ? n : 0); ++k)
+        for (int j = -n; j <= n; ++j)
+            for (int i = -n; i <= n; ++i)
+                if (i * i + j * j + k * k < r * r) ++count;
+    return count;
+}
+
+double solverMemoryBytes(std::size_t particles, int dimension, double hByDp)
+{
+    const int maxN = int(std::ceil(1.5 * expectedNeighbours(dimension, hByDp)));
+    return double(particles) * (200.0 + 4.0 * (maxN + 1));
+}
+
+BlockResult generateParticles(const BlockSpec& s)
+{
+    if (!(s.dp > 0)) throw InputError(s.file, 0, "dp must be positive");
+    const Lattice lat(s);
+    const double dp = s.dp, tol = tolByDp * dp;
+    BlockResult result;
+
+    // Boundary particles first: the fluid is cut around them.
+    std::vector<std::vector<Vec3>> boundaryPts(s.regions.size()), fluidPts(s.regions.size());
+    PointGrid boundaryGrid(dp);
+    std::size_t nBoundary = 0;
+    for (std::size_t ri = 0; ri < s.regions.size(); ++ri) {
+        const Region& r = s.regions[ri];
+        if (r.role != RegionRole::boundary) continue;
+        const auto* box = dynamic_cast<const BoxShape*>(r.shape.get());
+        std::vector<Vec3> pts = box ? boxBoundary(s, lat, r, *box) : shapeBoundary(s, lat, r);
+        std::sort(pts.begin(), pts.end(), latticeLess);
+        std::vector<Vec3> kept;
+        for (const Vec3& p : pts)
+            if (!boundaryGrid.anyCloserThan(p, 0.5 * dp - tol)) kept.push_back(p);
+        for (const Vec3& p : kept) boundaryGrid.add(p, nBoundary++);
+        boundaryPts[ri] = std::move(kept);
+    }
+
+    for (std::size_t ri = 0; ri < s.regions.size(); ++ri) {
+        const Region& r = s.regions[ri];
+        if (r.role != RegionRole::fluid) continue;
+        std::vector<Vec3>& pts = fluidPts[ri];
+        lat.forEachNode(r.shape->bounds(), [&](const Vec3& p) {
+            if (!r.shape->contains(p, tol)) return;
+            for (std::size_t e = 0; e < ri; ++e) // the first fluid region owns a node
+                if (s.regions[e].role == RegionRole::fluid && s.regions[e].shape->contains(p, tol))
+                    return;
+            for (const Region& b : s.regions)
+                if (b.role == RegionRole::boundary && inSolid(s, b, p)) return;
+            if (boundaryGrid.anyCloserThan(p, 0.5 * dp - tol)) return;
+            pts.push_back(p);
+        });
+    }
+
+    // Checks: every region holds particles, all inside the domain.
+    for (std::size_t ri = 0; ri < s.regions.size(); ++ri) {
+        const Region& r = s.regions[ri];
+        const auto& pts = r.role == RegionRole::fluid ? fluidPts[ri] : boundaryPts[ri];
+        if (pts.empty())
+            regionError(s, r,
+                        r.role == RegionRole::fluid
+                            ? "holds no fluid particle (smaller than dp = " + format(dp) +
+                                  ", or covered by solids or earlier fluid regions)"
+                            : "holds no boundary particle (covered by earlier boundary regions?)");
+        if (s.domain)
+            for (const Vec3& p : pts)
+                for (int a = 0; a < s.dimension; ++a)
+                    if (p[a] < s.domain->min[a] - tol || p[a] > s.domain->max[a] + tol) {
+                        std::ostringstream os;
+                        os << "reaches outside the domain " << s.domain->min << " "
+                           << s.domain->max << " (a particle at " << p << ")";
+                        regionError(s, r, os.str());
+                    }
+        result.regions.push_back({r.name, r.role, pts.size(), r.shape->volume()});
+        if (r.role == RegionRole::boundary && r.layers < 3)
+            result.warnings.push_back("region '" + r.name + "': layers " +
+                                      std::to_string(r.layers) +
+                                      " is below 3; the kernel support (2h) reaches deeper");
+    }
+
+    // Assemble: fluid regions, then boundary regions.
+    ParticleSet& ps = result.particles;
+    ps.dimension = s.dimension;
+    ps.dp = dp;
+    ps.h = s.hByDp * dp;
+    ps.time = 0;
+    std::int64_t id = 0;
+    const double gMag = norm(s.g);
+    const Vec3 up = gMag > 0 ? -1.0 / gMag * s.g : Vec3{};
+    for (std::size_t ri = 0; ri < s.regions.size(); ++ri) {
+        const Region& r = s.regions[ri];
+        if (r.role != RegionRole::fluid) continue;
+        // Free surface: the region's highest point along -g (a corner of its bounds).
+        const Bounds b = r.shape->bounds();
+        double top = -1e300, bottom = 1e300;
+        for (int c = 0; c < 8; ++c) {
+            const Vec3 corner{(c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y,
+                              (c & 4) ? b.max.z : b.min.z};
+            top = std::max(top, dot(corner, up));
+            bottom = std::min(bottom, dot(corner, up));
+        }
+        const double c0 = s.soundSpeed > 0 ? s.soundSpeed : 10 * std::sqrt(2 * gMag * (top - bottom));
+        const double gamma = 7, B = s.rho0 * c0 * c0 / gamma;
+        for (const Vec3& p : fluidPts[ri]) {
+            double pressure = 0, rho = s.rho0;
+            if (r.hydrostatic) {
+                pressure = s.rho0 * gMag * std::max(0.0, top - dot(p, up));
+                // WCSPH: the density its equation of state maps to this pressure.
+                if (s.wcsph && B > 0) rho = s.rho0 * std::pow(1 + pressure / B, 1 / gamma);
+            }
+            ps.push_back(p, r.U, float(pressure), float(rho), ParticleType::fluid, id++);
+        }
+    }
+    for (std::size_t ri = 0; ri < s.regions.size(); ++ri)
+        for (const Vec3& p : boundaryPts[ri])
+            ps.push_back(p, {}, 0.0f, float(s.rho0), ParticleType::boundary, id++);
+
+    // Mass check of the fluid regions.
+    const double cell = std::pow(dp, s.dimension);
+    for (const auto& rr : result.regions) {
+        if (rr.role != RegionRole::fluid) continue;
+        const double err = (double(rr.count) * cell - rr.volume) / rr.volume;
+        if (std::abs(err) > 0.01)
+            result.warnings.push_back("region '" + rr.name + "': particle mass rho0 N dp^" +
+                                      std::to_string(s.dimension) + " differs from rho0 x volume by " +
+                                      format(100 * err) +
+                                      "% (the lattice does not resolve the region at this dp)");
+    }
+    return result;
+}
+
+void printSummary(std::ostream& os, const BlockSpec& s, const BlockResult& res)
+{
+    const ParticleSet& ps = res.particles;
+    const int D = s.dimension;
+    const double cell = std::pow(s.dp, D), mass = s.rho0 * cell;
+    const std::size_t nf = ps.count(ParticleType::fluid), nb = ps.count(ParticleType::boundary);
+    os << "Regions\n";
+    for (const auto& r : res.regions)
+        os << "    " << std::left << std::setw(20) << r.name << std::setw(10)
+           << (r.role == RegionRole::fluid ? "fluid" : "boundary") << std::right << std::setw(10)
+           << r.count << " particles\n";
+    os << "Particles\n"
+       << "    fluid:     " << nf << "\n"
+       << "    boundary:  " << nb << "\n"
+       << "    total:     " << ps.size() << "\n";
+    if (!ps.empty()) {
+        Vec3 lo = ps.position(0), hi = lo;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::min(lo[a], ps.position(i)[a]);
+                hi[a] = std::max(hi[a], ps.position(i)[a]);
+            }
+        os << "Bounding box " << lo << " " << hi << "\n";
+    }
+    const int nExp = expectedNeighbours(D, s.hByDp);
+    const double mem = solverMemoryBytes(ps.size(), D, s.hByDp);
+    os << "Lattice\n"
+       << "    dimension: " << D << "\n"
+       << "    dp:        " << format(s.dp) << " m\n"
+       << "    origin:    " << s.origin << "\n"
+       << "    h:         " << format(s.hByDp * s.dp) << " m (hByDp " << format(s.hByDp) << ")\n"
+       << "    particle mass: " << format(mass) << (D == 2 ? " kg/m" : " kg") << " (rho0 "
+       << format(s.rho0) << " x dp^" << D << ")\n"
+       << "    expected neighbours of an interior particle (within 2h, self included): " << nExp
+       << "\n"
+       << "    solver memory: about " << format(mem / (1024.0 * 1024.0)) << " MiB (200 B/particle"
+       << " + neighbour list of " << int(std::ceil(1.5 * nExp)) + 1 << " x 4 B/particle)\n";
+    os << "Mass check (fluid regions)\n";
+    for (const auto& r : res.regions) {
+        if (r.role != RegionRole::fluid) continue;
+        const double m = s.rho0 * double(r.count) * cell, mv = s.rho0 * r.volume;
+        os << "    " << std::left << std::setw(20) << r.name << std::right << " rho0 N dp^" << D
+           << " = " << format(m) << ", rho0 volume = " << format(mv) << " ("
+           << std::showpos << format(100 * (m - mv) / mv) << std::noshowpos << "%)\n";
+    }
+    for (const auto& w : res.warnings) os << "Warning: " << w << "\n";
+}
+
+} // namespace pcisph
