@@ -1,0 +1,21 @@
+# Tutorials as integration tests: each is copied, shortened or coarsened with sphDictionary
+# where needed, run through its own Allrun, and its results checked.
+set(run ${CMAKE_CURRENT_SOURCE_DIR}/runTutorial)
+set(work ${CMAKE_CURRENT_BINARY_DIR})
+set(env "PCISPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCISPH_BINARY_DIR=${PROJECT_BINARY_DIR};OMP_NUM_THREADS=2")
+
+# Water at rest: pressure settles to rho g d at the probes.
+add_test(NAME tutorial_hydrostaticTank2D COMMAND bash -c
+  "${run} hydrostaticTank2D ${work}/hydrostaticTank2D && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/checkHydrostatic.py ${work}/hydrostaticTank2D")
+
+# The paper's 2D column collapse at a coarse spacing: Allrun's report keeps HT and SR
+# within 0.1 of the experiment at the four times of the paper's Table 1.
+add_test(NAME tutorial_damBreak2D COMMAND
+  ${run} damBreak2D ${work}/damBreak2D system/blockParticlesDict:dp=0.5)
+
+# SPHERIC Test 2, the first 0.1 s at the coarse default: gauges and sensors are written.
+add_test(NAME tutorial_damBreak3D COMMAND bash -c
+  "${run} damBreak3D ${work}/damBreak3D system/controlDict:endTime=0.1 system/controlDict:writeInterval=0.05 && test -s ${work}/damBreak3D/postProcessing/waterHeights/0/height.dat && test -s ${work}/damBreak3D/postProcessing/pressureSensors/0/p")
+
+set_tests_properties(tutorial_hydrostaticTank2D tutorial_damBreak2D tutorial_damBreak3D PROPERTIES
+  LABELS "case;cpu" ENVIRONMENT "${env}" TIMEOUT 1200)
