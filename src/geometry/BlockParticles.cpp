@@ -30,6 +30,16 @@ public:
         return {long(std::ceil((lo - origin_[a]) / dp_ - tolByDp)),
                 long(std::floor((hi - origin_[a]) / dp_ + tolByDp))};
     }
+    /// Number of nodes in the bounds.
+    double nodeCount(const Bounds& b) const
+    {
+        double n = 1;
+        for (int a = 0; a < dim_; ++a) {
+            const auto r = range(a, b.min[a], b.max[a]);
+            n *= double(std::max(0L, r.second - r.first + 1));
+        }
+        return n;
+    }
     double coord(int a, long i) const { return a >= dim_ ? 0.0 : origin_[a] + double(i) * dp_; }
 
     /// Calls f(p) for every node in the bounds, in lattice order.
@@ -49,12 +59,20 @@ private:
     int dim_;
 };
 
-bool latticeLess(const Vec3& a, const Vec3& b)
+/// Lattice order: ascending z, then y, then x. Coordinates are compared on a grid of
+/// 1e-6 dp so that one lattice plane reached by different sums (0.2 + 0.1 and 3 x 0.1)
+/// sorts as one plane; the key is exact, so the order is a strict weak order.
+struct LatticeLess
 {
-    if (a.z != b.z) return a.z < b.z;
-    if (a.y != b.y) return a.y < b.y;
-    return a.x < b.x;
-}
+    double quantum;
+    long long q(double v) const { return std::llround(v / quantum); }
+    bool operator()(const Vec3& a, const Vec3& b) const
+    {
+        for (int axis : {2, 1, 0})
+            if (q(a[axis]) != q(b[axis])) return q(a[axis]) < q(b[axis]);
+        return false;
+    }
+};
 
 Bounds grow(Bounds b, double d, int dim)
 {
@@ -214,6 +232,11 @@ BlockResult generateParticles(const BlockSpec& s)
     const double dp = s.dp, tol = tolByDp * dp;
     BlockResult result;
 
+    // A typo in dp must not hang the program on billions of nodes.
+    for (const Region& r : s.regions)
+        if (lat.nodeCount(grow(r.shape->bounds(), (r.layers + 1) * dp, s.dimension)) > 2e9)
+            regionError(s, r, "spans more than 2e9 lattice nodes at dp = " + format(dp));
+
     // Boundary particles first: the fluid is cut around them.
     std::vector<std::vector<Vec3>> boundaryPts(s.regions.size()), fluidPts(s.regions.size());
     PointGrid boundaryGrid(dp);
@@ -223,7 +246,7 @@ BlockResult generateParticles(const BlockSpec& s)
         if (r.role != RegionRole::boundary) continue;
         const auto* box = dynamic_cast<const BoxShape*>(r.shape.get());
         std::vector<Vec3> pts = box ? boxBoundary(s, lat, r, *box) : shapeBoundary(s, lat, r);
-        std::sort(pts.begin(), pts.end(), latticeLess);
+        std::stable_sort(pts.begin(), pts.end(), LatticeLess{1e-6 * dp});
         std::vector<Vec3> kept;
         for (const Vec3& p : pts)
             if (!boundaryGrid.anyCloserThan(p, 0.5 * dp - tol)) kept.push_back(p);
