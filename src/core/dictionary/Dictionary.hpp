@@ -27,6 +27,10 @@ struct DictionaryReadOptions
     /// Expand $macros and #include directives (true), or keep them verbatim (false, for
     /// sphDictionary edits that must keep the file as written).
     bool expand = true;
+    /// The case directory that <case>, <system>, <constant> and $FOAM_CASE name, and whose
+    /// system/ #includeFunc searches first (default: the nearest folder above the file that
+    /// holds a system/ folder, else the file's grandparent folder).
+    std::filesystem::path caseDir;
 };
 
 class Dictionary
