@@ -39,6 +39,8 @@ inline std::string kernelTypeName(KernelType t)
 }
 
 /// A radial kernel W(r) in 2 or 3 dimensions with smoothing length h and support 2h.
+/// Note: the Liu quartic (as published) dips slightly below zero for 1.7h < r < 2h
+/// (minimum -0.24% of W(0) at r = 1.8h) and its dW/dr is positive for 1.8h < r < 2h.
 /// W has units 1/m^D, dWdr 1/m^(D+1). Construct with the constructor so that the
 /// normalisation is set.
 struct SmoothingKernel

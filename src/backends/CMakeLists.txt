@@ -1,0 +1,15 @@
+# The backends: each instantiates the SphSolver templates of src/sph for one Thrust system.
+# pcisphBackendOmp: g++ -fopenmp with Thrust's OMP system (always built).
+add_library(pcisphBackendOmp omp/instantiate.cpp)
+target_include_directories(pcisphBackendOmp PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(pcisphBackendOmp PUBLIC pcisphCore pcisph_thrust_omp PRIVATE pcisph_warnings)
+
+# pcisphBackendCuda: nvcc for CMAKE_CUDA_ARCHITECTURES, CUDA runtime linked statically.
+if(PCISPH_HAVE_CUDA)
+  add_library(pcisphBackendCuda cuda/instantiate.cu)
+  target_include_directories(pcisphBackendCuda PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(pcisphBackendCuda PUBLIC pcisphCore CUDA::cudart_static
+    PRIVATE pcisph_warnings)
+  target_compile_options(pcisphBackendCuda PRIVATE
+    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
+endif()

@@ -1,0 +1,114 @@
+// CudaBackend: Thrust's CUDA system as a backend of SphSolver: cuda vectors, a non-blocking
+// policy whose temporary storage (sort, reductions) comes from a cache, so the time loop
+// allocates nothing; CUDA events for phase timers.
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include <cuda_runtime.h>
+#include <thrust/system/cuda/execution_policy.h>
+#include <thrust/system/cuda/vector.h>
+
+namespace pcisph {
+
+/// Throws std::runtime_error for a failed CUDA call.
+inline void cudaCheck(cudaError_t e, const char* what)
+{
+    if (e != cudaSuccess)
+        throw std::runtime_error(std::string("CUDA error in ") + what + ": " + cudaGetErrorString(e));
+}
+
+/// Keeps the temporary blocks Thrust asks for and hands them out again by size.
+class CachingDeviceAllocator
+{
+public:
+    using value_type = char;
+
+    char* allocate(std::ptrdiff_t bytes)
+    {
+        auto it = free_.lower_bound(bytes);
+        if (it != free_.end())
+        {
+            char* p = it->second;
+            used_[p] = it->first;
+            free_.erase(it);
+            return p;
+        }
+        void* p = nullptr;
+        cudaCheck(cudaMalloc(&p, std::size_t(bytes)), "cudaMalloc of temporary storage");
+        used_[static_cast<char*>(p)] = bytes;
+        return static_cast<char*>(p);
+    }
+
+    void deallocate(char* p, std::size_t)
+    {
+        auto it = used_.find(p);
+        if (it == used_.end()) return;
+        free_.emplace(it->second, p);
+        used_.erase(it);
+    }
+
+    ~CachingDeviceAllocator()
+    {
+        for (auto& f : free_) cudaFree(f.second);
+    }
+
+private:
+    std::multimap<std::ptrdiff_t, char*> free_;
+    std::map<char*, std::ptrdiff_t> used_;
+};
+
+struct CudaBackend
+{
+    template <class T> using Vector = thrust::cuda::vector<T>;
+
+    static CachingDeviceAllocator& allocator()
+    {
+        static CachingDeviceAllocator a;
+        return a;
+    }
+    static auto policy() { return thrust::cuda::par_nosync(allocator()); }
+    static void synchronize() { cudaCheck(cudaDeviceSynchronize(), "cudaDeviceSynchronize"); }
+    static std::string description()
+    {
+        int device = 0;
+        cudaDeviceProp prop{};
+        if (cudaGetDevice(&device) != cudaSuccess || cudaGetDeviceProperties(&prop, device) != cudaSuccess)
+            return "cuda";
+        return std::string("cuda (") + prop.name + ")";
+    }
+
+    class Timer
+    {
+    public:
+        Timer()
+        {
+            cudaEventCreate(&start_);
+            cudaEventCreate(&stop_);
+        }
+        ~Timer()
+        {
+            cudaEventDestroy(start_);
+            cudaEventDestroy(stop_);
+        }
+        Timer(const Timer&) = delete;
+        Timer& operator=(const Timer&) = delete;
+        void start() { cudaEventRecord(start_); }
+        double stopMs()
+        {
+            cudaEventRecord(stop_);
+            cudaEventSynchronize(stop_);
+            float ms = 0;
+            cudaEventElapsedTime(&ms, start_, stop_);
+            return ms;
+        }
+
+    private:
+        cudaEvent_t start_, stop_;
+    };
+};
+
+} // namespace pcisph

@@ -1,0 +1,41 @@
+// OmpBackend: Thrust's OpenMP system as a backend of SphSolver: omp vectors, the
+// thrust::omp::par policy, std::chrono phase timers.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include <omp.h>
+#include <thrust/system/omp/execution_policy.h>
+#include <thrust/system/omp/vector.h>
+
+namespace pcisph {
+
+struct OmpBackend
+{
+    template <class T> using Vector = thrust::omp::vector<T>;
+
+    static auto policy() { return thrust::omp::par; }
+    static void synchronize() {}
+    static std::string description()
+    {
+        const int n = omp_get_max_threads();
+        return "cpu (OpenMP, " + std::to_string(n) + (n == 1 ? " thread)" : " threads)");
+    }
+
+    class Timer
+    {
+    public:
+        void start() { t0_ = std::chrono::steady_clock::now(); }
+        double stopMs() const
+        {
+            return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_)
+                .count();
+        }
+
+    private:
+        std::chrono::steady_clock::time_point t0_;
+    };
+};
+
+} // namespace pcisph

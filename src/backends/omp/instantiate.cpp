@@ -1,0 +1,16 @@
+// The CPU backend: SphSolver instantiated for Thrust's OpenMP system (g++ -fopenmp).
+#include "backends/omp/OmpBackend.hpp"
+#include "sph/BackendEntry.hpp"
+#include "sph/SphSolver.hpp"
+
+namespace pcisph {
+
+template class SphSolver<OmpBackend>;
+
+std::unique_ptr<ParticleSolver> makeOmpParticleSolver(const SphSettings& settings,
+                                                      const ParticleSet& initial)
+{
+    return std::make_unique<SphSolver<OmpBackend>>(settings, initial);
+}
+
+} // namespace pcisph

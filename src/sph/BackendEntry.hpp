@@ -1,0 +1,22 @@
+// The entry points each backend library defines (src/backends/*/instantiate.*), called by
+// makeParticleSolver. Host-only declarations.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "sph/ParticleSolver.hpp"
+
+namespace pcisph {
+
+/// The OpenMP (Thrust OMP system) solver; src/backends/omp/instantiate.cpp.
+std::unique_ptr<ParticleSolver> makeOmpParticleSolver(const SphSettings&, const ParticleSet&);
+
+/// The CUDA solver; src/backends/cuda/instantiate.cu (only when built with CUDA).
+std::unique_ptr<ParticleSolver> makeCudaParticleSolver(const SphSettings&, const ParticleSet&);
+
+/// cudaGetDeviceCount > 0; whyNot gets the reason otherwise. Defined in the CUDA
+/// translation unit.
+bool cudaDeviceAvailable(std::string* whyNot);
+
+} // namespace pcisph

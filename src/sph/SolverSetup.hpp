@@ -1,0 +1,249 @@
+// Host-side set-up of a solver from SphSettings and the initial particles: the lattice
+// prototype (mass calibration, PCISPH delta, list width), the cell grid and the domain,
+// the speed of sound. Header-only so that both backends use it without a library cycle.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "core/error/InputError.hpp"
+#include "sph/ParticleSolver.hpp"
+#include "sph/neighbours/CellGrid.hpp"
+#include "sph/physics/ParticleView.hpp"
+
+namespace pcisph {
+
+/// Sums over the neighbourhood of a particle inside a full square/cubic lattice of spacing
+/// dp (double precision): the prototype of physics.md.
+struct LatticePrototype
+{
+    double sumW = 0;      ///< sum_j W_ij, self included, 1/m^D
+    Vec3 sumGradW;        ///< sum_j grad_i W_ij, 1/m^(D+1) (zero by symmetry)
+    double sumGradW2 = 0; ///< sum_j grad_i W_ij . grad_i W_ij, 1/m^(2D+2)
+    int neighbours = 0;   ///< j != i inside the support
+};
+
+inline LatticePrototype latticePrototype(const SmoothingKernel& kernel, int dimension, double dp)
+{
+    LatticePrototype proto;
+    const double support = kernel.support();
+    const int reach = int(std::ceil(support / dp)) + 1;
+    const int zReach = dimension == 3 ? reach : 0;
+    for (int kz = -zReach; kz <= zReach; ++kz)
+        for (int ky = -reach; ky <= reach; ++ky)
+            for (int kx = -reach; kx <= reach; ++kx)
+            {
+                const Vec3 r{kx * dp, ky * dp, kz * dp}; // x_i - x_j with x_i at the origin
+                const double d = norm(r);
+                if (d >= support) continue;
+                proto.sumW += kernel.W(float(d));
+                if (d == 0) continue;
+                ++proto.neighbours;
+                const Vec3 grad = (double(kernel.dWdr(float(d))) / d) * r;
+                proto.sumGradW = proto.sumGradW + grad;
+                proto.sumGradW2 += dot(grad, grad);
+            }
+    return proto;
+}
+
+/// The particle mass, kg. "lattice": m = rho0 / sum_j W_ij over a full lattice
+/// neighbourhood (self included), so that an interior lattice particle has exactly rho0;
+/// "volume": m = rho0 dp^D.
+inline double calibratedMass(const SphSettings& s, const LatticePrototype& proto)
+{
+    if (s.massCalibration == "volume") return s.rho0 * std::pow(s.dp, s.dimension);
+    return s.rho0 / proto.sumW;
+}
+
+/// PCISPH delta = -1 / (beta (-sum gradW . sum gradW - sum gradW.gradW)),
+/// beta = 2 dt^2 m^2 / rho0^2 (physics.md), Pa per kg/m3.
+inline double pcisphDeltaOf(const LatticePrototype& proto, double m, double rho0, double dt)
+{
+    const double beta = dt * dt * m * m * 2 / (rho0 * rho0);
+    const double denominator =
+        beta * (-dot(proto.sumGradW, proto.sumGradW) - proto.sumGradW2);
+    return -1 / denominator;
+}
+
+/// The neighbour list width (max_n, slot 0 included): 1.5 x the interior lattice count,
+/// at least 8, plus the count slot.
+inline int initialListWidth(const LatticePrototype& proto)
+{
+    return std::max(8, int(std::ceil(1.5 * proto.neighbours))) + 1;
+}
+
+/// The fluid height H: the extent of the fluid along the direction of the body
+/// acceleration (0 when there is none or no fluid).
+inline double fluidHeight(const ParticleSet& ps, Vec3 acc)
+{
+    const double a = norm(acc);
+    if (a == 0) return 0;
+    const Vec3 e = acc / a;
+    double lo = std::numeric_limits<double>::max(), hi = -lo;
+    bool any = false;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+    {
+        if (!ps.isFluid(i)) continue;
+        const double s = dot(ps.position(i), e);
+        lo = std::min(lo, s);
+        hi = std::max(hi, s);
+        any = true;
+    }
+    return any ? hi - lo : 0;
+}
+
+/// c0: settings.soundSpeed, or 10 sqrt(2 |g + bodyForce| H). Throws InputError when it is
+/// needed (WCSPH, artificial viscosity) and nothing defines it.
+inline double soundSpeedOf(const SphSettings& s, const ParticleSet& ps)
+{
+    if (s.soundSpeed > 0) return s.soundSpeed;
+    const Vec3 acc = s.g + s.bodyForce;
+    const double H = fluidHeight(ps, acc);
+    const double c0 = 10 * std::sqrt(2 * norm(acc) * H);
+    if (c0 <= 0 && (s.solver == "WCSPH" || s.viscosity == "artificial"))
+        throw InputError("system/sphSolution", 0,
+                         "WCSPH { soundSpeed } is needed: with no gravity or body force the "
+                         "default 10 sqrt(2 g H) is zero");
+    return c0;
+}
+
+/// The domain and the cell grid. Non-periodic axes: the given domain, else the bounding box
+/// of the particles grown by domainMargin support radii; cells of 2h, hash sizes rounded
+/// up to powers of two (the paper's cyclic hash). Periodic axes: the domain length is the
+/// period (the bounding box grown by dp/2 on each side when no domain is given, which is
+/// the period of a lattice), split into an integer number (>= 3) of cells of at least 2h.
+inline CellGrid makeCellGrid(const SphSettings& s, const ParticleSet& ps)
+{
+    CellGrid g;
+    g.dimension = s.dimension;
+    const double support = 2 * s.h();
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        for (int a = 0; a < 3; ++a)
+        {
+            const double v = a == 0 ? ps.x[i] : (a == 1 ? ps.y[i] : ps.z[i]);
+            lo[a] = std::min(lo[a], v);
+            hi[a] = std::max(hi[a], v);
+        }
+    for (int a = 0; a < 3; ++a)
+    {
+        if (a >= s.dimension)
+        {
+            g.origin[a] = 0;
+            g.extent[a] = 0;
+            g.invCell[a] = 0;
+            continue;
+        }
+        double mn, mx;
+        g.periodic[a] = s.periodic[a];
+        if (s.domainGiven)
+        {
+            mn = s.domainMin[a];
+            mx = s.domainMax[a];
+            if (!(mx > mn))
+                throw InputError("system/sphSolution", 0,
+                                 "domain: max must exceed min along every axis");
+        }
+        else if (s.periodic[a])
+        {
+            mn = lo[a] - 0.5 * s.dp;
+            mx = hi[a] + 0.5 * s.dp;
+        }
+        else
+        {
+            mn = lo[a] - s.domainMargin * support;
+            mx = hi[a] + s.domainMargin * support;
+        }
+        const double length = mx - mn;
+        g.origin[a] = float(mn);
+        g.extent[a] = float(length);
+        if (s.periodic[a])
+        {
+            const int n = int(std::floor(length / support * (1 + 1e-6)));
+            if (n < 3)
+            {
+                std::ostringstream msg;
+                msg << "the period along " << "xyz"[a] << " (" << length
+                    << " m) must hold at least 3 cells of 2h = " << support << " m";
+                throw InputError("system/sphSolution", 0, msg.str());
+            }
+            g.cells[a] = n;
+            g.hashSize[a] = n;
+            g.invCell[a] = float(n / length);
+        }
+        else
+        {
+            const double nc = std::ceil(length / support);
+            if (nc > double(1 << 20))
+                throw InputError("system/sphSolution", 0,
+                                 "the domain is too large for the cell grid (over 2^20 cells of 2h "
+                                 "along one axis); give a smaller domain");
+            const int n = std::max(1, int(nc));
+            int d = 1;
+            while (d < n) d *= 2;
+            g.cells[a] = n;
+            g.hashSize[a] = d;
+            g.invCell[a] = float(1 / support);
+        }
+    }
+    if (g.totalCells() > (1ull << 28))
+        throw InputError("system/sphSolution", 0,
+                         "the domain needs more than 2^28 grid cells of 2h; give a smaller domain");
+    return g;
+}
+
+/// The physics constants on the device.
+inline SphConstants makeConstants(const SphSettings& s, double m, double c0)
+{
+    SphConstants k;
+    k.kernel = SmoothingKernel(kernelTypeFromName(s.kernel), s.dimension, float(s.h()));
+    k.m = float(m);
+    k.rho0 = float(s.rho0);
+    k.nu = float(s.nu);
+    k.support2 = k.kernel.support() * k.kernel.support();
+    k.eta2 = float(0.01 * s.h() * s.h());
+    k.W0 = k.kernel.W(0.f);
+    const Vec3 acc = s.g + s.bodyForce;
+    k.bodyAcc = makeReal4(float(acc.x), float(acc.y), s.dimension == 3 ? float(acc.z) : 0.f);
+    k.viscosity = s.viscosity == "laminar"      ? ViscosityModel::laminar
+                  : s.viscosity == "artificial" ? ViscosityModel::artificial
+                                                : ViscosityModel::none;
+    k.alpha = float(s.artificialAlpha);
+    k.c0 = float(c0);
+    return k;
+}
+
+/// Checks settings against the particle set; throws InputError.
+inline void checkSettings(const SphSettings& s, const ParticleSet& ps)
+{
+    if (s.dimension != 2 && s.dimension != 3)
+        throw InputError("dimension must be 2 or 3, not " + std::to_string(s.dimension));
+    if (!(s.dp > 0)) throw InputError("dp must be positive");
+    if (!(s.hByDp > 0)) throw InputError("system/sphSchemes", 0, "hByDp must be positive");
+    if (!(s.rho0 > 0))
+        throw InputError("constant/transportProperties", 0, "rho0 must be positive");
+    if (s.solver != "PCISPH" && s.solver != "WCSPH")
+        throw InputError("system/sphSolution", 0, "solver must be PCISPH or WCSPH, not " + s.solver);
+    if (s.viscosity != "laminar" && s.viscosity != "artificial" && s.viscosity != "none")
+        throw InputError("system/sphSchemes", 0,
+                         "viscosity must be laminar, artificial or none, not " + s.viscosity);
+    kernelTypeFromName(s.kernel);
+    if (ps.empty()) throw InputError("the particle set is empty");
+    std::size_t fluid = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+    {
+        if (ps.type[i] != fluidType && ps.type[i] != boundaryType)
+            throw InputError("particle " + std::to_string(ps.id[i]) + " has type " +
+                             std::to_string(ps.type[i]) +
+                             "; expected 0 (fluid) or 1 (boundary)");
+        fluid += ps.type[i] == fluidType;
+    }
+    if (fluid == 0) throw InputError("the particle set has no fluid particles");
+    if (ps.size() > std::size_t(std::numeric_limits<int>::max() / 128))
+        throw InputError("too many particles for one solver");
+}
+
+} // namespace pcisph

@@ -1,0 +1,126 @@
+// readSphSettings: the physics of a case from system/sphSchemes, system/sphSolution,
+// constant/transportProperties and constant/g (case-format.md).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/dictionary/Dictionary.hpp"
+#include "sph/ParticleSolver.hpp"
+#include "sph/kernels/SmoothingKernel.hpp"
+
+namespace pcisph {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+Dictionary readRequired(const fs::path& caseDir, const std::string& relative)
+{
+    const fs::path file = caseDir / relative;
+    if (!fs::exists(file)) throw InputError(file.string(), 0, "file not found");
+    return Dictionary::read(file);
+}
+
+} // namespace
+
+SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
+{
+    SphSettings s;
+    s.dimension = dimension;
+    s.dp = dp;
+
+    // ---- system/sphSchemes
+    {
+        const Dictionary d = readRequired(caseDir, "system/sphSchemes");
+        d.checkKeywords({"kernel", "hByDp", "viscosity", "artificialCoeffs", "massCalibration"});
+        s.kernel = d.getWordOrDefault("kernel", {"LiuQuartic", "cubicSpline", "WendlandC2"}, s.kernel);
+        s.hByDp = d.getInRangeOrDefault<double>("hByDp", 0.5, 3.0, s.hByDp);
+        s.viscosity = d.getWordOrDefault("viscosity", {"laminar", "artificial", "none"}, s.viscosity);
+        if (d.found("artificialCoeffs"))
+        {
+            const Dictionary& a = d.subDict("artificialCoeffs");
+            a.checkKeywords({"alpha"});
+            s.artificialAlpha = a.getInRangeOrDefault<double>("alpha", 0.0, 10.0, s.artificialAlpha);
+        }
+        s.massCalibration =
+            d.getWordOrDefault("massCalibration", {"lattice", "volume"}, s.massCalibration);
+    }
+
+    // ---- system/sphSolution
+    {
+        const Dictionary d = readRequired(caseDir, "system/sphSolution");
+        d.checkKeywords({"solver", "PCISPH", "WCSPH", "periodic", "domain", "domainMargin", "bodyForce"});
+        s.solver = d.getWordOrDefault("solver", {"PCISPH", "WCSPH"}, s.solver);
+        if (d.found("PCISPH"))
+        {
+            const Dictionary& p = d.subDict("PCISPH");
+            p.checkKeywords({"minIterations", "maxIterations", "maxDensityError"});
+            s.minIterations = p.getInRangeOrDefault<int>("minIterations", 1, 1000, s.minIterations);
+            s.maxIterations = p.getInRangeOrDefault<int>("maxIterations", 1, 1000, s.maxIterations);
+            if (s.maxIterations < s.minIterations)
+                p.error("maxIterations", "maxIterations must not be below minIterations (" +
+                                             std::to_string(s.minIterations) + ")");
+            s.maxDensityError =
+                p.getInRangeOrDefault<double>("maxDensityError", 1e-6, 1.0, s.maxDensityError);
+        }
+        if (d.found("WCSPH"))
+        {
+            const Dictionary& w = d.subDict("WCSPH");
+            w.checkKeywords({"soundSpeed", "gamma"});
+            s.soundSpeed = w.getInRangeOrDefault<double>("soundSpeed", 0.0, 1e6, s.soundSpeed);
+            s.gamma = w.getInRangeOrDefault<double>("gamma", 1.0, 20.0, s.gamma);
+        }
+        if (d.found("periodic"))
+        {
+            for (const std::string& axis : d.get<std::vector<std::string>>("periodic"))
+            {
+                const int a = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
+                if (a < 0 || a >= dimension)
+                    d.error("periodic", "periodic axes are x, y" + std::string(dimension == 3 ? ", z" : "") +
+                                            "; not '" + axis + "'");
+                s.periodic[a] = true;
+            }
+        }
+        if (d.found("domain"))
+        {
+            const Dictionary& dom = d.subDict("domain");
+            dom.checkKeywords({"min", "max"});
+            s.domainMin = dom.get<Vec3>("min");
+            s.domainMax = dom.get<Vec3>("max");
+            for (int a = 0; a < dimension; ++a)
+                if (!(s.domainMax[a] > s.domainMin[a]))
+                    dom.error("max", "domain max must exceed min along every axis");
+            s.domainGiven = true;
+        }
+        else
+        {
+            for (int a = 0; a < dimension; ++a)
+                if (s.periodic[a])
+                {
+                    // The period is the domain length: without a domain it would be guessed.
+                    d.error("periodic", "a periodic axis needs domain { min (..); max (..); } "
+                                        "giving the period");
+                }
+        }
+        s.domainMargin = d.getInRangeOrDefault<double>("domainMargin", 0.0, 1e6, s.domainMargin);
+        s.bodyForce = d.getOrDefault<Vec3>("bodyForce", s.bodyForce);
+    }
+
+    // ---- constant/transportProperties
+    {
+        const Dictionary d = readRequired(caseDir, "constant/transportProperties");
+        s.rho0 = d.getInRange<double>("rho0", 1e-6, 1e9);
+        s.nu = d.getInRange<double>("nu", 0.0, 1e9);
+    }
+
+    // ---- constant/g
+    {
+        const Dictionary d = readRequired(caseDir, "constant/g");
+        s.g = d.get<Vec3>("value");
+        if (dimension == 2 && s.g.z != 0)
+            d.error("value", "in 2D gravity must lie in the x-y plane (z component 0)");
+    }
+    return s;
+}
+
+} // namespace pcisph

@@ -1,0 +1,496 @@
+// SphSolver<Backend>: PCISPH (Solenthaler & Pajarola 2009, as in physics.md) and WCSPH on
+// any Thrust backend. Written once; each backend instantiates it in its own translation
+// unit (src/backends/omp/instantiate.cpp, src/backends/cuda/instantiate.cu). The Backend
+// type supplies Vector<T>, policy(), synchronize(), description() and Timer.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <thrust/binary_search.h>
+#include <thrust/copy.h>
+#include <thrust/count.h>
+#include <thrust/extrema.h>
+#include <thrust/fill.h>
+#include <thrust/for_each.h>
+#include <thrust/functional.h>
+#include <thrust/gather.h>
+#include <thrust/iterator/counting_iterator.h>
+#include <thrust/reduce.h>
+#include <thrust/sort.h>
+#include <thrust/transform_reduce.h>
+
+#include "sph/ParticleSolver.hpp"
+#include "sph/SolverInspection.hpp"
+#include "sph/SolverSetup.hpp"
+#include "sph/neighbours/NeighbourFunctors.hpp"
+#include "sph/physics/SphFunctors.hpp"
+
+namespace pcisph {
+
+template <class Backend>
+class SphSolver final : public ParticleSolver, public SolverInspection
+{
+    template <class T> using Vec = typename Backend::template Vector<T>;
+
+public:
+    SphSolver(const SphSettings& settings, const ParticleSet& initial)
+        : s_(settings)
+    {
+        checkSettings(s_, initial);
+        grid_ = makeCellGrid(s_, initial);
+        const SmoothingKernel kernel(kernelTypeFromName(s_.kernel), s_.dimension, float(s_.h()));
+        proto_ = latticePrototype(kernel, s_.dimension, s_.dp);
+        m_ = calibratedMass(s_, proto_);
+        c0_ = soundSpeedOf(s_, initial);
+        k_ = makeConstants(s_, m_, c0_);
+        width_ = initialListWidth(proto_);
+        upload(initial);
+
+        // Boundary base density, once, from all boundary neighbours (paper §5.4).
+        pendingRemoval_ = true; // the given domain may exclude some initial particles
+        reorder();
+        buildNeighbourList(true);
+        thrust::for_each(Backend::policy(), first(), last(),
+                         ComputeBoundaryBaseDensity{view(), neighbours(), grid_, k_});
+        nBoundary_ = std::size_t(thrust::count(Backend::policy(), type_.begin(),
+                                               type_.begin() + n_, boundaryType));
+
+        // The state at the start time: densities, accelerations, speeds for stableDeltaT.
+        buildNeighbourList(false);
+        thrust::for_each(Backend::policy(), first(), last(), ComputeDensity{view(), neighbours(), grid_, k_});
+        thrust::copy(Backend::policy(), rho_.begin(), rho_.begin() + n_, rhoPred_.begin());
+        thrust::for_each(Backend::policy(), first(), last(),
+                         ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_});
+        thrust::fill(Backend::policy(), aPressure_.begin(), aPressure_.end(), Real4{0, 0, 0, 0});
+        const StepStats st = stepStats();
+        maxSpeed_ = std::sqrt(double(st.maxSpeed2));
+        maxAcc_ = std::sqrt(double(st.maxAcc2));
+    }
+
+    // ---- ParticleSolver ------------------------------------------------------------------
+    StepReport step(double dt) override
+    {
+        StepReport r;
+        timed(0, [&] { reorder(); });
+        timed(1, [&] { r.neighbourListGrew = buildNeighbourList(false); });
+        timed(2, [&] {
+            thrust::for_each(Backend::policy(), first(), last(),
+                             ComputeDensity{view(), neighbours(), grid_, k_});
+        });
+        timed(3, [&] {
+            thrust::for_each(Backend::policy(), first(), last(),
+                             ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_});
+        });
+        timed(4, [&] {
+            if (s_.solver == "PCISPH") pcisphIterations(dt, r);
+            else wcsphPressure(r);
+        });
+        timed(5, [&] {
+            thrust::for_each(Backend::policy(), first(), last(), Integrate{view(), grid_, float(dt)});
+            const StepStats st = stepStats();
+            r.maxSpeed = maxSpeed_ = std::sqrt(double(st.maxSpeed2));
+            r.maxAcceleration = maxAcc_ = std::sqrt(double(st.maxAcc2));
+            r.finite = st.nonFinite == 0;
+            if (st.outside > 0)
+            {
+                pendingRemoval_ = true;
+                r.removedParticles = reorder();
+            }
+        });
+        r.neighbourListWidth = width_;
+        r.meanNeighbours = lastMeanNeighbours_;
+        r.maxNeighbours = lastMaxNeighbours_;
+        return r;
+    }
+
+    void download(ParticleSet& out) const override
+    {
+        Backend::synchronize();
+        std::vector<Real4> x(n_), v(n_);
+        std::vector<float> p(n_), rho(n_);
+        std::vector<int> type(n_);
+        std::vector<long long> id(n_);
+        thrust::copy(x_.begin(), x_.begin() + n_, x.begin());
+        thrust::copy(v_.begin(), v_.begin() + n_, v.begin());
+        thrust::copy(p_.begin(), p_.begin() + n_, p.begin());
+        thrust::copy(rhoPred_.begin(), rhoPred_.begin() + n_, rho.begin());
+        thrust::copy(type_.begin(), type_.begin() + n_, type.begin());
+        thrust::copy(id_.begin(), id_.begin() + n_, id.begin());
+        out.resize(std::size_t(n_));
+        out.dimension = s_.dimension;
+        out.dp = s_.dp;
+        out.h = s_.h();
+        for (int i = 0; i < n_; ++i)
+        {
+            out.x[i] = x[i].x;
+            out.y[i] = x[i].y;
+            out.z[i] = s_.dimension == 3 ? x[i].z : 0.f;
+            out.ux[i] = v[i].x;
+            out.uy[i] = v[i].y;
+            out.uz[i] = s_.dimension == 3 ? v[i].z : 0.f;
+            out.p[i] = p[i];
+            out.rho[i] = rho[i];
+            out.type[i] = type[i];
+            out.id[i] = id[i];
+        }
+    }
+
+    double particleMass() const override { return m_; }
+    std::size_t fluidCount() const override { return std::size_t(n_) - nBoundary_; }
+    std::size_t boundaryCount() const override { return nBoundary_; }
+    std::string backendDescription() const override { return Backend::description(); }
+
+    double stableDeltaT(double maxCo) const override
+    {
+        const double h = s_.h();
+        double dt = std::numeric_limits<double>::infinity();
+        if (maxSpeed_ > 0) dt = std::min(dt, maxCo * h / maxSpeed_);
+        if (maxAcc_ > 0) dt = std::min(dt, 0.25 * std::sqrt(h / maxAcc_));
+        if (s_.solver == "WCSPH") dt = std::min(dt, maxCo * h / (c0_ + maxSpeed_));
+        return dt;
+    }
+
+    void saveState() override
+    {
+        if (saved_.x.size() != x_.size()) saved_.allocate(x_.size());
+        forEachStateArray([&](auto& a, auto& b) {
+            thrust::copy(Backend::policy(), a.begin(), a.begin() + n_, b.begin());
+        });
+        savedN_ = n_;
+        savedBoundary_ = nBoundary_;
+        savedMax_ = {maxSpeed_, maxAcc_};
+        hasSaved_ = true;
+    }
+
+    void restoreState() override
+    {
+        if (!hasSaved_) return;
+        n_ = savedN_;
+        nBoundary_ = savedBoundary_;
+        forEachStateArray([&](auto& a, auto& b) {
+            thrust::copy(Backend::policy(), b.begin(), b.begin() + n_, a.begin());
+        });
+        maxSpeed_ = savedMax_[0];
+        maxAcc_ = savedMax_[1];
+    }
+
+    std::vector<BadParticle> badParticles(std::size_t maxCount) const override
+    {
+        ParticleSet ps;
+        download(ps);
+        std::vector<BadParticle> bad;
+        for (std::size_t i = 0; i < ps.size() && bad.size() < maxCount; ++i)
+        {
+            std::string what;
+            auto check = [&](bool ok, const char* name) {
+                if (!ok) what += (what.empty() ? "" : ", ") + std::string(name) + " is not finite";
+            };
+            const Vec3 x = ps.position(i), v = ps.velocity(i);
+            check(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z), "position");
+            check(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z), "velocity");
+            check(std::isfinite(ps.rho[i]), "density");
+            check(std::isfinite(ps.p[i]), "pressure");
+            if (!what.empty()) bad.push_back(BadParticle{ps.id[i], x, what});
+        }
+        return bad;
+    }
+
+    void setPhaseTiming(bool on) override { timing_ = on; }
+    std::vector<std::pair<std::string, double>> phaseTimes() const override
+    {
+        static const char* names[] = {"hash+sort",           "neighbour list", "density",
+                                      "non-pressure forces", "pressure iterations", "integration"};
+        std::vector<std::pair<std::string, double>> t;
+        for (int i = 0; i < 6; ++i) t.emplace_back(names[i], phaseMs_[i]);
+        return t;
+    }
+    void resetPhaseTimes() override { phaseMs_.fill(0); }
+    double pcisphDelta() const override { return delta_; }
+
+    // ---- SolverInspection ----------------------------------------------------------------
+    std::vector<std::pair<std::int64_t, std::vector<std::int64_t>>> neighbourLists() override
+    {
+        reorder();
+        buildNeighbourList(false);
+        Backend::synchronize();
+        std::vector<int> list(std::size_t(width_) * n_);
+        std::vector<long long> id(n_);
+        thrust::copy(list_.begin(), list_.begin() + list.size(), list.begin());
+        thrust::copy(id_.begin(), id_.begin() + n_, id.begin());
+        std::vector<std::pair<std::int64_t, std::vector<std::int64_t>>> out(n_);
+        for (int i = 0; i < n_; ++i)
+        {
+            out[i].first = id[i];
+            for (int s = 1; s <= list[i]; ++s) out[i].second.push_back(id[list[std::size_t(s) * n_ + i]]);
+        }
+        return out;
+    }
+    int neighbourListWidth() const override { return width_; }
+    void setNeighbourListWidth(int width) override
+    {
+        width_ = std::max(2, width);
+        list_ = Vec<int>(std::size_t(width_) * capacity_);
+    }
+    bool neighbourListGrew() const override { return lastGrew_; }
+
+private:
+    /// Particle arrays that travel with the particles (reordered, saved, restored).
+    struct State
+    {
+        Vec<Real4> x, v;
+        Vec<float> p, rho, rhoPred, rhoBase;
+        Vec<int> type;
+        Vec<long long> id;
+        void allocate(std::size_t n)
+        {
+            x.resize(n);
+            v.resize(n);
+            p.resize(n);
+            rho.resize(n);
+            rhoPred.resize(n);
+            rhoBase.resize(n);
+            type.resize(n);
+            id.resize(n);
+        }
+    };
+
+    /// Applies fn(solverArray, savedArray) to each array of the travelling state.
+    template <class F> void forEachStateArray(F&& fn)
+    {
+        fn(x_, saved_.x);
+        fn(v_, saved_.v);
+        fn(p_, saved_.p);
+        fn(rho_, saved_.rho);
+        fn(rhoPred_, saved_.rhoPred);
+        fn(rhoBase_, saved_.rhoBase);
+        fn(type_, saved_.type);
+        fn(id_, saved_.id);
+    }
+
+    void upload(const ParticleSet& ps)
+    {
+        capacity_ = n_ = int(ps.size());
+        std::vector<Real4> x(n_), v(n_);
+        std::vector<int> type(n_);
+        std::vector<long long> id(n_);
+        for (int i = 0; i < n_; ++i)
+        {
+            const bool fluid = ps.type[i] == fluidType;
+            const float z = s_.dimension == 3 ? ps.z[i] : 0.f;
+            x[i] = grid_.wrap(makeReal4(ps.x[i], ps.y[i], z));
+            // Boundary particles are static: their velocity is zero (no slip).
+            v[i] = fluid ? makeReal4(ps.ux[i], ps.uy[i], s_.dimension == 3 ? ps.uz[i] : 0.f)
+                         : makeReal4(0, 0, 0);
+            type[i] = ps.type[i];
+            id[i] = ps.id[i];
+        }
+        allocate(std::size_t(n_));
+        thrust::copy(x.begin(), x.end(), x_.begin());
+        thrust::copy(v.begin(), v.end(), v_.begin());
+        thrust::copy(type.begin(), type.end(), type_.begin());
+        thrust::copy(id.begin(), id.end(), id_.begin());
+        thrust::copy(ps.p.begin(), ps.p.end(), p_.begin());
+        thrust::fill(Backend::policy(), rhoBase_.begin(), rhoBase_.end(), 0.f);
+    }
+
+    void allocate(std::size_t n)
+    {
+        for (auto* a : {&x_, &v_, &xPred_, &aOther_, &aPressure_, &scratch4_}) a->resize(n);
+        for (auto* a : {&rho_, &rhoPred_, &p_, &rhoBase_, &err_, &scratchF_}) a->resize(n);
+        for (auto* a : {&type_, &scratchI_, &index_}) a->resize(n);
+        id_.resize(n);
+        scratchL_.resize(n);
+        key_.resize(n);
+        list_.resize(std::size_t(width_) * n);
+        cellStart_.resize(std::size_t(grid_.totalCells()));
+        cellEnd_.resize(std::size_t(grid_.totalCells()));
+    }
+
+    thrust::counting_iterator<int> first() const { return thrust::counting_iterator<int>(0); }
+    thrust::counting_iterator<int> last() const { return thrust::counting_iterator<int>(n_); }
+
+    template <class T> static T* raw(Vec<T>& v) { return thrust::raw_pointer_cast(v.data()); }
+
+    ParticleView view()
+    {
+        ParticleView pv;
+        pv.n = n_;
+        pv.x = raw(x_);
+        pv.v = raw(v_);
+        pv.xPred = raw(xPred_);
+        pv.aOther = raw(aOther_);
+        pv.aPressure = raw(aPressure_);
+        pv.rho = raw(rho_);
+        pv.rhoPred = raw(rhoPred_);
+        pv.p = raw(p_);
+        pv.rhoBase = raw(rhoBase_);
+        pv.err = raw(err_);
+        pv.type = raw(type_);
+        return pv;
+    }
+
+    NeighbourView neighbours() { return NeighbourView{n_, width_, raw(list_)}; }
+
+    /// Hash, radix sort by cell, reorder the particle arrays by cell (gather into scratch
+    /// and swap: no allocation), drop particles outside the domain, cell start/end.
+    /// Returns the number of particles removed.
+    int reorder()
+    {
+        auto pol = Backend::policy();
+        thrust::for_each(pol, first(), last(), ComputeCellKey{grid_, raw(x_), raw(key_), raw(index_)});
+        thrust::sort_by_key(pol, key_.begin(), key_.begin() + n_, index_.begin());
+        int nValid = n_;
+        if (pendingRemoval_)
+        {
+            // removedCell is the largest key: the particles outside sort to the end.
+            nValid = int(thrust::lower_bound(pol, key_.begin(), key_.begin() + n_, removedCell) -
+                         key_.begin());
+            pendingRemoval_ = false;
+        }
+        auto gather = [&](auto& data, auto& scratch) {
+            thrust::gather(pol, index_.begin(), index_.begin() + nValid, data.begin(), scratch.begin());
+            data.swap(scratch);
+        };
+        gather(x_, scratch4_);
+        gather(v_, scratch4_);
+        gather(p_, scratchF_); // p and rho* only for downloads: both are recomputed each step
+        gather(rhoPred_, scratchF_);
+        gather(rhoBase_, scratchF_);
+        gather(type_, scratchI_);
+        gather(id_, scratchL_);
+        const int removed = n_ - nValid;
+        if (removed > 0)
+        {
+            nBoundary_ = std::size_t(thrust::count(pol, type_.begin(), type_.begin() + nValid, boundaryType));
+        }
+        n_ = nValid;
+        thrust::fill(pol, cellStart_.begin(), cellStart_.end(), -1);
+        thrust::for_each(pol, first(), last(), FindCellRanges{raw(key_), raw(cellStart_), raw(cellEnd_), n_});
+        return removed;
+    }
+
+    /// Builds the list; an overflow (detected on the device: a count above max_n - 1) grows
+    /// max_n and rebuilds. Returns whether it grew. Also sets the neighbour statistics.
+    bool buildNeighbourList(bool allBoundaryNeighbours)
+    {
+        bool grew = false;
+        for (;;)
+        {
+            thrust::for_each(Backend::policy(), first(), last(),
+                             BuildNeighbourList{grid_, raw(x_), raw(type_), raw(cellStart_),
+                                                raw(cellEnd_), neighbours(), k_.support2,
+                                                allBoundaryNeighbours});
+            const NeighbourStats st = thrust::transform_reduce(
+                Backend::policy(), first(), last(), NeighbourStatsOf{raw(list_), raw(type_)},
+                NeighbourStats{}, CombineNeighbourStats{});
+            if (st.maxAll <= width_ - 1)
+            {
+                const std::size_t fluid = std::size_t(n_) - nBoundary_;
+                lastMeanNeighbours_ = fluid > 0 ? double(st.sumFluid) / double(fluid) : 0;
+                lastMaxNeighbours_ = st.maxFluid;
+                break;
+            }
+            width_ = int(std::ceil(1.25 * st.maxAll)) + 1;
+            list_ = Vec<int>(std::size_t(width_) * capacity_);
+            grew = true;
+        }
+        lastGrew_ = grew;
+        return grew;
+    }
+
+    void pcisphIterations(double dt, StepReport& r)
+    {
+        auto pol = Backend::policy();
+        if (dt != deltaDt_)
+        {
+            delta_ = pcisphDeltaOf(proto_, m_, s_.rho0, dt);
+            deltaDt_ = dt;
+        }
+        thrust::fill(pol, p_.begin(), p_.begin() + n_, 0.f);
+        thrust::fill(pol, aPressure_.begin(), aPressure_.begin() + n_, Real4{0, 0, 0, 0});
+        const float eta = float(s_.maxDensityError);
+        int iter = 0;
+        float maxErr = 0;
+        do
+        {
+            thrust::for_each(pol, first(), last(), PredictPosition{view(), grid_, float(dt)});
+            thrust::for_each(pol, first(), last(),
+                             PredictDensityAndUpdatePressure{view(), neighbours(), grid_, k_, float(delta_)});
+            // The one device-to-host copy of an iteration: the maximum error.
+            maxErr = thrust::reduce(pol, err_.begin(), err_.begin() + n_, 0.f, thrust::maximum<float>());
+            thrust::for_each(pol, first(), last(),
+                             ComputePressureAcceleration{view(), neighbours(), grid_, k_});
+            ++iter;
+        } while ((maxErr > eta || iter < s_.minIterations) && iter < s_.maxIterations);
+        r.iterations = iter;
+        r.maxDensityError = maxErr;
+        r.converged = maxErr <= eta;
+    }
+
+    void wcsphPressure(StepReport& r)
+    {
+        auto pol = Backend::policy();
+        const float B = float(s_.rho0 * c0_ * c0_ / s_.gamma);
+        thrust::for_each(pol, first(), last(), TaitPressure{view(), float(s_.rho0), B, float(s_.gamma)});
+        r.maxDensityError = thrust::reduce(pol, err_.begin(), err_.begin() + n_, 0.f, thrust::maximum<float>());
+        r.converged = true;
+        r.iterations = 0;
+        thrust::for_each(pol, first(), last(), ComputePressureAcceleration{view(), neighbours(), grid_, k_});
+    }
+
+    StepStats stepStats()
+    {
+        return thrust::transform_reduce(Backend::policy(), first(), last(), StepStatsOf{view(), grid_},
+                                        StepStats{}, CombineStepStats{});
+    }
+
+    template <class F> void timed(int phase, F&& f)
+    {
+        if (!timing_)
+        {
+            f();
+            return;
+        }
+        timer_.start();
+        f();
+        phaseMs_[phase] += timer_.stopMs();
+    }
+
+    SphSettings s_;
+    CellGrid grid_;
+    SphConstants k_;
+    LatticePrototype proto_;
+    double m_ = 0, c0_ = 0;
+    double delta_ = 0, deltaDt_ = -1;
+    int n_ = 0, capacity_ = 0, width_ = 0;
+    std::size_t nBoundary_ = 0;
+    bool pendingRemoval_ = false;
+    bool lastGrew_ = false;
+    double lastMeanNeighbours_ = 0;
+    int lastMaxNeighbours_ = 0;
+    double maxSpeed_ = 0, maxAcc_ = 0;
+
+    Vec<Real4> x_, v_, xPred_, aOther_, aPressure_, scratch4_;
+    Vec<float> rho_, rhoPred_, p_, rhoBase_, err_, scratchF_;
+    Vec<int> type_, scratchI_, index_, list_, cellStart_, cellEnd_;
+    Vec<long long> id_, scratchL_;
+    Vec<unsigned> key_;
+
+    State saved_;
+    int savedN_ = 0;
+    std::size_t savedBoundary_ = 0;
+    std::array<double, 2> savedMax_{0, 0};
+    bool hasSaved_ = false;
+
+    bool timing_ = false;
+    std::array<double, 6> phaseMs_{0, 0, 0, 0, 0, 0};
+    typename Backend::Timer timer_;
+};
+
+} // namespace pcisph

@@ -1,0 +1,91 @@
+// CellGrid: the uniform grid of the neighbour search (paper §5.1-5.2): cell = support 2h,
+// the paper's cyclic per-axis hash with power-of-two sizes, periodic axes with the
+// minimum-image convention; host and device.
+#pragma once
+
+#include <cmath>
+
+#include "sph/HostDevice.hpp"
+#include "sph/Real4.hpp"
+
+namespace pcisph {
+
+/// Cell index of the particles outside the domain: they sort after every real cell and are
+/// dropped when the particle arrays are reordered.
+constexpr unsigned removedCell = 0xffffffffu;
+
+struct CellGrid
+{
+    int dimension = 3;
+    float origin[3] = {0, 0, 0};   ///< domain minimum, m
+    float extent[3] = {0, 0, 0};   ///< domain size (the period along periodic axes), m
+    float invCell[3] = {1, 1, 1};  ///< 1 / cell size, 1/m (cell size >= 2h)
+    int cells[3] = {1, 1, 1};      ///< cells covering the domain along each axis
+    int hashSize[3] = {1, 1, 1};   ///< d_a: a power of two >= cells (== cells when periodic)
+    bool periodic[3] = {false, false, false};
+
+    /// Number of hash entries d_x d_y d_z.
+    PCISPH_HD unsigned long long totalCells() const
+    {
+        return (unsigned long long)hashSize[0] * hashSize[1] * hashSize[2];
+    }
+
+    /// Cell coordinate along axis a of a position inside the domain (clamped; NaN gives 0).
+    PCISPH_HD int coord(float x, int a) const
+    {
+        float f = (x - origin[a]) * invCell[a];
+        f = fminf(fmaxf(f, 0.f), float(cells[a] - 1)); // fmaxf(NaN, 0) is 0
+        return int(f);
+    }
+
+    /// The paper's hash h = h_z d_x d_y + h_y d_x + h_x of cell coordinates already reduced
+    /// to [0, d_a).
+    PCISPH_HD unsigned hash(int cx, int cy, int cz) const
+    {
+        return (unsigned(cz) * unsigned(hashSize[1]) + unsigned(cy)) * unsigned(hashSize[0]) +
+               unsigned(cx);
+    }
+
+    /// A neighbour cell coordinate c + offset along axis a: wrapped on periodic axes, -1
+    /// when it lies outside a non-periodic domain.
+    PCISPH_HD int neighbourCoord(int c, int offset, int a) const
+    {
+        int n = c + offset;
+        if (periodic[a]) return n < 0 ? n + cells[a] : (n >= cells[a] ? n - cells[a] : n);
+        return (n < 0 || n >= cells[a]) ? -1 : n;
+    }
+
+    /// Whether a (finite) position lies outside the domain along a non-periodic axis.
+    PCISPH_HD bool outside(Real4 x) const
+    {
+        const float c[3] = {x.x, x.y, x.z};
+        for (int a = 0; a < dimension; ++a)
+            if (!periodic[a] && (c[a] < origin[a] || c[a] > origin[a] + extent[a])) return true;
+        return false;
+    }
+
+    /// x_i - x_j with the minimum-image convention on periodic axes.
+    PCISPH_HD Real4 separation(Real4 xi, Real4 xj) const
+    {
+        Real4 d = xi - xj;
+        if (periodic[0]) d.x -= extent[0] * rintf(d.x / extent[0]);
+        if (periodic[1]) d.y -= extent[1] * rintf(d.y / extent[1]);
+        if (periodic[2]) d.z -= extent[2] * rintf(d.z / extent[2]);
+        return d;
+    }
+
+    /// A position wrapped into the domain along periodic axes.
+    PCISPH_HD Real4 wrap(Real4 x) const
+    {
+        float c[3] = {x.x, x.y, x.z};
+        for (int a = 0; a < 3; ++a)
+            if (periodic[a])
+            {
+                c[a] -= extent[a] * floorf((c[a] - origin[a]) / extent[a]);
+                if (c[a] >= origin[a] + extent[a]) c[a] = origin[a]; // round-off at the top
+            }
+        return Real4{c[0], c[1], c[2], x.w};
+    }
+};
+
+} // namespace pcisph

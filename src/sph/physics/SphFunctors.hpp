@@ -1,0 +1,303 @@
+// The per-particle physics of PCISPH and WCSPH (physics.md: paper eqs. 1-2, Solenthaler &
+// Pajarola 2009, Morris 1997, Monaghan 1992, Tait), written once for the host and device.
+// Each functor handles one particle i and loops over its neighbour list.
+#pragma once
+
+#include "sph/physics/ParticleView.hpp"
+
+namespace pcisph {
+
+/// rho_i = sum_j m W(|P_i - P_j|) over the list, plus the self term m W(0) for fluid and
+/// the precomputed boundary-only density for boundary particles (paper §5.4).
+PCISPH_HD inline float densitySum(int i, const Real4* __restrict__ P, const NeighbourView& nb,
+                                  const CellGrid& grid, const SphConstants& k, float base)
+{
+    const Real4 Pi = P[i];
+    const int count = nb.list[i];
+    float sum = 0.f;
+    for (int s = 1; s <= count; ++s)
+    {
+        const int j = nb.list[s * nb.n + i];
+        const Real4 d = grid.separation(Pi, P[j]);
+        sum += k.kernel.W(sqrtf(dot(d, d)));
+    }
+    return base + k.m * sum;
+}
+
+/// Density at the current positions (rho), for every particle.
+struct ComputeDensity
+{
+    ParticleView pv;
+    NeighbourView nb;
+    CellGrid grid;
+    SphConstants k;
+
+    PCISPH_HD void operator()(int i) const
+    {
+        const float base = pv.type[i] == fluidType ? k.m * k.W0 : pv.rhoBase[i];
+        pv.rho[i] = densitySum(i, pv.x, nb, grid, k, base);
+    }
+};
+
+/// The base density of boundary particles from the list with all boundary neighbours
+/// (computed once at start: the boundary does not move); zero for fluid particles.
+struct ComputeBoundaryBaseDensity
+{
+    ParticleView pv;
+    NeighbourView nb;
+    CellGrid grid;
+    SphConstants k;
+
+    PCISPH_HD void operator()(int i) const
+    {
+        if (pv.type[i] == fluidType)
+        {
+            pv.rhoBase[i] = 0.f;
+            return;
+        }
+        // Only boundary neighbours count: the fluid contribution is added every step.
+        const Real4 xi = pv.x[i];
+        float sum = k.W0;
+        for (int s = 1; s <= nb.list[i]; ++s)
+        {
+            const int j = nb.list[s * nb.n + i];
+            if (pv.type[j] == fluidType) continue;
+            const Real4 d = grid.separation(xi, pv.x[j]);
+            sum += k.kernel.W(sqrtf(dot(d, d)));
+        }
+        pv.rhoBase[i] = k.m * sum;
+    }
+};
+
+/// a_i^{v,g}: viscosity (Morris laminar or Monaghan artificial), gravity and body force, for
+/// fluid particles; zero for boundary particles. Boundary velocities are zero (no slip).
+struct ComputeNonPressureAcceleration
+{
+    ParticleView pv;
+    NeighbourView nb;
+    CellGrid grid;
+    SphConstants k;
+
+    PCISPH_HD void operator()(int i) const
+    {
+        if (pv.type[i] != fluidType)
+        {
+            pv.aOther[i] = Real4{0, 0, 0, 0};
+            return;
+        }
+        const Real4* __restrict__ x = pv.x;
+        const Real4* __restrict__ v = pv.v;
+        const float* __restrict__ rho = pv.rho;
+        const Real4 xi = x[i], vi = v[i];
+        const float rhoi = rho[i];
+        Real4 a = k.bodyAcc;
+        if (k.viscosity != ViscosityModel::none)
+        {
+            Real4 visc{0, 0, 0, 0};
+            for (int s = 1; s <= nb.list[i]; ++s)
+            {
+                const int j = nb.list[s * nb.n + i];
+                const Real4 d = grid.separation(xi, x[j]);
+                const float r2 = dot(d, d);
+                if (r2 <= 0.f) continue;
+                const float r = sqrtf(r2);
+                // dW/dr <= 0 keeps every pair dissipative (the Liu quartic's gradient turns
+                // positive for r > 1.8h, where it is tiny).
+                const float dW = fminf(k.kernel.dWdr(r), 0.f);
+                const Real4 vij = vi - v[j];
+                const float rhoj = rho[j];
+                if (k.viscosity == ViscosityModel::laminar)
+                {
+                    // Morris: m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW)/(r^2 + eta^2) v_ij,
+                    // mu = rho nu; r_ij . gradW = dW/dr r <= 0, so it always dissipates.
+                    const float c = k.m * k.nu * (rhoi + rhoj) / (rhoi * rhoj) * (dW * r) /
+                                    (r2 + k.eta2);
+                    visc += c * vij;
+                }
+                else
+                {
+                    // Monaghan: Pi_ij = -alpha c0 mu_ij / rho_ij for approaching pairs,
+                    // mu_ij = h v_ij.r_ij / (r^2 + eta^2); a_i -= m Pi_ij gradW_ij.
+                    const float vr = dot(vij, d);
+                    if (vr < 0.f)
+                    {
+                        const float mu = k.kernel.h * vr / (r2 + k.eta2);
+                        const float Pi = -k.alpha * k.c0 * mu / (0.5f * (rhoi + rhoj));
+                        visc += (-k.m * Pi * dW / r) * d;
+                    }
+                }
+            }
+            a += visc;
+        }
+        pv.aOther[i] = a;
+    }
+};
+
+/// PCISPH prediction: v*_i = v_i + dt (a^{v,g}_i + F^p_i/m), x*_i = x_i + dt v*_i (fluid);
+/// boundary particles stay where they are.
+struct PredictPosition
+{
+    ParticleView pv;
+    CellGrid grid;
+    float dt;
+
+    PCISPH_HD void operator()(int i) const
+    {
+        const Real4 xi = pv.x[i];
+        if (pv.type[i] != fluidType)
+        {
+            pv.xPred[i] = xi;
+            return;
+        }
+        const Real4 vStar = pv.v[i] + dt * (pv.aOther[i] + pv.aPressure[i]);
+        pv.xPred[i] = xi + dt * vStar;
+    }
+};
+
+/// PCISPH correction, fused: rho*_i from the predicted positions, err_i = rho*_i - rho0,
+/// p_i += delta err_i clamped at 0 (free surface), for fluid and boundary alike. The error
+/// measure for convergence (fluid only) is |err| where the particle carries pressure and
+/// the compression max(err, 0) where p is clamped at 0: an under-dense particle without
+/// pressure is at a free surface (truncated support), which no pressure can or should fix.
+/// Boundary particles get pressure but do not decide convergence: their compression shows
+/// in the densities of the fluid next to them, which do.
+struct PredictDensityAndUpdatePressure
+{
+    ParticleView pv;
+    NeighbourView nb;
+    CellGrid grid;
+    SphConstants k;
+    float delta;
+
+    PCISPH_HD void operator()(int i) const
+    {
+        const bool fluid = pv.type[i] == fluidType;
+        const float base = fluid ? k.m * k.W0 : pv.rhoBase[i];
+        const float rhoStar = densitySum(i, pv.xPred, nb, grid, k, base);
+        const float e = rhoStar - k.rho0;
+        float p = pv.p[i] + delta * e;
+        p = p > 0.f ? p : 0.f;
+        pv.p[i] = p;
+        pv.rhoPred[i] = rhoStar;
+        const float measure = p > 0.f ? fabsf(e) : (e > 0.f ? e : 0.f);
+        pv.err[i] = fluid ? measure / k.rho0 : 0.f;
+    }
+};
+
+/// WCSPH: Tait p_i = B ((rho_i/rho0)^gamma - 1) for rho_i > rho0, else 0; the error measure
+/// is the compression (rho - rho0)/rho0 of fluid particles.
+struct TaitPressure
+{
+    ParticleView pv;
+    float rho0;
+    float B;
+    float gamma;
+
+    PCISPH_HD void operator()(int i) const
+    {
+        const float r = pv.rho[i] / rho0;
+        pv.p[i] = r > 1.f ? B * (powf(r, gamma) - 1.f) : 0.f;
+        pv.rhoPred[i] = pv.rho[i];
+        pv.err[i] = (pv.type[i] == fluidType && r > 1.f) ? r - 1.f : 0.f;
+    }
+};
+
+/// F^p_i / m_i = - sum_j m (p_i + p_j)/(rho_i rho_j) grad_i W_ij at the current positions
+/// (paper eq. 1, symmetric: pairwise antisymmetric, so momentum is conserved). Fluid only.
+struct ComputePressureAcceleration
+{
+    ParticleView pv;
+    NeighbourView nb;
+    CellGrid grid;
+    SphConstants k;
+
+    PCISPH_HD void operator()(int i) const
+    {
+        if (pv.type[i] != fluidType)
+        {
+            pv.aPressure[i] = Real4{0, 0, 0, 0};
+            return;
+        }
+        const Real4* __restrict__ x = pv.x;
+        const float* __restrict__ p = pv.p;
+        const float* __restrict__ rho = pv.rho;
+        const Real4 xi = x[i];
+        const float pi = p[i], rhoi = rho[i];
+        Real4 a{0, 0, 0, 0};
+        for (int s = 1; s <= nb.list[i]; ++s)
+        {
+            const int j = nb.list[s * nb.n + i];
+            const Real4 d = grid.separation(xi, x[j]);
+            const float r2 = dot(d, d);
+            if (r2 <= 0.f) continue;
+            const float r = sqrtf(r2);
+            const float c = -k.m * (pi + p[j]) / (rhoi * rho[j]) * k.kernel.dWdr(r) / r;
+            a += c * d;
+        }
+        pv.aPressure[i] = a;
+    }
+};
+
+/// Symplectic Euler: v_i += dt (a^{v,g}_i + F^p_i/m); x_i += dt v_i (fluid), wrapped on
+/// periodic axes. Boundary particles never move.
+struct Integrate
+{
+    ParticleView pv;
+    CellGrid grid;
+    float dt;
+
+    PCISPH_HD void operator()(int i) const
+    {
+        if (pv.type[i] != fluidType) return;
+        const Real4 v = pv.v[i] + dt * (pv.aOther[i] + pv.aPressure[i]);
+        pv.v[i] = v;
+        pv.x[i] = grid.wrap(pv.x[i] + dt * v);
+    }
+};
+
+/// After a step: largest fluid speed and acceleration, non-finite particles, fluid
+/// particles that left the domain.
+struct StepStats
+{
+    float maxSpeed2 = 0;
+    float maxAcc2 = 0;
+    int nonFinite = 0;
+    int outside = 0;
+};
+
+struct StepStatsOf
+{
+    ParticleView pv;
+    CellGrid grid;
+
+    PCISPH_HD StepStats operator()(int i) const
+    {
+        StepStats s;
+        const Real4 x = pv.x[i], v = pv.v[i];
+        const bool finite = isFinite(x) && isFinite(v) && std::isfinite(pv.rho[i]) && std::isfinite(pv.p[i]);
+        s.nonFinite = finite ? 0 : 1;
+        if (pv.type[i] == fluidType && finite)
+        {
+            s.maxSpeed2 = dot(v, v);
+            const Real4 a = pv.aOther[i] + pv.aPressure[i];
+            s.maxAcc2 = dot(a, a);
+            s.outside = grid.outside(x) ? 1 : 0;
+        }
+        return s;
+    }
+};
+
+struct CombineStepStats
+{
+    PCISPH_HD StepStats operator()(const StepStats& a, const StepStats& b) const
+    {
+        StepStats s;
+        s.maxSpeed2 = a.maxSpeed2 > b.maxSpeed2 ? a.maxSpeed2 : b.maxSpeed2;
+        s.maxAcc2 = a.maxAcc2 > b.maxAcc2 ? a.maxAcc2 : b.maxAcc2;
+        s.nonFinite = a.nonFinite + b.nonFinite;
+        s.outside = a.outside + b.outside;
+        return s;
+    }
+};
+
+} // namespace pcisph

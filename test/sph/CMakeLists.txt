@@ -1,0 +1,22 @@
+# Tests of the SPH physics. Bodies that use a solver are written once and built per backend:
+# <name>_cpu always, <name>_cuda (label cuda) when the CUDA backend is built; the CUDA
+# variant exits 77 (skipped) on a machine without a device.
+pcisph_add_test(NAME sphKernelTests SOURCES kernelTests.cpp LIBS pcisphCore LABELS unit cpu)
+target_include_directories(sphKernelTests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+function(sph_backend_test name source)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+    return()
+  endif()
+  pcisph_add_test(NAME ${name}_cpu SOURCES ${source} LIBS pcisphSph LABELS unit cpu)
+  if(PCISPH_HAVE_CUDA)
+    pcisph_add_test(NAME ${name}_cuda SOURCES ${source} LIBS pcisphSph LABELS unit cuda)
+    target_compile_definitions(${name}_cuda PRIVATE PCISPH_TEST_CUDA=1)
+    set_tests_properties(${name}_cuda PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
+endfunction()
+
+sph_backend_test(sphNeighbourTests neighbourTests.cpp)
+sph_backend_test(sphSolverTests solverTests.cpp)
+sph_backend_test(sphHydrostaticTests hydrostaticTests.cpp)
+sph_backend_test(sphPoiseuilleTests poiseuilleTests.cpp)

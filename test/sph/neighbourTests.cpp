@@ -1,0 +1,208 @@
+// Neighbour search against an O(N^2) brute force: random and lattice sets in 2D and 3D,
+// periodic wrap, boundary particles skipping boundary neighbours, and an overflowing list
+// that must regrow instead of dropping neighbours.
+#define BOOST_TEST_MODULE sphNeighbours
+#include "SphTestSupport.hpp"
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+
+#include "sph/SolverInspection.hpp"
+
+using namespace pcisph;
+using namespace pcisph::test;
+
+BOOST_TEST_GLOBAL_FIXTURE(RequireBackend);
+
+namespace {
+
+using Lists = std::map<std::int64_t, std::set<std::int64_t>>;
+
+/// The reference: every j != i within 2h (minimum image along periodic axes, period = the
+/// domain length); boundary particles keep only fluid neighbours. Pairs within 1e-5 of the
+/// support radius are ambiguous in float and left out of the comparison (`ambiguous`).
+Lists bruteForce(const ParticleSet& ps, const SphSettings& s, std::set<std::pair<std::int64_t, std::int64_t>>& ambiguous)
+{
+    const float support2 = float(2 * s.h()) * float(2 * s.h());
+    Lists ref;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+    {
+        ref[ps.id[i]];
+        for (std::size_t j = 0; j < ps.size(); ++j)
+        {
+            if (i == j) continue;
+            if (!ps.isFluid(i) && !ps.isFluid(j)) continue;
+            float d[3] = {ps.x[i] - ps.x[j], ps.y[i] - ps.y[j], ps.z[i] - ps.z[j]};
+            for (int a = 0; a < 3; ++a)
+                if (s.periodic[a])
+                {
+                    const float L = float(s.domainMax[a] - s.domainMin[a]);
+                    d[a] -= L * std::rint(d[a] / L);
+                }
+            const float r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            if (std::abs(r2 - support2) < 1e-5f * support2) ambiguous.insert({ps.id[i], ps.id[j]});
+            else if (r2 < support2) ref[ps.id[i]].insert(ps.id[j]);
+        }
+    }
+    return ref;
+}
+
+void compareWithBruteForce(ParticleSolver& solver, const SphSettings& s, std::size_t expectedPairs = 0)
+{
+    auto* inspect = dynamic_cast<SolverInspection*>(&solver);
+    BOOST_REQUIRE(inspect);
+    const auto lists = inspect->neighbourLists();
+    ParticleSet ps;
+    solver.download(ps);
+    std::set<std::pair<std::int64_t, std::int64_t>> ambiguous;
+    const Lists ref = bruteForce(ps, s, ambiguous);
+    BOOST_TEST(lists.size() == ref.size());
+    std::size_t pairs = 0, mismatches = 0;
+    for (const auto& [id, nb] : lists)
+    {
+        std::set<std::int64_t> got(nb.begin(), nb.end());
+        BOOST_TEST(got.size() == nb.size()); // no duplicates
+        std::set<std::int64_t> expected = ref.at(id);
+        for (auto it = got.begin(); it != got.end();)
+            it = ambiguous.count({id, *it}) ? got.erase(it) : std::next(it);
+        pairs += expected.size();
+        if (got != expected && ++mismatches <= 5)
+            BOOST_ERROR("particle " << id << ": " << got.size() << " neighbours, brute force "
+                                    << expected.size());
+    }
+    BOOST_TEST(mismatches == 0u);
+    if (expectedPairs) BOOST_TEST(pairs == expectedPairs);
+    BOOST_TEST(pairs > 0u);
+}
+
+ParticleSet randomSet(int dimension, std::size_t n, double size, double boundaryFraction, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0, size), b(0, 1);
+    ParticleSet ps;
+    ps.dimension = dimension;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const Vec3 x{u(rng), u(rng), dimension == 3 ? u(rng) : 0};
+        ps.push_back(x, {}, 0, 1000, b(rng) < boundaryFraction ? ParticleType::boundary : ParticleType::fluid,
+                     std::int64_t(i) * 3 + 11);
+    }
+    return ps;
+}
+
+} // namespace
+
+BOOST_AUTO_TEST_CASE(randomSets2Dand3D)
+{
+    for (int dim : {2, 3})
+    {
+        const double dp = 0.02;
+        SphSettings s = testSettings(dim, dp);
+        ParticleSet ps = randomSet(dim, dim == 2 ? 1500 : 3000, dim == 2 ? 0.5 : 0.25, 0.3, 42 + dim);
+        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+        compareWithBruteForce(*solver, s);
+    }
+}
+
+BOOST_AUTO_TEST_CASE(latticeSetsHaveTheLatticeCounts)
+{
+    // An interior lattice particle with hByDp = 1.15 has 20 neighbours in 2D and 56 in 3D
+    // (physics.md); the default list width is 1.5 x that plus the count slot.
+    for (int dim : {2, 3})
+    {
+        const double dp = 0.01;
+        SphSettings s = testSettings(dim, dp);
+        ParticleSet ps;
+        ps.dimension = dim;
+        const int n = dim == 2 ? 20 : 10;
+        addLattice(ps, dim, dp, n, n, n, {0.1, 0.2, 0.3}, ParticleType::fluid);
+        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+        compareWithBruteForce(*solver, s);
+        auto* inspect = dynamic_cast<SolverInspection*>(solver.get());
+        BOOST_TEST(inspect->neighbourListWidth() == (dim == 2 ? 31 : 85));
+        const auto lists = inspect->neighbourLists();
+        std::size_t maxCount = 0;
+        for (const auto& l : lists) maxCount = std::max(maxCount, l.second.size());
+        BOOST_TEST(maxCount == std::size_t(dim == 2 ? 20 : 56));
+    }
+}
+
+BOOST_AUTO_TEST_CASE(boundaryParticlesSkipBoundaryNeighbours)
+{
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    ParticleSet ps = tank2D(dp, 10, 8);
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    compareWithBruteForce(*solver, s);
+    auto* inspect = dynamic_cast<SolverInspection*>(solver.get());
+    ParticleSet state;
+    solver->download(state);
+    std::map<std::int64_t, bool> fluid;
+    for (std::size_t i = 0; i < state.size(); ++i) fluid[state.id[i]] = state.isFluid(i);
+    std::size_t boundaryWithFluid = 0;
+    for (const auto& [id, nb] : inspect->neighbourLists())
+    {
+        if (fluid[id]) continue;
+        for (auto j : nb) BOOST_TEST(fluid[j]);
+        boundaryWithFluid += !nb.empty();
+    }
+    BOOST_TEST(boundaryWithFluid > 0u);
+}
+
+BOOST_AUTO_TEST_CASE(periodicAxesWrap)
+{
+    for (int dim : {2, 3})
+    {
+        const double dp = 0.02;
+        SphSettings s = testSettings(dim, dp);
+        const double size = dim == 2 ? 0.4 : 0.2;
+        s.periodic = {true, dim == 3, false};
+        s.domainGiven = true;
+        s.domainMin = {0, 0, 0};
+        s.domainMax = {size, size, size};
+        ParticleSet ps = randomSet(dim, dim == 2 ? 800 : 1500, size, 0.0, 7 + dim);
+        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+        compareWithBruteForce(*solver, s);
+
+        // Pairs across the periodic boundary exist and are found.
+        ParticleSet a;
+        a.dimension = dim;
+        a.push_back({0.001, 0.1, dim == 3 ? 0.1 : 0.0}, {}, 0, 1000, ParticleType::fluid, 1);
+        a.push_back({size - 0.001, 0.1, dim == 3 ? 0.1 : 0.0}, {}, 0, 1000, ParticleType::fluid, 2);
+        a.push_back({0.1, 0.1, dim == 3 ? 0.1 : 0.0}, {}, 0, 1000, ParticleType::fluid, 3);
+        auto small = makeParticleSolver(backendUnderTest(), s, a);
+        const auto lists = dynamic_cast<SolverInspection*>(small.get())->neighbourLists();
+        for (const auto& [id, nb] : lists)
+        {
+            if (id == 1) BOOST_TEST((nb == std::vector<std::int64_t>{2}));
+            if (id == 2) BOOST_TEST((nb == std::vector<std::int64_t>{1}));
+            if (id == 3) BOOST_TEST(nb.empty());
+        }
+    }
+}
+
+BOOST_AUTO_TEST_CASE(overflowingListRegrows)
+{
+    const double dp = 0.01;
+    SphSettings s = testSettings(3, dp);
+    ParticleSet ps;
+    ps.dimension = 3;
+    addLattice(ps, 3, dp, 8, 8, 8, {0, 0, 0}, ParticleType::fluid);
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    auto* inspect = dynamic_cast<SolverInspection*>(solver.get());
+    inspect->setNeighbourListWidth(5);
+    compareWithBruteForce(*solver, s);
+    BOOST_TEST(inspect->neighbourListGrew());
+    BOOST_TEST(inspect->neighbourListWidth() > 57);
+
+    // A step reports the growth too.
+    inspect->setNeighbourListWidth(10);
+    const StepReport r = solver->step(1e-4);
+    BOOST_TEST(r.neighbourListGrew);
+    BOOST_TEST(r.neighbourListWidth > 57);
+    BOOST_TEST(r.maxNeighbours == 57); // self included
+    const StepReport r2 = solver->step(1e-4);
+    BOOST_TEST(!r2.neighbourListGrew);
+}
