@@ -1,0 +1,88 @@
+// FunctionObject: the common keys, the output folder and files, and row formatting.
+#include "sampling/FunctionObject.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace pcisph {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& FunctionObject::commonKeys()
+{
+    static const std::vector<std::string> keys{"type",      "libs",     "enabled",
+                                               "writeControl", "writeInterval", "timeStart",
+                                               "timeEnd"};
+    return keys;
+}
+
+FunctionObject::FunctionObject(const std::string& name, const Dictionary& dict,
+                               const fs::path& caseDir, const std::string& startTimeName)
+    : name_(name),
+      enabled_(dict.getOrDefault<bool>("enabled", true)),
+      control_(dict, std::strtod(startTimeName.c_str(), nullptr)),
+      dir_(caseDir / "postProcessing" / name / startTimeName)
+{
+    // OpenFOAM names the library to load; everything here is built in, but the key is
+    // valid so that dictionaries written for OpenFOAM read unchanged.
+    if (dict.found("libs")) (void)dict.get<std::vector<std::string>>("libs");
+}
+
+std::ofstream& FunctionObject::file(const std::string& fileName)
+{
+    auto it = files_.find(fileName);
+    if (it != files_.end()) return *it->second;
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    const fs::path path = dir_ / fileName;
+    auto os = std::make_unique<std::ofstream>(path, std::ios::out | std::ios::trunc);
+    if (ec || !*os)
+        throw std::runtime_error("cannot write " + path.string() +
+                                 (ec ? ": " + ec.message() : std::string()));
+    writeHeader(fileName, *os);
+    os->flush();
+    return *files_.emplace(fileName, std::move(os)).first->second;
+}
+
+void FunctionObject::endRow(std::ostream& os)
+{
+    os << '\n';
+    os.flush();
+    if (!os) throw std::runtime_error("writing " + (dir_ / "").string() + " of function object '" +
+                                      name_ + "' failed (disk full?)");
+}
+
+void writeTimeValue(std::ostream& os, double t)
+{
+    std::ostringstream s;
+    s << std::setprecision(10) << t;
+    os << std::setw(14) << s.str();
+}
+
+void writeScalar(std::ostream& os, double v)
+{
+    std::ostringstream s;
+    if (std::isnan(v))
+        s << "nan";
+    else
+        s << std::setprecision(8) << v;
+    os << std::setw(15) << s.str();
+}
+
+void writeVector(std::ostream& os, Vec3 v)
+{
+    os << " (";
+    for (int a = 0; a < 3; ++a) {
+        if (a) os << ' ';
+        if (std::isnan(v[a]))
+            os << "nan";
+        else
+            os << std::setprecision(8) << v[a];
+    }
+    os << ')';
+}
+
+} // namespace pcisph

@@ -1,0 +1,67 @@
+// FunctionObject: one entry of controlDict `functions`: its time control, its output folder
+// and files, and the row it writes from a sampled particle set.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "core/dictionary/Dictionary.hpp"
+#include "sampling/ParticleSampler.hpp"
+#include "sampling/WriteControl.hpp"
+
+namespace pcisph {
+
+class FunctionObject
+{
+public:
+    /// Reads the keys every type shares (type, libs, enabled, writeControl, writeInterval,
+    /// timeStart, timeEnd); output goes to caseDir/postProcessing/<name>/<startTimeName>/.
+    FunctionObject(const std::string& name, const Dictionary& dict,
+                   const std::filesystem::path& caseDir, const std::string& startTimeName);
+    virtual ~FunctionObject() = default;
+
+    /// probes | interfaceHeight | surgeFront, reads the type's keys and checks that no key
+    /// is unknown. InputError naming the file and line for an unknown type or a bad key.
+    static std::unique_ptr<FunctionObject> make(const std::string& name, const Dictionary& dict,
+                                                const std::filesystem::path& caseDir,
+                                                const std::string& startTimeName,
+                                                const SampleContext& context);
+
+    const std::string& name() const { return name_; }
+    bool enabled() const { return enabled_; }
+    WriteControl& control() { return control_; }
+    const WriteControl& control() const { return control_; }
+    const std::filesystem::path& outputDir() const { return dir_; }
+
+    /// Writes the row of `time` from the sampled state.
+    virtual void write(const ParticleSampler& sampler, double time) = 0;
+
+    /// The keys every type accepts.
+    static const std::vector<std::string>& commonKeys();
+
+protected:
+    /// The output file, opened (truncated, folder made) and given its header at first use.
+    std::ofstream& file(const std::string& fileName);
+    /// The header of a file, written when it is opened.
+    virtual void writeHeader(const std::string& fileName, std::ostream& os) const = 0;
+    /// Ends a row and flushes it, so a crash or a reader mid-run sees whole rows.
+    void endRow(std::ostream& os);
+
+private:
+    std::string name_;
+    bool enabled_ = true;
+    WriteControl control_;
+    std::filesystem::path dir_;
+    std::map<std::string, std::unique_ptr<std::ofstream>> files_;
+};
+
+/// Row formatting shared by the function objects: times with 10 significant digits,
+/// values with 8 (float data), NaN as "nan" (never "-nan").
+void writeTimeValue(std::ostream& os, double t);
+void writeScalar(std::ostream& os, double v);
+void writeVector(std::ostream& os, Vec3 v);
+
+} // namespace pcisph

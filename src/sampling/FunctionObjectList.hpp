@@ -1,0 +1,63 @@
+// FunctionObjectList: the function objects of a controlDict `functions { ... }` (probes,
+// interfaceHeight, surgeFront), evaluated by pcisphFoam during the run and by sampleGauges
+// on written time directories, writing postProcessing/<name>/<startTime>/ in OpenFOAM's
+// layouts. The keys of each type are documented in etc/caseDicts/functions/.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/dictionary/Dictionary.hpp"
+#include "core/particles/ParticleSet.hpp"
+#include "sampling/SampleContext.hpp"
+
+namespace pcisph {
+
+class FunctionObject; // one function object; defined in FunctionObject.hpp
+
+class FunctionObjectList
+{
+public:
+    /// No function objects: due() is always false.
+    FunctionObjectList();
+    /// Reads and checks every function object of controlDict's `functions` (none when the
+    /// keyword is absent). Output goes to caseDir/postProcessing/<name>/<startTimeName>/;
+    /// files are opened (and truncated) at their first row and flushed after every row, so
+    /// a restart from another time writes a new folder beside the old. Unknown types,
+    /// unknown keywords and bad values are InputErrors naming the file and line, raised
+    /// here, before anything is written.
+    FunctionObjectList(const Dictionary& controlDict, const std::filesystem::path& caseDir,
+                       const std::string& startTimeName, const SampleContext& context);
+    ~FunctionObjectList();
+    FunctionObjectList(FunctionObjectList&&) noexcept;
+    FunctionObjectList& operator=(FunctionObjectList&&) noexcept;
+
+    bool empty() const { return objects_.empty(); }
+    std::size_t size() const { return objects_.size(); }
+    /// Names in controlDict order.
+    std::vector<std::string> names() const;
+    /// Keeps only the named function objects (sampleGauges -func); a name that is not in
+    /// the list is an InputError listing the names there are.
+    void select(const std::vector<std::string>& names);
+
+    /// Whether any function object writes a row at this step (timeIndex steps after the
+    /// start, at `time` s; writeTime when the solver writes the particles this step).
+    /// Costs a few comparisons: the solver copies particles from the device only when true.
+    bool due(long timeIndex, double time, bool writeTime) const;
+    /// Evaluates the function objects that are due on `particles` (the state at `time`).
+    void execute(const ParticleSet& particles, long timeIndex, double time, bool writeTime);
+    /// Evaluates every function object whatever its writeControl (sampleGauges on written
+    /// times, as OpenFOAM's postProcess does).
+    void executeAll(const ParticleSet& particles, double time);
+    /// The earliest time after `time` that an adjustableRunTime function object wants a
+    /// step to land on (s); +inf when none. The solver may shorten its step to meet it.
+    double nextSampleTime(double time) const;
+
+private:
+    std::vector<std::unique_ptr<FunctionObject>> objects_;
+    SampleContext context_;
+};
+
+} // namespace pcisph

@@ -1,0 +1,320 @@
+// The function objects (probes, interfaceHeight, surgeFront) and the list that runs them.
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "sampling/FunctionObject.hpp"
+#include "sampling/FunctionObjectList.hpp"
+
+namespace pcisph {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> withCommon(std::vector<std::string> keys)
+{
+    const auto& common = FunctionObject::commonKeys();
+    keys.insert(keys.end(), common.begin(), common.end());
+    return keys;
+}
+
+std::vector<Vec3> readPoints(const Dictionary& dict, const std::string& key)
+{
+    const auto points = dict.get<std::vector<Vec3>>(key);
+    if (points.empty()) dict.error(key, "'" + key + "' lists no points; expected ((x y z) ...)");
+    return points;
+}
+
+Vec3 readDirection(const Dictionary& dict, const std::string& key, Vec3 deflt)
+{
+    const Vec3 d = dict.getOrDefault<Vec3>(key, deflt);
+    if (!(norm(d) > 0)) dict.error(key, "'" + key + "' must be a non-zero vector");
+    return d / norm(d);
+}
+
+double readThreshold(const Dictionary& dict)
+{
+    return dict.getInRangeOrDefault<double>("dryThreshold", 1e-6, 1.0, 0.5);
+}
+
+std::string vectorText(Vec3 v)
+{
+    std::ostringstream os;
+    os << std::setprecision(10) << v;
+    return os.str();
+}
+
+// ---- probes ------------------------------------------------------------------------------
+
+/// Kernel-interpolated p, U, rho at points; one file per field (OpenFOAM's probes layout).
+class Probes : public FunctionObject
+{
+public:
+    Probes(const std::string& name, const Dictionary& dict, const fs::path& caseDir,
+           const std::string& startTimeName)
+        : FunctionObject(name, dict, caseDir, startTimeName)
+    {
+        dict.checkKeywords(withCommon({"fields", "probeLocations", "dryThreshold"}));
+        fields_ = dict.get<std::vector<std::string>>("fields");
+        if (fields_.empty()) dict.error("fields", "'fields' is empty; expected some of (p U rho)");
+        for (const std::string& f : fields_)
+            if (f != "p" && f != "U" && f != "rho")
+                dict.error("fields", "probes cannot sample field '" + f + "'; expected p, U or rho");
+        locations_ = readPoints(dict, "probeLocations");
+        dryThreshold_ = readThreshold(dict);
+    }
+
+    void write(const ParticleSampler& sampler, double time) override
+    {
+        std::vector<PointSample> samples;
+        samples.reserve(locations_.size());
+        for (const Vec3& x : locations_) samples.push_back(sampler.sample(x, dryThreshold_));
+        for (const std::string& f : fields_) {
+            std::ofstream& os = file(f);
+            writeTimeValue(os, time);
+            for (const PointSample& s : samples) {
+                if (f == "p")
+                    writeScalar(os, s.p);
+                else if (f == "rho")
+                    writeScalar(os, s.rho);
+                else
+                    writeVector(os, s.U);
+            }
+            endRow(os);
+        }
+    }
+
+protected:
+    void writeHeader(const std::string&, std::ostream& os) const override
+    {
+        for (std::size_t i = 0; i < locations_.size(); ++i)
+            os << "# Probe " << i << ' ' << vectorText(locations_[i]) << '\n';
+        os << '#' << std::setw(13) << "Probe";
+        for (std::size_t i = 0; i < locations_.size(); ++i) os << ' ' << std::setw(14) << i;
+        os << '\n' << '#' << std::setw(13) << "Time" << '\n';
+    }
+
+private:
+    std::vector<std::string> fields_;
+    std::vector<Vec3> locations_;
+    double dryThreshold_ = 0.5;
+};
+
+// ---- interfaceHeight ---------------------------------------------------------------------
+
+/// Free-surface height along lines through points (OpenFOAM's interfaceHeight): height.dat
+/// with hB and hL per location, position.dat with the interface points.
+class InterfaceHeightObject : public FunctionObject
+{
+public:
+    InterfaceHeightObject(const std::string& name, const Dictionary& dict, const fs::path& caseDir,
+                          const std::string& startTimeName, const SampleContext& context)
+        : FunctionObject(name, dict, caseDir, startTimeName)
+    {
+        dict.checkKeywords(withCommon({"locations", "direction"}));
+        locations_ = readPoints(dict, "locations");
+        const double g = norm(context.g);
+        if (!dict.found("direction") && !(g > 0))
+            dict.error("type", "gravity is zero: interfaceHeight needs 'direction (x y z)'");
+        direction_ = readDirection(dict, "direction", g > 0 ? -context.g / g : Vec3{0, 0, 1});
+    }
+
+    void write(const ParticleSampler& sampler, double time) override
+    {
+        std::vector<InterfaceHeight> heights;
+        for (const Vec3& x : locations_) heights.push_back(sampler.interfaceHeight(x, direction_));
+        std::ofstream& h = file("height.dat");
+        writeTimeValue(h, time);
+        for (const InterfaceHeight& ih : heights) {
+            writeScalar(h, ih.hB);
+            writeScalar(h, ih.hL);
+        }
+        endRow(h);
+        std::ofstream& p = file("position.dat");
+        writeTimeValue(p, time);
+        for (const InterfaceHeight& ih : heights) writeVector(p, ih.position);
+        endRow(p);
+    }
+
+protected:
+    void writeHeader(const std::string& fileName, std::ostream& os) const override
+    {
+        if (fileName == "height.dat")
+            os << "# Interface height above the boundary (hB) and above the location (hL), m\n";
+        else
+            os << "# Interface position on the line through each location, m\n";
+        os << "# Direction " << vectorText(direction_) << '\n';
+        for (std::size_t i = 0; i < locations_.size(); ++i)
+            os << "# Location " << i << ' ' << vectorText(locations_[i]) << '\n';
+        os << "# Time";
+        for (std::size_t i = 0; i < locations_.size(); ++i) {
+            if (fileName == "height.dat")
+                os << " hB" << i << " hL" << i;
+            else
+                os << " p" << i;
+        }
+        os << '\n';
+    }
+
+private:
+    std::vector<Vec3> locations_;
+    Vec3 direction_;
+};
+
+// ---- surgeFront --------------------------------------------------------------------------
+
+/// Front position and column height of a 2D dam break: front.dat rows "t front columnHeight".
+class SurgeFrontObject : public FunctionObject
+{
+public:
+    SurgeFrontObject(const std::string& name, const Dictionary& dict, const fs::path& caseDir,
+                     const std::string& startTimeName, const SampleContext& context)
+        : FunctionObject(name, dict, caseDir, startTimeName)
+    {
+        dict.checkKeywords(withCommon({"direction", "origin", "linkDistance", "stripWidth"}));
+        settings_.direction = readDirection(dict, "direction", {1, 0, 0});
+        settings_.origin = dict.getOrDefault<Vec3>("origin", {0, 0, 0});
+        settings_.linkDistance = dict.getOrDefault<double>("linkDistance", 1.5 * context.dp);
+        if (!(settings_.linkDistance > 0))
+            dict.error("linkDistance", "linkDistance must be a positive length in metres");
+        settings_.stripWidth = dict.getOrDefault<double>("stripWidth", 2.0 * context.h);
+        if (!(settings_.stripWidth > 0))
+            dict.error("stripWidth", "stripWidth must be a positive length in metres");
+    }
+
+    void write(const ParticleSampler& sampler, double time) override
+    {
+        const SurgeFront s = sampler.surgeFront(settings_);
+        std::ofstream& os = file("front.dat");
+        writeTimeValue(os, time);
+        writeScalar(os, s.front);
+        writeScalar(os, s.columnHeight);
+        endRow(os);
+    }
+
+protected:
+    void writeHeader(const std::string&, std::ostream& os) const override
+    {
+        os << "# Surge front of the main fluid body and column height at the wall, m\n"
+           << "# direction " << vectorText(settings_.direction) << " origin "
+           << vectorText(settings_.origin) << " linkDistance " << settings_.linkDistance
+           << " stripWidth " << settings_.stripWidth << '\n'
+           << "# Splashes farther than linkDistance from the main body are ignored\n"
+           << "# Time front columnHeight\n";
+    }
+
+private:
+    SurgeFrontSettings settings_;
+};
+
+} // namespace
+
+std::unique_ptr<FunctionObject> FunctionObject::make(const std::string& name, const Dictionary& dict,
+                                                     const fs::path& caseDir,
+                                                     const std::string& startTimeName,
+                                                     const SampleContext& context)
+{
+    const std::string type = dict.get<std::string>("type");
+    if (type == "probes") return std::make_unique<Probes>(name, dict, caseDir, startTimeName);
+    if (type == "interfaceHeight")
+        return std::make_unique<InterfaceHeightObject>(name, dict, caseDir, startTimeName, context);
+    if (type == "surgeFront")
+        return std::make_unique<SurgeFrontObject>(name, dict, caseDir, startTimeName, context);
+    dict.error("type", "unknown function object type '" + type +
+                           "'; expected probes, interfaceHeight or surgeFront");
+}
+
+// ---- the list ----------------------------------------------------------------------------
+
+FunctionObjectList::FunctionObjectList() = default;
+FunctionObjectList::~FunctionObjectList() = default;
+FunctionObjectList::FunctionObjectList(FunctionObjectList&&) noexcept = default;
+FunctionObjectList& FunctionObjectList::operator=(FunctionObjectList&&) noexcept = default;
+
+FunctionObjectList::FunctionObjectList(const Dictionary& controlDict, const fs::path& caseDir,
+                                       const std::string& startTimeName,
+                                       const SampleContext& context)
+    : context_(context)
+{
+    if (!controlDict.found("functions")) return;
+    if (!controlDict.isDict("functions"))
+        controlDict.error("functions", "'functions' must be a dictionary of function objects");
+    (void)context.smoothingKernel(); // an unknown kernel name fails here, not at the first row
+    const Dictionary& functions = controlDict.subDict("functions");
+    for (const std::string& name : functions.keywords()) {
+        if (!functions.isDict(name))
+            functions.error(name, "'" + name +
+                                      "' is not a function object; expected 'name { type probes|"
+                                      "interfaceHeight|surgeFront; ... }'");
+        auto object = FunctionObject::make(name, functions.subDict(name), caseDir, startTimeName,
+                                           context);
+        if (object->enabled()) objects_.push_back(std::move(object));
+    }
+}
+
+std::vector<std::string> FunctionObjectList::names() const
+{
+    std::vector<std::string> n;
+    for (const auto& o : objects_) n.push_back(o->name());
+    return n;
+}
+
+void FunctionObjectList::select(const std::vector<std::string>& names)
+{
+    for (const std::string& wanted : names) {
+        const bool there = std::any_of(objects_.begin(), objects_.end(),
+                                       [&](const auto& o) { return o->name() == wanted; });
+        if (!there) {
+            std::string list;
+            for (const auto& o : objects_) list += (list.empty() ? "" : ", ") + o->name();
+            throw InputError("no function object '" + wanted + "' in the functions of the case" +
+                             (list.empty() ? std::string(" (there are none)")
+                                           : "; there are: " + list));
+        }
+    }
+    objects_.erase(std::remove_if(objects_.begin(), objects_.end(),
+                                  [&](const auto& o) {
+                                      return std::find(names.begin(), names.end(), o->name()) ==
+                                             names.end();
+                                  }),
+                   objects_.end());
+}
+
+bool FunctionObjectList::due(long timeIndex, double time, bool writeTime) const
+{
+    bool any = false;
+    // Every control sees the step (writeTime counting), so no early exit.
+    for (const auto& o : objects_) any = o->control().due(timeIndex, time, writeTime) || any;
+    return any;
+}
+
+void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, double time,
+                                 bool writeTime)
+{
+    std::unique_ptr<ParticleSampler> sampler;
+    for (const auto& o : objects_) {
+        if (!o->control().due(timeIndex, time, writeTime)) continue;
+        if (!sampler) sampler = std::make_unique<ParticleSampler>(particles, context_);
+        o->write(*sampler, time);
+        o->control().executed(timeIndex, time);
+    }
+}
+
+void FunctionObjectList::executeAll(const ParticleSet& particles, double time)
+{
+    if (objects_.empty()) return;
+    const ParticleSampler sampler(particles, context_);
+    for (const auto& o : objects_) o->write(sampler, time);
+}
+
+double FunctionObjectList::nextSampleTime(double time) const
+{
+    double next = std::numeric_limits<double>::infinity();
+    for (const auto& o : objects_) next = std::min(next, o->control().nextTime(time));
+    return next;
+}
+
+} // namespace pcisph

@@ -1,0 +1,214 @@
+// ParticleSampler: Shepard-corrected kernel interpolation, the dry test with wall
+// renormalisation, free-surface heights along lines, and the dam-break surge front.
+#include "sampling/ParticleSampler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace pcisph {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+/// The smallest fluid-accessible fraction of a support that wetness divides by: a point
+/// deep inside a wall would otherwise turn a stray fluid particle into "wet".
+constexpr double minFreeFraction = 0.25;
+
+/// Disjoint sets with path halving, for the connected bodies of fluid.
+struct UnionFind
+{
+    std::vector<std::size_t> parent;
+    explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    std::size_t find(std::size_t i)
+    {
+        while (parent[i] != i) i = parent[i] = parent[parent[i]];
+        return i;
+    }
+    void unite(std::size_t a, std::size_t b)
+    {
+        a = find(a);
+        b = find(b);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+};
+
+Vec3 normalised(Vec3 v) { return v / norm(v); }
+
+} // namespace
+
+ParticleSampler::ParticleSampler(const ParticleSet& particles, const SampleContext& context)
+    : particles_(&particles),
+      context_(context),
+      kernel_(context.smoothingKernel()),
+      mass_(context.mass()),
+      support_(kernel_.support()),
+      cellVolume_(std::pow(context.dp, context.dimension)),
+      fluid_(particles, ParticleType::fluid, support_),
+      boundary_(particles, ParticleType::boundary, support_)
+{
+}
+
+Vec3 ParticleSampler::inPlane(Vec3 x) const
+{
+    if (context_.dimension == 2) x.z = 0;
+    return x;
+}
+
+Vec3 ParticleSampler::up() const
+{
+    const double g = norm(context_.g);
+    if (g > 0) return -context_.g / g;
+    return context_.dimension == 2 ? Vec3{0, 1, 0} : Vec3{0, 0, 1};
+}
+
+PointSample ParticleSampler::sample(Vec3 x, double dryThreshold) const
+{
+    x = inPlane(x);
+    const ParticleSet& ps = *particles_;
+    PointSample s;
+    double p = 0, rho = 0;
+    Vec3 U;
+    fluid_.forEachWithin(x, support_, [&](std::size_t j, double r) {
+        // A zero or negative density in a file would give an infinite volume; take rho0.
+        const double rhoJ = ps.rho[j] > 0 ? double(ps.rho[j]) : context_.rho0;
+        const double vw = mass_ / rhoJ * double(kernel_.W(float(r)));
+        s.kernelSum += vw;
+        p += vw * ps.p[j];
+        rho += vw * ps.rho[j];
+        U = U + vw * ps.velocity(j);
+    });
+    boundary_.forEachWithin(x, support_, [&](std::size_t, double r) {
+        s.boundarySum += cellVolume_ * double(kernel_.W(float(r)));
+    });
+    s.wetness = s.kernelSum / std::max(1.0 - s.boundarySum, minFreeFraction);
+    s.wet = s.kernelSum > 0 && s.wetness >= dryThreshold;
+    if (s.wet) {
+        s.p = p / s.kernelSum;
+        s.rho = rho / s.kernelSum;
+        s.U = U / s.kernelSum;
+    } else {
+        s.p = s.rho = nan;
+        s.U = {nan, nan, nan};
+    }
+    return s;
+}
+
+double ParticleSampler::liquidFraction(Vec3 x) const
+{
+    x = inPlane(x);
+    double fluidW = 0, boundaryW = 0;
+    fluid_.forEachWithin(x, support_, [&](std::size_t, double r) { fluidW += kernel_.W(float(r)); });
+    boundary_.forEachWithin(x, support_,
+                            [&](std::size_t, double r) { boundaryW += kernel_.W(float(r)); });
+    const double free = std::max(1.0 - cellVolume_ * boundaryW, minFreeFraction);
+    return std::min(1.0, cellVolume_ * fluidW / free);
+}
+
+InterfaceHeight ParticleSampler::interfaceHeight(Vec3 location, Vec3 up) const
+{
+    location = inPlane(location);
+    up = normalised(up);
+    const ParticleSet& ps = *particles_;
+    const double dp = context_.dp;
+
+    // Where the line starts: the top of the cell of the highest wall particle below the
+    // location (the first layer lies on the wall surface and owns the half cell above it,
+    // see BlockParticles.hpp), else the bottom of the whole set.
+    double start = -std::numeric_limits<double>::infinity();
+    double lowest = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < ps.size(); ++b) {
+        const Vec3 d = inPlane(ps.position(b)) - location;
+        const double s = dot(d, up);
+        lowest = std::min(lowest, s);
+        if (ps.type[b] != std::int32_t(ParticleType::boundary) || s > 1e-9 * dp) continue;
+        if (norm(d - s * up) <= dp) start = std::max(start, s);
+    }
+    InterfaceHeight result;
+    if (ps.empty()) {
+        result.hB = 0;
+        result.hL = 0;
+        result.position = location;
+        return result;
+    }
+    if (std::isfinite(start))
+        start += 0.5 * dp;
+    else
+        start = std::min(lowest, 0.0);
+
+    double top = -std::numeric_limits<double>::infinity();
+    for (std::size_t j : fluid_.members()) top = std::max(top, dot(inPlane(ps.position(j)) - location, up));
+    top += support_;
+
+    // The integral of the liquid fraction, trapezoidal in steps of at most dp/4 (the
+    // fraction varies over h, so this resolves the surface to well under dp/10).
+    double hB = 0;
+    if (top > start) {
+        const long n = std::max(1L, long(std::ceil((top - start) / (0.25 * dp))));
+        const double ds = (top - start) / double(n);
+        double previous = liquidFraction(location + start * up);
+        for (long i = 1; i <= n; ++i) {
+            const double next = liquidFraction(location + (start + double(i) * ds) * up);
+            hB += 0.5 * (previous + next) * ds;
+            previous = next;
+        }
+    }
+    result.hB = hB;
+    result.hL = hB + start;
+    result.position = location + result.hL * up;
+    return result;
+}
+
+SurgeFront ParticleSampler::surgeFront(const SurgeFrontSettings& settings) const
+{
+    const ParticleSet& ps = *particles_;
+    const double link = settings.linkDistance > 0 ? settings.linkDistance : 1.5 * context_.dp;
+    const double strip = settings.stripWidth > 0 ? settings.stripWidth : 2.0 * context_.h;
+    const Vec3 dir = normalised(settings.direction);
+    const Vec3 upward = up();
+
+    SurgeFront result;
+    const std::vector<std::size_t>& fluid = fluid_.members();
+    if (fluid.empty()) {
+        result.front = result.columnHeight = nan;
+        return result;
+    }
+
+    UnionFind bodies(ps.size());
+    for (std::size_t i : fluid) {
+        fluid_.forEachWithin(ps.position(i), link, [&](std::size_t j, double) {
+            if (j > i) bodies.unite(i, j);
+        });
+    }
+    std::vector<std::size_t> bodySize(ps.size(), 0);
+    std::size_t mainRoot = fluid.front();
+    for (std::size_t i : fluid) {
+        const std::size_t r = bodies.find(i);
+        if (++bodySize[r] > bodySize[mainRoot] || (bodySize[r] == bodySize[mainRoot] && r < mainRoot))
+            mainRoot = r;
+    }
+    result.mainBody = bodySize[mainRoot];
+    result.detached = fluid.size() - result.mainBody;
+
+    double front = -std::numeric_limits<double>::infinity();
+    double rear = std::numeric_limits<double>::infinity();
+    for (std::size_t i : fluid) {
+        if (bodies.find(i) != mainRoot) continue;
+        const double s = dot(inPlane(ps.position(i)) - settings.origin, dir);
+        front = std::max(front, s);
+        rear = std::min(rear, s);
+    }
+    double height = -std::numeric_limits<double>::infinity();
+    for (std::size_t i : fluid) {
+        if (bodies.find(i) != mainRoot) continue;
+        const Vec3 d = inPlane(ps.position(i)) - settings.origin;
+        if (dot(d, dir) <= rear + strip) height = std::max(height, dot(d, upward));
+    }
+    result.front = front;
+    result.columnHeight = height;
+    return result;
+}
+
+} // namespace pcisph

@@ -1,0 +1,124 @@
+// ParticleSampler: kernel interpolation of particle fields at arbitrary points with Shepard
+// correction, the dry test, free-surface heights along lines and the surge front of a dam
+// break, all on a host particle set.
+//
+// Definitions (V_j = m / rho_j, W_j = W(|x - x_j|), sums over fluid particles j):
+//   kernel sum   S(x)   = sum_j V_j W_j                 (about 1 inside the fluid)
+//   value        f(x)   = sum_j f_j V_j W_j / S(x)      (Shepard: exact for constants, and
+//                                                        for linear fields on a full lattice)
+//   boundary sum B(x)   = sum_b dp^D W_b over boundary particles b
+//   wetness      w(x)   = S(x) / max(1 - B(x), 0.25)
+// A point is dry when w(x) < dryThreshold (default 0.5) and then every value is NaN.
+// Away from walls B = 0 and w = S. Walls: a point on a wall (the MARIN pressure sensors sit
+// on the box faces) has only half a support of fluid, S ~ 0.5 even under deep water; the
+// boundary particles fill the other half (B ~ 0.5), so w ~ 1 there. The fluid fraction of
+// the part of the support that is not wall is what the threshold is compared with, so no
+// probe has to be marked or moved: its value is the Shepard average of the fluid particles
+// within 2h, on the fluid side of the wall. A boundary particle's volume is the lattice cell
+// it stands for, dp^D (its density carries the wall pressure, not its volume).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "core/Vec3.hpp"
+#include "core/particles/ParticleSet.hpp"
+#include "sampling/ParticleGrid.hpp"
+#include "sampling/SampleContext.hpp"
+
+namespace pcisph {
+
+/// Kernel-interpolated fields at one point.
+struct PointSample
+{
+    double kernelSum = 0;   ///< S(x), dimensionless
+    double boundarySum = 0; ///< B(x), dimensionless
+    double wetness = 0;     ///< w(x), dimensionless
+    bool wet = false;       ///< w(x) >= dryThreshold
+    double p = 0;           ///< Pa, NaN when dry
+    double rho = 0;         ///< kg/m3, NaN when dry
+    Vec3 U;                 ///< m/s, NaN when dry
+};
+
+/// Free-surface height along a line (OpenFOAM's interfaceHeight).
+struct InterfaceHeight
+{
+    double hB = 0;  ///< height of the free surface above the boundary below the location, m
+    double hL = 0;  ///< height above the location itself (negative below it), m
+    Vec3 position;  ///< the interface point on the line, m
+};
+
+/// Settings of the surge front of a 2D dam break.
+struct SurgeFrontSettings
+{
+    Vec3 direction{1, 0, 0}; ///< direction of the flow (normalised when used)
+    Vec3 origin{0, 0, 0};    ///< front and height are measured from here, m
+    double linkDistance = 0; ///< fluid particles closer than this belong to one body, m (0: 1.5 dp)
+    double stripWidth = 0;   ///< width of the strip next to the wall for the column height, m (0: 2h)
+};
+
+/// Front position and column height of a collapsing column.
+struct SurgeFront
+{
+    double front = 0;        ///< largest coordinate of the main body along the direction, m
+    double columnHeight = 0; ///< highest point of the main body in the strip at the wall, m
+    std::size_t mainBody = 0;  ///< particles in the main body
+    std::size_t detached = 0;  ///< fluid particles in other bodies (splashes), ignored
+};
+
+class ParticleSampler
+{
+public:
+    /// Builds cell grids (cell edge 2h) of the fluid and the boundary particles. The set must
+    /// outlive the sampler.
+    ParticleSampler(const ParticleSet& particles, const SampleContext& context);
+
+    /// The fields at x (in 2D, x.z is taken as 0).
+    PointSample sample(Vec3 x, double dryThreshold = 0.5) const;
+
+    /// Liquid volume fraction at x in [0, 1]: sum_j dp^D W_j over fluid divided by
+    /// max(1 - B(x), 0.25). Each particle counts with the lattice cell it stands for, not
+    /// m/rho_j: the SPH density of a free-surface particle is low only for lack of
+    /// neighbours, and with m/rho_j the fraction would overshoot below the surface; dp^D
+    /// (rather than m/rho0) makes the mean over a lattice cell exactly 1.
+    double liquidFraction(Vec3 x) const;
+
+    /// The free surface on the line through `location` along `up` (unit vector). The line
+    /// starts dp/2 above the highest boundary particle within dp of the line at or below
+    /// the location (the wall's first layer lies on its surface and owns the half cell
+    /// above it, so the fluid's cells begin there; else at the lowest particle of the set)
+    /// and runs to 2h above the highest fluid particle. hB is the integral of the liquid
+    /// fraction along it, as OpenFOAM integrates alpha: the depth of water (its volume per
+    /// unit area, spray included) above the wall. hL = hB minus the distance from the start
+    /// to the location; position = start + hB up.
+    InterfaceHeight interfaceHeight(Vec3 location, Vec3 up) const;
+
+    /// Front and column height of the main body: fluid particles are linked when closer than
+    /// linkDistance; the largest connected body is the main one, the others (splashes
+    /// detached from it, the paper's rule) are ignored. front = max over the main body of
+    /// (x - origin).direction; the wall is at the rearmost particle of the main body along
+    /// the direction, and columnHeight = max of (x - origin).up over the main-body particles
+    /// within stripWidth of it, up = -g/|g|. Particle centres: on the lattice of
+    /// BlockParticles.hpp a column [0, a] x [0, H] against walls at 0 gives front a and
+    /// height H at the start. NaN when there is no fluid.
+    SurgeFront surgeFront(const SurgeFrontSettings& settings) const;
+
+    const ParticleSet& particles() const { return *particles_; }
+    const SampleContext& context() const { return context_; }
+    double particleMass() const { return mass_; }
+    /// -g/|g|; InputError-free: (0 1 0) in 2D and (0 0 1) in 3D when g is zero.
+    Vec3 up() const;
+
+private:
+    Vec3 inPlane(Vec3 x) const;
+
+    const ParticleSet* particles_;
+    SampleContext context_;
+    SmoothingKernel kernel_;
+    double mass_;
+    double support_;
+    double cellVolume_; ///< dp^D, m^D
+    ParticleGrid fluid_, boundary_;
+};
+
+} // namespace pcisph

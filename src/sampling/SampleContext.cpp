@@ -1,0 +1,25 @@
+// The lattice particle mass: an interior particle of a full lattice has density rho0.
+#include "sampling/SampleContext.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pcisph {
+
+double latticeParticleMass(const SmoothingKernel& kernel, double dp, double rho0)
+{
+    if (!(dp > 0)) throw std::invalid_argument("latticeParticleMass: dp must be positive");
+    const double support = kernel.support();
+    const int n = int(std::ceil(support / dp));
+    const int nz = kernel.dimension == 3 ? n : 0;
+    double sumW = 0;
+    for (int k = -nz; k <= nz; ++k)
+        for (int j = -n; j <= n; ++j)
+            for (int i = -n; i <= n; ++i) {
+                const double r = dp * std::sqrt(double(i * i + j * j + k * k));
+                if (r < support) sumW += kernel.W(float(r));
+            }
+    return rho0 / sumW;
+}
+
+} // namespace pcisph

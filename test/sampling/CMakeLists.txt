@@ -1,0 +1,3 @@
+# Sampling: kernel interpolation, interface heights, surge front, function objects.
+pcisph_add_test(NAME testParticleSampler SOURCES testParticleSampler.cpp
+  LIBS pcisphSampling LABELS unit cpu)
