@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,12 @@ struct TimeDirectory
     double value;
     std::string name;
 };
+/// Every numeric directory of the case (a missing case folder is an InputError).
 std::vector<TimeDirectory> listTimeDirectories(const std::filesystem::path& caseDir);
+/// Whether <caseDir>/<time>/particles.vtu exists.
+bool holdsParticles(const std::filesystem::path& caseDir, const TimeDirectory& time);
+/// The time directories that hold a particles.vtu, oldest first.
+std::vector<TimeDirectory> listParticleTimes(const std::filesystem::path& caseDir);
 
 /// Formats a time as OpenFOAM does with timeFormat (general|fixed|scientific) and
 /// timePrecision: 0.1, never 0.100000000001.
@@ -32,7 +38,11 @@ public:
     explicit TimeControl(const std::filesystem::path& caseDir);
 
     const std::filesystem::path& caseDir() const { return caseDir_; }
+    /// The dictionary as last read (after a re-read, the new one); other code reads
+    /// controlDict().subDict("functions") and the like from it.
     const Dictionary& controlDict() const { return controlDict_; }
+    /// The controlDict's `application` ("" when absent).
+    std::string application() const;
 
     // ---- the clock ---------------------------------------------------------------------
     double startTime() const;             ///< resolved from startFrom
@@ -46,12 +56,27 @@ public:
     /// The controlDict's deltaT (the fixed step, or the first step when adjustable).
     double requestedDeltaT() const;
     bool adjustTimeStep() const;
-    double maxCo() const;
-    double maxDeltaT() const;
+    double maxCo() const;     ///< default 0.4
+    double maxDeltaT() const; ///< s; default: no limit (a very large number)
 
-    /// Given the dt the solver wants, the dt to take: shrunk so that the step lands exactly
-    /// on the next write time (writeControl adjustableRunTime) or on endTime. Never grows
-    /// it beyond `wanted`.
+    /// writeControl: timeStep|runTime|adjustableRunTime|clockTime|cpuTime.
+    const std::string& writeControl() const;
+    /// writeInterval: steps (timeStep) or seconds (the others).
+    double writeInterval() const;
+    /// stopAt: endTime|writeNow|noWriteNow|nextWrite.
+    const std::string& stopAt() const;
+    int purgeWrite() const;
+    const std::string& timeFormat() const;
+    int timePrecision() const; ///< raised automatically when two write times would share a name
+    bool runTimeModifiable() const;
+    /// The next write time (adjustableRunTime and runTime), s; +infinity otherwise.
+    double nextWriteTime() const;
+
+    /// Given the dt the solver wants, the dt to take: the rest of the way to the next write
+    /// time (writeControl adjustableRunTime) and to endTime is cut into equal steps no
+    /// longer than `wanted`, so the run lands on them exactly and never takes a sliver step;
+    /// where the rest is within 1% of a whole number of steps the step is stretched by that
+    /// little instead (as OpenFOAM). `wanted` itself is returned whenever it already lands.
     double limitDeltaT(double wanted) const;
 
     /// Takes a step of dt (s): advances the time and the index, and decides writeTime().
@@ -75,7 +100,8 @@ public:
     /// Time directories to delete after the current time was written (purgeWrite N keeps the
     /// newest N written by this run; never the one just written).
     std::vector<std::filesystem::path> purgeList();
-    /// Seconds since construction (ExecutionTime) and wall clock (ClockTime).
+    /// Seconds since construction: CPU time of the process (ExecutionTime) and wall clock
+    /// (ClockTime).
     double elapsedCpuTime() const;
     double elapsedClockTime() const;
 
