@@ -13,10 +13,12 @@ double latticeParticleMass(const SmoothingKernel& kernel, double dp, double rho0
     const int n = int(std::ceil(support / dp));
     const int nz = kernel.dimension == 3 ? n : 0;
     double sumW = 0;
+    // The same nodes, order and rounding as the solver's lattice prototype, so that both
+    // give the same mass to the last bit.
     for (int k = -nz; k <= nz; ++k)
         for (int j = -n; j <= n; ++j)
             for (int i = -n; i <= n; ++i) {
-                const double r = dp * std::sqrt(double(i * i + j * j + k * k));
+                const double r = norm(Vec3{i * dp, j * dp, k * dp});
                 if (r < support) sumW += kernel.W(float(r));
             }
     return rho0 / sumW;

@@ -1,3 +1,5 @@
 # Sampling: kernel interpolation, interface heights, surge front, function objects.
 pcisph_add_test(NAME testParticleSampler SOURCES testParticleSampler.cpp
   LIBS pcisphSampling LABELS unit cpu)
+pcisph_add_test(NAME testFunctionObjects SOURCES testFunctionObjects.cpp
+  LIBS pcisphSampling LABELS unit cpu)

@@ -9,6 +9,7 @@
 
 #include "LatticeCases.hpp"
 #include "sampling/ParticleSampler.hpp"
+#include "sph/SolverSetup.hpp"
 
 using namespace pcisph;
 using namespace pcisph::test;
@@ -290,4 +291,20 @@ BOOST_AUTO_TEST_CASE(surge_front_of_the_initial_column_is_its_width)
     left.origin = {25.5, 0, 0};
     const SurgeFront l = ParticleSampler(ps, c).surgeFront(left);
     BOOST_TEST(std::abs(l.front - 25) < 1e-6);
+}
+
+BOOST_AUTO_TEST_CASE(lattice_mass_is_the_solvers_mass)
+{
+    // sampleGauges and the solver must use the same particle mass to the last bit, so that
+    // the kernel sums (the dry test) agree.
+    for (KernelType t : {KernelType::LiuQuartic, KernelType::cubicSpline, KernelType::WendlandC2})
+        for (int dim : {2, 3}) {
+            SphSettings s;
+            s.dimension = dim;
+            s.dp = 0.013;
+            s.kernel = kernelTypeName(t);
+            const SmoothingKernel k(t, dim, float(s.h()));
+            BOOST_TEST(latticeParticleMass(k, s.dp, s.rho0) ==
+                       calibratedMass(s, latticePrototype(k, dim, s.dp)));
+        }
 }
