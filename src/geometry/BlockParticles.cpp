@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "core/error/InputError.hpp"
@@ -115,10 +116,17 @@ AxisCoords boxAxisCoords(const BlockSpec& s, const Lattice& lat, const Region& r
             out.wall.push_back(true);
         }
     }
+    // Tangential lattice nodes: a node exactly dp/2 from a wall plane is left out too, so
+    // that spacings stay within (dp/2, 3/2 dp].
+    auto clearOfWalls = [&](double x) {
+        for (double c : out.c)
+            if (std::abs(c - x) <= 0.5 * dp + tol) return false;
+        return true;
+    };
     const auto [i0, i1] = lat.range(a, lo, hi);
     for (long i = i0; i <= i1; ++i) {
         const double x = lat.coord(a, i);
-        if (!farFromAll(x)) continue;
+        if (!clearOfWalls(x)) continue;
         out.c.push_back(x);
         out.wall.push_back(false);
     }
@@ -193,6 +201,23 @@ bool inSolid(const BlockSpec& s, const Region& r, const Vec3& p)
     return !inClosedBox;
 }
 
+/// Distance of p from the solid of a boundary region, m: negative in the solid, +inf where
+/// only the boundary particles themselves limit the fluid (beyond a tank's open face).
+double solidClearance(const BlockSpec& s, const Region& r, const Vec3& p)
+{
+    const double tol = tolByDp * s.dp;
+    if (inSolid(s, r, p)) return -1;
+    const auto* box = dynamic_cast<const BoxShape*>(r.shape.get());
+    if (!box || r.solid == SolidSide::inside) return -solidDepth(r, p);
+    double clearance = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < s.dimension; ++a) {
+        if (p[a] < box->min()[a] - tol || p[a] > box->max()[a] + tol) return clearance;
+        if (r.faces[2 * a]) clearance = std::min(clearance, p[a] - box->min()[a]);
+        if (r.faces[2 * a + 1]) clearance = std::min(clearance, box->max()[a] - p[a]);
+    }
+    return clearance;
+}
+
 [[noreturn]] void regionError(const BlockSpec& s, const Region& r, const std::string& what)
 {
     throw InputError(s.file, r.line, "region '" + r.name + "': " + what);
@@ -263,8 +288,11 @@ BlockResult generateParticles(const BlockSpec& s)
             for (std::size_t e = 0; e < ri; ++e) // the first fluid region owns a node
                 if (s.regions[e].role == RegionRole::fluid && s.regions[e].shape->contains(p, tol))
                     return;
+            // Not in a solid nor closer than dp/2 to its surface (a wall face between
+            // boundary particles, say), nor closer than dp/2 to a boundary particle.
             for (const Region& b : s.regions)
-                if (b.role == RegionRole::boundary && inSolid(s, b, p)) return;
+                if (b.role == RegionRole::boundary && solidClearance(s, b, p) < 0.5 * dp - tol)
+                    return;
             if (boundaryGrid.anyCloserThan(p, 0.5 * dp - tol)) return;
             pts.push_back(p);
         });

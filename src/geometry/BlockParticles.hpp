@@ -13,7 +13,7 @@
 // - Boundary particles are placed first, region by region. A box boundary puts `layers`
 //   planes on each wall face at face, face -+ dp, ... into the solid (outside the box for
 //   `solid outside`, inside for `solid inside`), tangentially on the lattice nodes of the
-//   box; edges and corners are filled, and lattice nodes closer than dp/2 to a face plane are
+//   box; edges and corners are filled, and lattice nodes within dp/2 of a face plane are
 //   left to the face. So the first layer lies on the surface even when the face is not on
 //   the lattice. Any other shape takes the lattice nodes within dp/2 of its surface,
 //   projected onto the surface (the first layer), then thinned so that no two lie closer
@@ -21,8 +21,10 @@
 //   (layers-1) dp] and that are at least dp/2 from every surface particle.
 // - A boundary particle closer than dp/2 to one of an earlier boundary region is dropped
 //   (where a tank's floor and an obstacle standing on it meet, the floor wins).
-// - A fluid node is dropped when it lies inside any solid or closer than dp/2 to any
-//   boundary particle; a node inside several fluid regions belongs to the first of them.
+// - A fluid node is dropped when it lies inside any solid, closer than dp/2 to a solid's
+//   surface (a wall plane, an obstacle's face) or closer than dp/2 to any boundary
+//   particle (a node exactly dp/2 away stays); a node inside several fluid regions belongs
+//   to the first of them.
 // - Ids run 0..N-1: fluid first, then boundary; within each, regions in dictionary order;
 //   within a region, lattice order (ascending z, then y, then x).
 #pragma once
@@ -94,6 +96,10 @@ struct BlockSpec
 /// solver from system/sphSolution (all optional but g for hydrostatic regions). Bad input
 /// throws InputError naming the file, line and region.
 BlockSpec readBlockSpec(const std::string& caseDir, const std::string& dictFile = "");
+
+/// The optional `domain { min (..); max (..); }` of a blockParticlesDict (for
+/// checkParticles); bad values throw InputError naming the file and line.
+std::optional<Bounds> readBlockDomain(const std::string& dictFile);
 
 /// Particles and counts of one region.
 struct RegionReport

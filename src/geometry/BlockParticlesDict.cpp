@@ -206,7 +206,24 @@ Region readRegion(const Dictionary& regions, const std::string& name, const Bloc
     return r;
 }
 
+Bounds readDomain(const Dictionary& d, int dimension)
+{
+    const Dictionary& dom = d.subDict("domain");
+    dom.checkKeywords({"min", "max"});
+    Bounds b{readPoint(dom, "min", dimension), readPoint(dom, "max", dimension)};
+    for (int a = 0; a < dimension; ++a)
+        if (!(b.max[a] > b.min[a])) dom.error("max", "domain max must be above min");
+    return b;
+}
+
 } // namespace
+
+std::optional<Bounds> readBlockDomain(const std::string& dictFile)
+{
+    const Dictionary d = Dictionary::read(dictFile);
+    if (!d.found("domain")) return std::nullopt;
+    return readDomain(d, d.getOrDefault<int>("dimension", 3) == 2 ? 2 : 3);
+}
 
 BlockSpec readBlockSpec(const std::string& caseDirName, const std::string& dictFile)
 {
@@ -249,14 +266,7 @@ BlockSpec readBlockSpec(const std::string& caseDirName, const std::string& dictF
     if (s.dimension == 2) s.origin.z = 0;
     s.soundSpeed = d.getOrDefault<double>("soundSpeed", 0.0);
     if (s.soundSpeed < 0) d.error("soundSpeed", "soundSpeed must be positive");
-    if (d.found("domain")) {
-        const Dictionary& dom = d.subDict("domain");
-        dom.checkKeywords({"min", "max"});
-        Bounds b{readPoint(dom, "min", s.dimension), readPoint(dom, "max", s.dimension)};
-        for (int a = 0; a < s.dimension; ++a)
-            if (!(b.max[a] > b.min[a])) dom.error("max", "domain max must be above min");
-        s.domain = b;
-    }
+    if (d.found("domain")) s.domain = readDomain(d, s.dimension);
     const Dictionary& regions = d.subDict("regions");
     for (const auto& name : regions.keywords()) {
         if (!regions.isDict(name))

@@ -157,6 +157,30 @@ BOOST_AUTO_TEST_CASE(tank3DExactCounts)
     BOOST_TEST(minDistance(f, b) == 0.1, boost::test_tools::tolerance(1e-5));
 }
 
+BOOST_AUTO_TEST_CASE(offLatticeWallKeepsFluidOffItsPlanes)
+{
+    // The right wall at x = 1.05 lies dp/2 off the lattice: the floor's tangential nodes stop
+    // short of it and no fluid node may sit on the floor plane in the gap.
+    BlockSpec s = spec(2, 0.1);
+    s.regions.push_back(fluidBox("water", {0, 0, 0}, {1.05, 0.5, 0}, 2));
+    Region tank = boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{1.05, 1, 0}, 2),
+                           SolidSide::outside);
+    tank.faces = {true, true, true, false, false, false};
+    s.regions.push_back(tank);
+    const BlockResult r = generateParticles(s);
+    const auto f = positions(r.particles, ParticleType::fluid);
+    const auto b = positions(r.particles, ParticleType::boundary);
+    for (const Vec3& p : f) {
+        BOOST_TEST(p.y >= 0.1 - 1e-6, "fluid on the floor at " << p);
+        BOOST_TEST(p.x >= 0.1 - 1e-6);
+        BOOST_TEST(p.x <= 1.05 - 0.05 + 1e-6);
+    }
+    // Columns x = 0.1 .. 1.0 (1.0 is dp/2 from the wall and stays), rows 0.1 .. 0.5.
+    BOOST_TEST(f.size() == 10u * 5u);
+    BOOST_TEST(minSelfDistance(b) > 0.05 + 1e-6);
+    BOOST_TEST(minDistance(f, b) >= 0.05 - 1e-6);
+}
+
 BOOST_AUTO_TEST_CASE(offLatticeObstacleFirstLayerOnTheSurface)
 {
     // A box obstacle whose faces are not on the lattice, in a pool of water.
