@@ -57,12 +57,14 @@ public:
 
     void DisplayText(const char* text) override
     {
-        if (text) text_ += text;
+        if (!text) return;
+        (GetCurrentMessageType() == MESSAGE_TYPE_ERROR ? errors_ : others_) += text;
     }
-    const std::string& text() const { return text_; }
+    /// The error messages (warnings are kept apart: a file VTK merely warns about is read).
+    const std::string& errors() const { return errors_; }
 
 private:
-    std::string text_;
+    std::string errors_, others_;
 };
 vtkStandardNewMacro(CapturingOutputWindow);
 
@@ -92,7 +94,7 @@ public:
     /// request dumps: "Error opening output file ...; Error code "Is a directory"".
     std::string messages() const
     {
-        std::istringstream in(window_->text());
+        std::istringstream in(window_->errors());
         std::string line, all;
         while (std::getline(in, line)) {
             // VTK's format: "ERROR: In .../vtkXMLReader.cxx, line 123\nvtkXML...(0x..): text"
@@ -107,7 +109,7 @@ public:
         }
         return all;
     }
-    bool any() const { return !window_->text().empty(); }
+    bool anyError() const { return !window_->errors().empty(); }
 
 private:
     vtkOutputWindow* previous_;
@@ -579,7 +581,7 @@ ParticleSet readParticles(const fs::path& file)
         fileError(file, std::string("unreadable particle file (") + e.what() + ")");
     }
     vtkUnstructuredGrid* grid = reader->GetOutput();
-    if (reader->GetErrorCode() != vtkErrorCode::NoError || capture.any() || !grid) {
+    if (reader->GetErrorCode() != vtkErrorCode::NoError || capture.anyError() || !grid) {
         std::string why = capture.messages();
         if (why.empty()) why = "VTK error code " + std::to_string(reader->GetErrorCode());
         fileError(file, "unreadable particle file (" + why + ")");

@@ -222,6 +222,7 @@ struct TimeControl::State
     std::deque<fs::path> written; // by this run, oldest first, for purgeWrite
 
     fs::file_time_type mtime{};
+    std::uintmax_t size = 0; // with the mtime: an edit within the file system's time resolution
     double cpu0 = 0;
     std::chrono::steady_clock::time_point wall0;
 
@@ -272,6 +273,7 @@ TimeControl::TimeControl(const fs::path& caseDir) : caseDir_(caseDir), state_(st
     st.s = readSettings(controlDict_);
     std::error_code ec;
     st.mtime = fs::last_write_time(controlDictPath(caseDir_), ec);
+    st.size = fs::file_size(controlDictPath(caseDir_), ec);
 
     // startFrom against the time directories present.
     const auto dirs = listTimeDirectories(caseDir_);
@@ -452,15 +454,18 @@ bool TimeControl::readIfModified()
     const fs::path file = controlDictPath(caseDir_);
     std::error_code ec;
     const auto mtime = fs::last_write_time(file, ec);
-    if (ec || mtime == st.mtime) return false;
+    if (ec) return false; // being replaced by an editor right now: next step
+    const auto size = fs::file_size(file, ec);
+    if (ec || (mtime == st.mtime && size == st.size)) return false;
     st.mtime = mtime; // a broken edit is reported once, not at every step
+    st.size = size;
 
     Dictionary dict;
     Settings s;
     try {
         dict = readControlDict(caseDir_);
         s = readSettings(dict);
-    } catch (const InputError& e) {
+    } catch (const std::exception& e) {
         std::cerr << "--> warning: the edited controlDict cannot be used: " << e.what()
                   << "; keeping the previous settings\n";
         return false;
