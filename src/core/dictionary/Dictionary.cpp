@@ -57,18 +57,19 @@ const DictionaryEntry* DictImpl::findExact(const std::string& keyword) const
     return nullptr;
 }
 
-const DictionaryEntry* DictImpl::find(const std::string& keyword) const
+const DictionaryEntry* DictImpl::find(const std::string& keyword, bool patterns) const
 {
     if (const DictionaryEntry* e = findExact(keyword)) return e;
+    if (!patterns) return nullptr;
     for (auto it = entries.rbegin(); it != entries.rend(); ++it) // the last pattern wins
         if (it->quoted && it->patternMatches(keyword)) return &*it;
     return nullptr;
 }
 
-const DictionaryEntry* DictImpl::findRecursive(const std::string& keyword) const
+const DictionaryEntry* DictImpl::findRecursive(const std::string& keyword, bool patterns) const
 {
     for (const DictImpl* d = this; d; d = d->parent)
-        if (const DictionaryEntry* e = d->find(keyword)) return e;
+        if (const DictionaryEntry* e = d->find(keyword, patterns)) return e;
     return nullptr;
 }
 
@@ -79,12 +80,12 @@ const DictImpl* DictImpl::top() const
     return d;
 }
 
-const DictionaryEntry* DictImpl::findScoped(const std::string& s, bool recursive) const
+const DictionaryEntry* DictImpl::findScoped(const std::string& s, bool recursive, bool patterns) const
 {
     if (s.empty()) return nullptr;
-    if (s[0] == ':') return top()->findScoped(s.substr(1), false);
+    if (s[0] == ':') return top()->findScoped(s.substr(1), false, patterns);
     // A keyword that itself holds dots or slashes ("p.rgh") is tried first.
-    if (const DictionaryEntry* e = recursive ? findRecursive(s) : find(s)) return e;
+    if (const DictionaryEntry* e = recursive ? findRecursive(s, patterns) : find(s, patterns)) return e;
     if (s.find('/') != std::string::npos && s.find('.') != 0) {
         // Slash syntax: a/b, ../a, /a/b
         const DictImpl* d = this;
@@ -110,7 +111,7 @@ const DictionaryEntry* DictImpl::findScoped(const std::string& s, bool recursive
                 firstRecursive = false;
                 continue;
             }
-            const DictionaryEntry* e = firstRecursive ? d->findRecursive(parts[k]) : d->find(parts[k]);
+            const DictionaryEntry* e = firstRecursive ? d->findRecursive(parts[k], patterns) : d->find(parts[k], patterns);
             firstRecursive = false;
             if (!e) return nullptr;
             if (k + 1 == parts.size()) return e;
@@ -129,13 +130,13 @@ const DictionaryEntry* DictImpl::findScoped(const std::string& s, bool recursive
             if (!d) return nullptr;
         }
         const std::string rest = s.substr(k);
-        return rest.empty() ? nullptr : d->findScoped(rest, false);
+        return rest.empty() ? nullptr : d->findScoped(rest, false, patterns);
     }
     for (std::size_t dot = s.find('.'); dot != std::string::npos; dot = s.find('.', dot + 1)) {
         const std::string head = s.substr(0, dot);
-        const DictionaryEntry* e = recursive ? findRecursive(head) : find(head);
+        const DictionaryEntry* e = recursive ? findRecursive(head, patterns) : find(head, patterns);
         if (e && e->isDict) {
-            if (const DictionaryEntry* r = DictionaryParser::impl(*e->dict).findScoped(s.substr(dot + 1), false))
+            if (const DictionaryEntry* r = DictionaryParser::impl(*e->dict).findScoped(s.substr(dot + 1), false, patterns))
                 return r;
         }
     }

@@ -91,11 +91,14 @@ struct Dictionary::Impl
     DictionaryEntry* findExact(const std::string& keyword);
     const DictionaryEntry* findExact(const std::string& keyword) const;
     /// The exact keyword, else the last quoted keyword whose pattern matches (OpenFOAM's rule).
-    const DictionaryEntry* find(const std::string& keyword) const;
+    /// With patterns false only exact keywords match.
+    const DictionaryEntry* find(const std::string& keyword, bool patterns = true) const;
     /// Looks up in this dictionary, then its parents.
-    const DictionaryEntry* findRecursive(const std::string& keyword) const;
+    const DictionaryEntry* findRecursive(const std::string& keyword, bool patterns = true) const;
     /// OpenFOAM's scoped look-up: a.b.c, .a (this), ..a (parent), :a.b (top), a/b, ../a, /a/b.
-    const DictionaryEntry* findScoped(const std::string& scoped, bool recursive) const;
+    /// $variables look up without patterns (as OpenFOAM does: in boundaryField { ".*" {..} }
+    /// $internalField must not find the ".*" entry).
+    const DictionaryEntry* findScoped(const std::string& scoped, bool recursive, bool patterns = true) const;
     const Impl* top() const;
     std::string scopedName() const;
 };

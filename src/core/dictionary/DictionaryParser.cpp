@@ -191,8 +191,14 @@ void Parser::readEntry(Source& src, DictImpl& dict, bool fromInclude)
         }
         std::string name;
         const DictionaryEntry* found = lookupVariable(src, dict, var, name);
-        if (!found) fail(src, var.line, "undefined variable '" + var.text + "'",
-                         "no dictionary '" + name + "' is defined before this line");
+        if (!found) {
+            // OpenFOAM skips an undefined $name where a keyword belongs (tutorials use it to
+            // merge an optional block, e.g. ${_${FOAM_EXECUTABLE}}); say so rather than be silent.
+            std::cerr << "warning: undefined variable '" << var.text << "' where a keyword belongs, ignored (as OpenFOAM does) in "
+                      << *src.file << " line " << var.line << '\n';
+            if (!src.atEnd() && src.cur().isPunct(';')) ++src.pos;
+            return;
+        }
         if (!src.atEnd() && src.cur().isPunct('{') && !found->isDict && found->tokens.size() == 1) {
             // "$name { ... }": the variable's value is the keyword
             --src.pos;
@@ -356,12 +362,20 @@ const DictionaryEntry* Parser::lookupVariable(const Source& src, const DictImpl&
     name = t.text.substr(1);
     if (name.size() >= 2 && name.front() == '{' && name.back() == '}') name = name.substr(1, name.size() - 2);
     if (name.empty()) fail(src, t.line, "'$' without a variable name");
-    const DictionaryEntry* e = dict.findScoped(name, true);
+    if (name.find('$') != std::string::npos) {
+        // ${:$model} and ${_${name}}: inner variables first
+        try {
+            name = expandString(src, dict, name, t.line);
+        } catch (const InputError&) {
+            return nullptr;
+        }
+    }
+    const DictionaryEntry* e = dict.findScoped(name, true, false);
     if (e) return e;
     // Not found: is it the entry being defined (or one enclosing it)?
+    if (name.find_first_of(".:/") != std::string::npos) return nullptr;
     for (const auto& [where, key] : open_) {
-        const std::string last = name.substr(name.find_last_of(".:/") == std::string::npos ? 0 : name.find_last_of(".:/") + 1);
-        if (key == last) {
+        if (key == name) {
             (void)where;
             fail(src, t.line, "recursive variable '" + t.text + "': it refers to the entry '" + key +
                                   "' that is being defined",
@@ -441,7 +455,7 @@ std::string Parser::expandString(const Source& src, const DictImpl& dict, const 
                 name = s.substr(i + 1, j - i - 1);
             }
             if (name.empty()) { out += s[i++]; continue; }
-            if (const DictionaryEntry* e = dict.findScoped(name, true); e && !e->isDict) {
+            if (const DictionaryEntry* e = dict.findScoped(name, true, false); e && !e->isDict) {
                 std::string v;
                 for (const auto& k : e->tokens) v += (v.empty() ? "" : " ") + (k.kind == TokenKind::String ? k.text : tokenToText(k));
                 out += v;

@@ -198,6 +198,7 @@ nested
     sub { up $..level; root $:top.a; here 7; again $.here; bare $rho; }
 }
 list ($rho $rho);
+boundaryField { ".*" { v $rho; } }
 )");
     BOOST_TEST(d.get<double>("x") == 1000.0);
     BOOST_TEST(d.get<int>("y") == 2);
@@ -212,6 +213,8 @@ list ($rho $rho);
     BOOST_TEST(sub.get<int>("again") == 7);
     BOOST_TEST(sub.get<int>("bare") == 1000);
     BOOST_TEST(d.get<std::vector<double>>("list") == (std::vector<double>{1000, 1000}));
+    // A $variable never matches a pattern keyword (the ".*" here would otherwise catch $rho).
+    BOOST_TEST(d.subDict("boundaryField").subDict("anyPatch").get<double>("v") == 1000.0);
 }
 
 BOOST_AUTO_TEST_CASE(environmentVariablesAndVerbatim)
