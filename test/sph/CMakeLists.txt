@@ -4,11 +4,14 @@
 pcisph_add_test(NAME sphKernelTests SOURCES kernelTests.cpp LIBS pcisphCore LABELS unit cpu)
 target_include_directories(sphKernelTests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
+# OpenMP threads wait passively: on a loaded CI machine (more runnable threads than cores)
+# spinning barriers make small steps 20x slower.
 function(sph_backend_test name source)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
     return()
   endif()
   pcisph_add_test(NAME ${name}_cpu SOURCES ${source} LIBS pcisphSph LABELS unit cpu)
+  set_property(TEST ${name}_cpu APPEND PROPERTY ENVIRONMENT OMP_WAIT_POLICY=passive)
   if(PCISPH_HAVE_CUDA)
     pcisph_add_test(NAME ${name}_cuda SOURCES ${source} LIBS pcisphSph LABELS unit cuda)
     target_compile_definitions(${name}_cuda PRIVATE PCISPH_TEST_CUDA=1)

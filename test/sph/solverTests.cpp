@@ -1,0 +1,341 @@
+// Solver tests on small sets: lattice density = rho0 (mass calibration), PCISPH delta
+// against a hand computation, momentum conservation, removal of particles that leave the
+// domain, NaN reporting, save/restore, the stable time step.
+#define BOOST_TEST_MODULE sphSolver
+#include "SphTestSupport.hpp"
+
+#include <map>
+#include <random>
+
+#include "sph/kernels/SmoothingKernel.hpp"
+
+using namespace pcisph;
+using namespace pcisph::test;
+
+BOOST_TEST_GLOBAL_FIXTURE(RequireBackend);
+
+namespace {
+
+/// Whether particle i lies at least `margin` from every face of the box [lo, hi].
+bool interior(const ParticleSet& ps, std::size_t i, Vec3 lo, Vec3 hi, double margin, int dim)
+{
+    const Vec3 x = ps.position(i);
+    for (int a = 0; a < dim; ++a)
+        if (x[a] < lo[a] + margin || x[a] > hi[a] - margin) return false;
+    return true;
+}
+
+/// The Liu quartic, typed in again from physics.md in double precision.
+double liuW(double r, double h, int dim)
+{
+    const double R = r / h;
+    if (R >= 2) return 0;
+    const double a = dim == 2 ? 15 / (7 * M_PI * h * h) : 315 / (208 * M_PI * h * h * h);
+    return a * (2.0 / 3 - 9.0 / 8 * R * R + 19.0 / 24 * R * R * R - 5.0 / 32 * R * R * R * R);
+}
+double liuDW(double r, double h, int dim)
+{
+    const double R = r / h;
+    if (R >= 2) return 0;
+    const double a = dim == 2 ? 15 / (7 * M_PI * h * h) : 315 / (208 * M_PI * h * h * h);
+    return a / h * (-9.0 / 4 * R + 19.0 / 8 * R * R - 5.0 / 8 * R * R * R);
+}
+
+} // namespace
+
+BOOST_AUTO_TEST_CASE(interiorLatticeDensityIsRho0)
+{
+    // Mass calibration "lattice": m = rho0 / sum_j W_ij over a full lattice neighbourhood,
+    // self included, so an interior lattice particle has rho0 exactly (to float round-off).
+    for (const char* kernel : {"LiuQuartic", "cubicSpline", "WendlandC2"})
+        for (int dim : {2, 3})
+        {
+            const double dp = 0.01;
+            SphSettings s = testSettings(dim, dp, 1e-6, {0, 0, 0});
+            s.kernel = kernel;
+            ParticleSet ps;
+            ps.dimension = dim;
+            const int n = dim == 2 ? 16 : 9;
+            addLattice(ps, dim, dp, n, n, n, {0, 0, 0}, ParticleType::fluid);
+            auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+            ParticleSet out;
+            solver->download(out);
+            int checked = 0;
+            const Vec3 hi{(n - 1) * dp, (n - 1) * dp, (n - 1) * dp};
+            for (std::size_t i = 0; i < out.size(); ++i)
+            {
+                if (!interior(out, i, {0, 0, 0}, hi, 2.4 * s.h(), dim)) continue;
+                BOOST_TEST_INFO(kernel << " " << dim << "D particle " << out.id[i]);
+                BOOST_TEST(out.rho[i] == 1000.f, boost::test_tools::tolerance(2e-6f));
+                ++checked;
+            }
+            BOOST_TEST(checked > 0);
+            // a corner particle has a quarter (2D) or eighth (3D) of the neighbourhood (and
+            // the large self term)
+            for (std::size_t i = 0; i < out.size(); ++i)
+                if (out.id[i] == 0) BOOST_TEST(out.rho[i] < 0.7f * 1000.f);
+        }
+}
+
+BOOST_AUTO_TEST_CASE(volumeCalibrationHasTheDocumentedBias)
+{
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp, 1e-6, {0, 0, 0});
+    s.massCalibration = "volume";
+    ParticleSet ps;
+    ps.dimension = 2;
+    addLattice(ps, 2, dp, 16, 16, 1, {0, 0, 0}, ParticleType::fluid);
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    BOOST_TEST(solver->particleMass() == 1000 * dp * dp, boost::test_tools::tolerance(1e-12));
+    // rho = m sum W = rho0 dp^2 sum W: the quadrature error of the lattice sum
+    const double h = s.h();
+    const double sumW = liuW(0, h, 2) + 4 * liuW(dp, h, 2) + 4 * liuW(std::sqrt(2.0) * dp, h, 2) +
+                        4 * liuW(2 * dp, h, 2) + 8 * liuW(std::sqrt(5.0) * dp, h, 2);
+    ParticleSet out;
+    solver->download(out);
+    for (std::size_t i = 0; i < out.size(); ++i)
+        if (interior(out, i, {0, 0, 0}, {0.15, 0.15, 0}, 2.4 * h, 2))
+            BOOST_TEST(out.rho[i] == float(1000 * dp * dp * sumW), boost::test_tools::tolerance(2e-6f));
+}
+
+BOOST_AUTO_TEST_CASE(wallsCompleteTheNeighbourhood)
+{
+    // Fluid next to a wall of boundary particles on the same lattice, and boundary
+    // particles inside a thick wall, have rho0: the base density covers the boundary part.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp, 1e-6, {0, 0, 0});
+    ParticleSet ps = tank2D(dp, 14, 10, 4);
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    ParticleSet out;
+    solver->download(out);
+    int fluidChecked = 0, boundaryChecked = 0;
+    for (std::size_t i = 0; i < out.size(); ++i)
+    {
+        const Vec3 x = out.position(i);
+        if (out.isFluid(i) && x.y < 1.5 * dp && x.x > 4 * dp && x.x < 11 * dp)
+        {
+            BOOST_TEST(out.rho[i] == 1000.f, boost::test_tools::tolerance(2e-6f));
+            ++fluidChecked;
+        }
+        if (!out.isFluid(i) && std::abs(x.y) < 0.5 * dp && x.x > 4 * dp && x.x < 11 * dp)
+        {
+            BOOST_TEST(out.rho[i] == 1000.f, boost::test_tools::tolerance(2e-6f));
+            ++boundaryChecked;
+        }
+    }
+    BOOST_TEST(fluidChecked > 0);
+    BOOST_TEST(boundaryChecked > 0);
+}
+
+BOOST_AUTO_TEST_CASE(deltaMatchesAHandComputation)
+{
+    // delta = rho0^2 / (2 dt^2 m^2 sum_j |gradW_ij|^2) (sum gradW = 0 on a lattice), with the
+    // neighbours of an interior lattice particle at hByDp = 1.15 listed by hand:
+    // 2D: 4 at dp, 4 at sqrt2 dp, 4 at 2 dp, 8 at sqrt5 dp; 3D: 6, 12 at sqrt2, 8 at sqrt3,
+    // 6 at 2, 24 at sqrt5.
+    for (int dim : {2, 3})
+    {
+        const double dp = 0.01, dt = 5e-4, rho0 = 1000;
+        SphSettings s = testSettings(dim, dp, 1e-6, {0, 0, 0});
+        const double h = s.h();
+        struct Shell { int count; double r; };
+        const std::vector<Shell> shells = dim == 2
+            ? std::vector<Shell>{{4, 1}, {4, std::sqrt(2.0)}, {4, 2}, {8, std::sqrt(5.0)}}
+            : std::vector<Shell>{{6, 1}, {12, std::sqrt(2.0)}, {8, std::sqrt(3.0)}, {6, 2}, {24, std::sqrt(5.0)}};
+        double sumW = liuW(0, h, dim), sumGrad2 = 0;
+        for (const Shell& sh : shells)
+        {
+            sumW += sh.count * liuW(sh.r * dp, h, dim);
+            sumGrad2 += sh.count * std::pow(liuDW(sh.r * dp, h, dim), 2);
+        }
+        const double m = rho0 / sumW;
+        const double delta = rho0 * rho0 / (2 * dt * dt * m * m * sumGrad2);
+
+        ParticleSet ps;
+        ps.dimension = dim;
+        addLattice(ps, dim, dp, 6, 6, 6, {0, 0, 0}, ParticleType::fluid);
+        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+        BOOST_TEST(solver->particleMass() == m, boost::test_tools::tolerance(1e-5));
+        solver->step(dt);
+        BOOST_TEST(solver->pcisphDelta() == delta, boost::test_tools::tolerance(1e-5));
+        solver->step(2 * dt); // recomputed when dt changes
+        BOOST_TEST(solver->pcisphDelta() == delta / 4, boost::test_tools::tolerance(1e-5));
+    }
+}
+
+BOOST_AUTO_TEST_CASE(momentumIsConservedWithoutGravityAndWalls)
+{
+    for (const char* solverName : {"PCISPH", "WCSPH"})
+        for (const char* viscosity : {"laminar", "artificial"})
+            for (int dim : {2, 3})
+            {
+                const double dp = 0.01;
+                SphSettings s = testSettings(dim, dp, 1e-3, {0, 0, 0});
+                s.solver = solverName;
+                s.viscosity = viscosity;
+                s.artificialAlpha = 0.1;
+                s.soundSpeed = 10;
+                ParticleSet ps;
+                ps.dimension = dim;
+                const int n = dim == 2 ? 14 : 7;
+                addLattice(ps, dim, dp, n, n, n, {0, 0, 0}, ParticleType::fluid);
+                std::mt19937 rng(3);
+                std::normal_distribution<float> u(0, 0.2f);
+                for (std::size_t i = 0; i < ps.size(); ++i)
+                {
+                    ps.ux[i] = u(rng);
+                    ps.uy[i] = u(rng);
+                    if (dim == 3) ps.uz[i] = u(rng);
+                }
+                auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+                const double m = solver->particleMass();
+                ParticleSet out;
+                solver->download(out);
+                const Vec3 P0 = momentum(out, m);
+                double scale = 0;
+                for (std::size_t i = 0; i < out.size(); ++i) scale += m * norm(out.velocity(i));
+                double maxIterations = 0;
+                for (int step = 0; step < 40; ++step)
+                {
+                    const StepReport r = solver->step(2e-4);
+                    BOOST_REQUIRE(r.finite);
+                    maxIterations = std::max(maxIterations, double(r.iterations));
+                }
+                solver->download(out);
+                const Vec3 P = momentum(out, m);
+                // the state changed a lot (pressure acted), yet momentum did not
+                BOOST_TEST_INFO(solverName << " " << viscosity << " " << dim << "D: P0 " << P0 << " P " << P);
+                BOOST_TEST(norm(P - P0) < 2e-6 * scale);
+                double change = 0;
+                for (std::size_t i = 0; i < out.size(); ++i)
+                    change += m * norm(out.velocity(i) - ps.velocity(std::size_t(out.id[i])));
+                BOOST_TEST(change > 0.05 * scale);
+            }
+}
+
+BOOST_AUTO_TEST_CASE(particleLeavingTheDomainIsRemovedAndCounted)
+{
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp, 1e-6, {0, 0, 0});
+    s.domainGiven = true;
+    s.domainMin = {-0.1, -0.1, 0};
+    s.domainMax = {0.3, 0.3, 0};
+    ParticleSet ps;
+    ps.dimension = 2;
+    addLattice(ps, 2, dp, 8, 8, 1, {0, 0, 0}, ParticleType::fluid);
+    ps.push_back({0.25, 0.05, 0}, {20, 0, 0}, 0, 1000, ParticleType::fluid, 1000); // flies out
+    ps.push_back({0.5, 0.05, 0}, {0, 0, 0}, 0, 1000, ParticleType::fluid, 1001);   // starts outside
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    BOOST_TEST(solver->fluidCount() == 65u); // the one outside is dropped at the start
+    std::int64_t removed = 0;
+    for (int i = 0; i < 10; ++i)
+    {
+        const StepReport r = solver->step(1e-3);
+        BOOST_TEST(r.finite);
+        removed += r.removedParticles;
+    }
+    BOOST_TEST(removed == 1);
+    BOOST_TEST(solver->fluidCount() == 64u);
+    ParticleSet out;
+    solver->download(out);
+    BOOST_TEST(out.size() == 64u);
+    for (auto id : out.id) BOOST_TEST(id < 64);
+}
+
+BOOST_AUTO_TEST_CASE(nonFiniteStateIsReportedWithTheParticle)
+{
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    ParticleSet ps = tank2D(dp, 6, 6);
+    ps.ux[10] = std::numeric_limits<float>::quiet_NaN();
+    const std::int64_t badId = ps.id[10];
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    const StepReport r = solver->step(1e-4);
+    BOOST_TEST(!r.finite);
+    // The NaN velocity spreads to the neighbours through viscosity: all are reported.
+    const auto bad = solver->badParticles(3);
+    BOOST_TEST(bad.size() == 3u);
+    for (const auto& b : bad) BOOST_TEST(b.what.find("not finite") != std::string::npos);
+    bool found = false;
+    for (const auto& b : solver->badParticles(10000)) found |= b.id == badId;
+    BOOST_TEST(found);
+
+    ParticleSet good = tank2D(dp, 6, 6);
+    auto ok = makeParticleSolver(backendUnderTest(), s, good);
+    BOOST_TEST(ok->step(1e-4).finite);
+    BOOST_TEST(ok->badParticles(3).empty());
+}
+
+BOOST_AUTO_TEST_CASE(restoreStateUndoesSteps)
+{
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    auto solver = makeParticleSolver(backendUnderTest(), s, tank2D(dp, 8, 8));
+    solver->step(1e-3);
+    solver->saveState();
+    ParticleSet before, after;
+    solver->download(before);
+    for (int i = 0; i < 5; ++i) solver->step(1e-3);
+    solver->restoreState();
+    solver->download(after);
+    BOOST_TEST(before.x == after.x);
+    BOOST_TEST(before.uy == after.uy);
+    BOOST_TEST(before.id == after.id);
+    BOOST_TEST(before.p == after.p);
+}
+
+BOOST_AUTO_TEST_CASE(stableDeltaTFollowsTheCriteria)
+{
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp, 0, {0, -10, 0});
+    ParticleSet ps;
+    ps.dimension = 2;
+    addLattice(ps, 2, dp, 5, 5, 1, {0, 0, 0}, ParticleType::fluid, {2, 0, 0});
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    const double h = s.h();
+    // CFL: 0.4 h / 2 = 2.3e-3; force: 0.25 sqrt(h / 10) = 8.5e-3
+    BOOST_TEST(solver->stableDeltaT(0.4) == 0.4 * h / 2, boost::test_tools::tolerance(1e-6));
+    s.solver = "WCSPH";
+    s.soundSpeed = 20;
+    auto w = makeParticleSolver(backendUnderTest(), s, ps);
+    BOOST_TEST(w->stableDeltaT(0.4) == 0.4 * h / 22, boost::test_tools::tolerance(1e-6));
+}
+
+BOOST_AUTO_TEST_CASE(phaseTimesAccumulateOnlyWhenEnabled)
+{
+    const double dp = 0.01;
+    auto solver = makeParticleSolver(backendUnderTest(), testSettings(2, dp), tank2D(dp, 10, 10));
+    solver->step(1e-3);
+    for (const auto& [name, ms] : solver->phaseTimes()) BOOST_TEST(ms == 0.0);
+    solver->setPhaseTiming(true);
+    for (int i = 0; i < 3; ++i) solver->step(1e-3);
+    const auto t = solver->phaseTimes();
+    BOOST_TEST(t.size() == 6u);
+    double total = 0;
+    for (const auto& [name, ms] : t) total += ms;
+    BOOST_TEST(total > 0.0);
+    solver->resetPhaseTimes();
+    for (const auto& [name, ms] : solver->phaseTimes()) BOOST_TEST(ms == 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(badSettingsAreRejected)
+{
+    const double dp = 0.01;
+    ParticleSet ps = tank2D(dp, 4, 4);
+    SphSettings s = testSettings(2, dp);
+    s.kernel = "gaussian";
+    BOOST_CHECK_THROW(makeParticleSolver(backendUnderTest(), s, ps), InputError);
+    s = testSettings(2, dp);
+    ParticleSet noFluid;
+    noFluid.dimension = 2;
+    addLattice(noFluid, 2, dp, 4, 4, 1, {0, 0, 0}, ParticleType::boundary);
+    BOOST_CHECK_THROW(makeParticleSolver(backendUnderTest(), s, noFluid), InputError);
+    s.periodic = {true, false, false};
+    s.domainGiven = true;
+    s.domainMin = {0, 0, 0};
+    s.domainMax = {0.04, 0.1, 0}; // fewer than 3 cells of 2h along x
+    BOOST_CHECK_THROW(makeParticleSolver(backendUnderTest(), s, ps), InputError);
+    s = testSettings(2, dp, 1e-6, {0, 0, 0});
+    s.solver = "WCSPH"; // no gravity and no soundSpeed: c0 undefined
+    BOOST_CHECK_THROW(makeParticleSolver(backendUnderTest(), s, ps), InputError);
+}
