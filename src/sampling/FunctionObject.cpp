@@ -68,7 +68,7 @@ void writeScalar(std::ostream& os, double v)
     if (std::isnan(v))
         s << "nan";
     else
-        s << std::setprecision(8) << v;
+        s << std::setprecision(8) << v + 0.0; // no "-0"
     os << std::setw(15) << s.str();
 }
 
@@ -80,7 +80,7 @@ void writeVector(std::ostream& os, Vec3 v)
         if (std::isnan(v[a]))
             os << "nan";
         else
-            os << std::setprecision(8) << v[a];
+            os << std::setprecision(8) << v[a] + 0.0; // no "-0"
     }
     os << ')';
 }

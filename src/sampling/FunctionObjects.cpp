@@ -43,7 +43,7 @@ double readThreshold(const Dictionary& dict)
 std::string vectorText(Vec3 v)
 {
     std::ostringstream os;
-    os << std::setprecision(10) << v;
+    os << std::setprecision(10) << Vec3{v.x + 0.0, v.y + 0.0, v.z + 0.0}; // no "-0"
     return os.str();
 }
 

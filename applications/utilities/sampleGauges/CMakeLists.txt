@@ -1,0 +1,2 @@
+add_executable(sampleGauges sampleGauges.cpp)
+target_link_libraries(sampleGauges PRIVATE pcisphSampling pcisphSph pcisphIO pcisphCore pcisph_warnings)
