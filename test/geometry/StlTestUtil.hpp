@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -26,6 +27,8 @@ inline void writeStlBox(const std::string& file, Vec3 lo, Vec3 hi, int dropLast 
         tris.push_back({q[0], q[2], q[3]});
     }
     tris.resize(tris.size() - dropLast);
+    const std::filesystem::path parent = std::filesystem::path(file).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
     std::ofstream os(file);
     os.precision(17);
     os << "solid box\n";
