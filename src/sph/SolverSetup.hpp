@@ -24,6 +24,10 @@ struct LatticePrototype
     Vec3 sumGradW;        ///< sum_j grad_i W_ij, 1/m^(D+1) (zero by symmetry)
     double sumGradW2 = 0; ///< sum_j grad_i W_ij . grad_i W_ij, 1/m^(2D+2)
     int neighbours = 0;   ///< j != i inside the support
+    /// The second moment of the Morris viscous sum, -sum_j V_j min(dW/dr, 0)/r x_j^2
+    /// r^2/(r^2 + 0.01 h^2) with V_j = 1/sum W (the calibrated volume): 1 for an exact
+    /// Laplacian, 0.947 on the 2D lattice at hByDp 1.15 (only 20 neighbours).
+    double viscousMoment = 0;
 };
 
 inline LatticePrototype latticePrototype(const SmoothingKernel& kernel, int dimension, double dp)
@@ -45,7 +49,11 @@ inline LatticePrototype latticePrototype(const SmoothingKernel& kernel, int dime
                 const Vec3 grad = (double(kernel.dWdr(float(d))) / d) * r;
                 proto.sumGradW = proto.sumGradW + grad;
                 proto.sumGradW2 += dot(grad, grad);
+                const double h = kernel.h;
+                proto.viscousMoment -= std::min(double(kernel.dWdr(float(d))), 0.0) / d * r.x * r.x *
+                                       d * d / (d * d + 0.01 * h * h);
             }
+    proto.viscousMoment /= proto.sumW;
     return proto;
 }
 
@@ -196,13 +204,17 @@ inline CellGrid makeCellGrid(const SphSettings& s, const ParticleSet& ps)
 }
 
 /// The physics constants on the device.
-inline SphConstants makeConstants(const SphSettings& s, double m, double c0)
+inline SphConstants makeConstants(const SphSettings& s, double m, double c0,
+                                  const LatticePrototype& proto)
 {
     SphConstants k;
     k.kernel = SmoothingKernel(kernelTypeFromName(s.kernel), s.dimension, float(s.h()));
     k.m = float(m);
     k.rho0 = float(s.rho0);
-    k.nu = float(s.nu);
+    // The Morris sum is scaled so that it gives nu exactly on the initial lattice: its
+    // discrete second moment falls short of the continuous one (5% at hByDp 1.15 in 2D),
+    // which would show as a 5% too fast Poiseuille flow at any resolution.
+    k.nu = float(s.nu / proto.viscousMoment);
     k.support2 = k.kernel.support() * k.kernel.support();
     k.eta2 = float(0.01 * s.h() * s.h());
     k.W0 = k.kernel.W(0.f);

@@ -48,7 +48,7 @@ public:
         proto_ = latticePrototype(kernel, s_.dimension, s_.dp);
         m_ = calibratedMass(s_, proto_);
         c0_ = soundSpeedOf(s_, initial);
-        k_ = makeConstants(s_, m_, c0_);
+        k_ = makeConstants(s_, m_, c0_, proto_);
         width_ = initialListWidth(proto_);
         upload(initial);
 
@@ -153,6 +153,8 @@ public:
         if (maxSpeed_ > 0) dt = std::min(dt, maxCo * h / maxSpeed_);
         if (maxAcc_ > 0) dt = std::min(dt, 0.25 * std::sqrt(h / maxAcc_));
         if (s_.solver == "WCSPH") dt = std::min(dt, maxCo * h / (c0_ + maxSpeed_));
+        // Explicit viscous diffusion (Morris et al. 1997): dt <= 0.125 h^2 / nu.
+        if (s_.viscosity == "laminar" && s_.nu > 0) dt = std::min(dt, 0.125 * h * h / s_.nu);
         return dt;
     }
 
