@@ -23,3 +23,5 @@ sph_backend_test(sphNeighbourTests neighbourTests.cpp)
 sph_backend_test(sphSolverTests solverTests.cpp)
 sph_backend_test(sphHydrostaticTests hydrostaticTests.cpp)
 sph_backend_test(sphPoiseuilleTests poiseuilleTests.cpp)
+
+pcisph_add_test(NAME sphSettingsTests SOURCES settingsTests.cpp LIBS pcisphSph LABELS unit cpu)
