@@ -713,6 +713,8 @@ void Dictionary::remove(const std::string& keyword)
              es.end());
 }
 
+std::vector<std::string> Dictionary::includedFiles() const { return impl_->includes; }
+
 std::string Dictionary::toString() const
 {
     std::ostringstream os;

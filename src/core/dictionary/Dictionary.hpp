@@ -108,6 +108,10 @@ public:
     void set(const std::string& keyword, const std::string& valueText);
     void remove(const std::string& keyword);
 
+    /// The files read through #include, #includeEtc and #includeFunc, in reading order, named
+    /// as in messages (top-level dictionaries only; empty for sub-dictionaries).
+    std::vector<std::string> includedFiles() const;
+
     /// Writes the expanded dictionary in OpenFOAM syntax (as foamDictionary -expand).
     std::string toString() const;
 
