@@ -23,5 +23,6 @@ sph_backend_test(sphNeighbourTests neighbourTests.cpp)
 sph_backend_test(sphSolverTests solverTests.cpp)
 sph_backend_test(sphHydrostaticTests hydrostaticTests.cpp)
 sph_backend_test(sphPoiseuilleTests poiseuilleTests.cpp)
+sph_backend_test(sphDamBreakTests damBreakTests.cpp)
 
 pcisph_add_test(NAME sphSettingsTests SOURCES settingsTests.cpp LIBS pcisphSph LABELS unit cpu)
