@@ -420,6 +420,7 @@ void printSummary(std::ostream& os, const BlockSpec& s, const BlockResult& res)
            << " = " << format(m) << ", rho0 volume = " << format(mv) << " ("
            << std::showpos << format(100 * (m - mv) / mv) << std::noshowpos << "%)\n";
     }
+    for (const auto& n : s.notes) os << "Note: " << n << "\n";
     for (const auto& w : res.warnings) os << "Warning: " << w << "\n";
 }
 

@@ -89,9 +89,11 @@ struct BlockSpec
     bool wcsph = false;         ///< the solver is WCSPH: hydrostatic density from Tait
     double soundSpeed = 0;      ///< c0, m/s; 0: 10 sqrt(2 |g| H) per region
     std::string file;           ///< the dictionary, for messages
+    std::vector<std::string> notes; ///< defaults taken for absent case files (printed)
 };
 
-/// Reads <caseDir>/system/blockParticlesDict (or `dictFile` when not empty), with rho0 from
+/// Reads <caseDir>/system/blockParticlesDict (or `dictFile`, relative to the case, when not
+/// empty), with rho0 from
 /// constant/transportProperties, g from constant/g, hByDp from system/sphSchemes and the
 /// solver from system/sphSolution (all optional but g for hydrostatic regions). Bad input
 /// throws InputError naming the file, line and region.

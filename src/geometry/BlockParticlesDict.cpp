@@ -229,7 +229,8 @@ BlockSpec readBlockSpec(const std::string& caseDirName, const std::string& dictF
 {
     const fs::path caseDir = caseDirName;
     BlockSpec s;
-    const fs::path file = dictFile.empty() ? caseDir / "system" / "blockParticlesDict" : fs::path(dictFile);
+    fs::path file = dictFile.empty() ? caseDir / "system" / "blockParticlesDict" : fs::path(dictFile);
+    if (file.is_relative() && !dictFile.empty()) file = caseDir / file;
 
     // The case's other dictionaries, each optional.
     const fs::path transport = caseDir / "constant" / "transportProperties";
@@ -237,6 +238,8 @@ BlockSpec readBlockSpec(const std::string& caseDirName, const std::string& dictF
         const Dictionary t = Dictionary::read(transport);
         s.rho0 = t.get<double>("rho0");
         if (!(s.rho0 > 0)) t.error("rho0", "rho0 must be positive");
+    } else {
+        s.notes.push_back(transport.string() + " not found: rho0 = 1000 kg/m3");
     }
     const fs::path schemes = caseDir / "system" / "sphSchemes";
     if (fs::exists(schemes)) {

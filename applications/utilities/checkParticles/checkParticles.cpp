@@ -16,9 +16,7 @@
 namespace fs = std::filesystem;
 using namespace pcisph;
 
-static const char* const usage = R"(Usage: checkParticles [-case DIR] [-time T | -latestTime]
-
-Checks <time>/particles.vtu (default: the latest time) and prints: particle counts by
+static const char* const usage = R"(Checks <time>/particles.vtu (default: the latest time) and prints: particle counts by
 type, the bounding box, the minimum particle distance (pairs closer than dp/2 are errors),
 neighbour-count histograms (within 2h, self included) of fluid and boundary particles,
 NaN or infinite values, particles outside the `domain { min (..); max (..); }` of

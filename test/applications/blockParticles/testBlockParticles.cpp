@@ -77,6 +77,15 @@ BOOST_AUTO_TEST_CASE(dryRunWritesNothing)
     BOOST_TEST(!fs::exists(c.dir / "0"));
     BOOST_TEST(!fs::exists(c.dir / "particles.vtu.series"));
     requireMessage(c.out, "fluid:     45");
+    // -dict names another dictionary (relative to the case); rho0 comes from the case.
+    writeText(c.dir / "system" / "otherDict", readText(c.dir / "system" / "blockParticlesDict"));
+    fs::remove(c.dir / "system" / "blockParticlesDict");
+    writeText(c.dir / "constant" / "transportProperties",
+              "FoamFile { format ascii; class dictionary; object transportProperties; }\n"
+              "rho0 [1 -3 0 0 0 0 0] 997.5;\nnu [0 2 -1 0 0 0 0] 1e-06;\n");
+    BOOST_TEST_REQUIRE(c.run("blockParticles", "-dict system/otherDict -dryRun") == 0, c.out);
+    requireMessage(c.out, "particle mass: 9.975 kg/m");
+    BOOST_TEST(!fs::exists(c.dir / "0"));
 }
 
 BOOST_AUTO_TEST_CASE(sameInputSameBytes)
