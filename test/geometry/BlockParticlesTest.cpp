@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <set>
 
 #include "StlTestUtil.hpp"
@@ -254,6 +255,59 @@ BOOST_AUTO_TEST_CASE(curvedShapesFirstLayerOnTheSurface)
         BOOST_TEST(minSelfDistance(b) >= 0.5 * dp - 1e-6);
         for (const Vec3& p : f) BOOST_TEST(sphere->signedDistance(p) >= -1e-6);
         BOOST_TEST(minDistance(f, b) >= 0.5 * dp - 1e-6);
+    }
+}
+
+BOOST_AUTO_TEST_CASE(cylinderWedgeAndRoundTankLayers)
+{
+    // For each shape: every boundary particle in the solid within (layers-1) dp of the
+    // surface, the surface covered by first-layer particles (no hole wider than dp), no two
+    // particles closer than dp/2, and no fluid in the solid or closer than dp/2 to it.
+    const double dp = 0.05;
+    struct Case
+    {
+        std::shared_ptr<const Shape> shape;
+        SolidSide side;
+        Bounds water;
+    };
+    const std::vector<Case> cases = {
+        {std::make_shared<CylinderShape>(Vec3{0.3, 0.5, 0.05}, Vec3{0.7, 0.6, 0.43}, 0.17, 3),
+         SolidSide::inside, {{0, 0, 0}, {1, 1, 0.8}}},
+        {std::make_shared<PolygonShape>(std::vector<PolygonShape::Point2>{{0.2, 0}, {0.8, 0}, {0.8, 0.37}},
+                                        3, 1, 0.13, 0.71),
+         SolidSide::inside, {{0, 0, 0}, {1, 1, 0.8}}},
+        {std::make_shared<CylinderShape>(Vec3{0.5, 0.5, 0}, Vec3{0.5, 0.5, 0.9}, 0.41, 3),
+         SolidSide::outside, {{0, 0, 0}, {1, 1, 0.6}}},
+    };
+    std::mt19937 rng(7);
+    for (const Case& k : cases) {
+        BlockSpec s = spec(3, dp);
+        s.regions.push_back(fluidBox("water", k.water.min, k.water.max, 3));
+        s.regions.push_back(boundary("solid", k.shape, k.side, 3));
+        const BlockResult r = generateParticles(s);
+        const auto b = positions(r.particles, ParticleType::boundary);
+        const auto f = positions(r.particles, ParticleType::fluid);
+        const double sign = k.side == SolidSide::inside ? -1 : 1; // depth = sign * sd
+        std::vector<Vec3> surface;
+        for (const Vec3& p : b) {
+            const double depth = sign * k.shape->signedDistance(p);
+            BOOST_TEST(depth >= -1e-6);
+            BOOST_TEST(depth <= 2 * dp + 1e-6);
+            if (std::abs(depth) < 1e-6) surface.push_back(p);
+        }
+        const Bounds bb = k.shape->bounds();
+        std::uniform_real_distribution<double> ux(bb.min.x, bb.max.x), uy(bb.min.y, bb.max.y),
+            uz(bb.min.z, bb.max.z);
+        for (int i = 0; i < 400; ++i) {
+            const Vec3 q = k.shape->closestPoint({ux(rng), uy(rng), uz(rng)});
+            double m = 1e300;
+            for (const Vec3& p : surface) m = std::min(m, norm(p - q));
+            BOOST_TEST(m < dp, "hole at " << q << " of a " << k.shape->typeName());
+        }
+        BOOST_TEST(minSelfDistance(b) >= 0.5 * dp - 1e-6);
+        for (const Vec3& p : f) BOOST_TEST(sign * k.shape->signedDistance(p) <= -0.5 * dp + 1e-6);
+        BOOST_TEST(minDistance(f, b) >= 0.5 * dp - 1e-6);
+        BOOST_TEST(f.size() > 100u);
     }
 }
 
