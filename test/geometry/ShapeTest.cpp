@@ -107,6 +107,37 @@ BOOST_AUTO_TEST_CASE(stlCubeMatchesBox)
     std::filesystem::remove(file);
 }
 
+BOOST_AUTO_TEST_CASE(nonConvexStlMatchesExtrudedPolygon)
+{
+    // An L-shaped prism: concave edges and vertices, where a normal-based sign can fail.
+    const std::vector<std::array<double, 2>> l{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+    const auto file = std::filesystem::temp_directory_path() / "pcisph_shape_l.stl";
+    test::writeStl(file.string(), test::extrudedPolygon(l, 0, 1));
+    const StlShape stl(file.string());
+    std::vector<PolygonShape::Point2> v;
+    for (const auto& p : l) v.push_back({p[0], p[1]});
+    const PolygonShape prism(v, 3, 2, 0, 1);
+    BOOST_TEST(stl.volume() == 3.0, boost::test_tools::tolerance(1e-9));
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-0.5, 2.5), w(-0.5, 1.5);
+    int wrongSign = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const Vec3 p{u(rng), u(rng), w(rng)};
+        const double a = stl.signedDistance(p), b = prism.signedDistance(p);
+        BOOST_TEST(std::abs(a) == std::abs(b), boost::test_tools::tolerance(1e-6));
+        wrongSign += (a < 0) != (b < 0);
+    }
+    // Near the concave edge x = y = 1 and the concave corner points.
+    for (double d : {0.01, 0.1, 0.3})
+        for (double z : {0.0, 0.5, 1.0, 1.2, -0.2}) {
+            const Vec3 in{1 - d, 1 - d, z}, out{1 + d, 1 + d, z};
+            wrongSign += (stl.signedDistance(in) < 0) != (prism.signedDistance(in) < 0);
+            wrongSign += (stl.signedDistance(out) < 0) != (prism.signedDistance(out) < 0);
+        }
+    BOOST_TEST(wrongSign == 0);
+    std::filesystem::remove(file);
+}
+
 BOOST_AUTO_TEST_CASE(openStlRejected)
 {
     const auto file = std::filesystem::temp_directory_path() / "pcisph_shape_open.stl";

@@ -42,4 +42,41 @@ inline void writeStlBox(const std::string& file, Vec3 lo, Vec3 hi, int dropLast 
     os << "endsolid box\n";
 }
 
+/// Writes triangles (outward, counter-clockwise seen from outside) as an ASCII STL.
+inline void writeStl(const std::string& file, const std::vector<std::array<Vec3, 3>>& tris)
+{
+    const std::filesystem::path parent = std::filesystem::path(file).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    std::ofstream os(file);
+    os.precision(17);
+    os << "solid s\n";
+    for (const auto& t : tris) {
+        const Vec3 n = cross(t[1] - t[0], t[2] - t[0]);
+        const Vec3 u = n / norm(n);
+        os << "facet normal " << u.x << ' ' << u.y << ' ' << u.z << "\n outer loop\n";
+        for (const Vec3& v : t) os << "  vertex " << v.x << ' ' << v.y << ' ' << v.z << "\n";
+        os << " endloop\nendfacet\n";
+    }
+    os << "endsolid s\n";
+}
+
+/// The polygon (x y) (counter-clockwise, star-shaped about its first vertex) extruded over
+/// z in [z0, z1], as triangles.
+inline std::vector<std::array<Vec3, 3>> extrudedPolygon(const std::vector<std::array<double, 2>>& v,
+                                                       double z0, double z1)
+{
+    std::vector<std::array<Vec3, 3>> t;
+    const std::size_t n = v.size();
+    auto at = [&](std::size_t i, double z) { return Vec3{v[i % n][0], v[i % n][1], z}; };
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+        t.push_back({at(0, z1), at(i, z1), at(i + 1, z1)});     // top, normal +z
+        t.push_back({at(0, z0), at(i + 1, z0), at(i, z0)});     // bottom, normal -z
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        t.push_back({at(i, z0), at(i + 1, z0), at(i + 1, z1)});
+        t.push_back({at(i, z0), at(i + 1, z1), at(i, z1)});
+    }
+    return t;
+}
+
 } // namespace pcisph::test
