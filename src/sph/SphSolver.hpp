@@ -2,6 +2,21 @@
 // any Thrust backend. Written once; each backend instantiates it in its own translation
 // unit (src/backends/omp/instantiate.cpp, src/backends/cuda/instantiate.cu). The Backend
 // type supplies Vector<T>, policy(), synchronize(), description() and Timer.
+//
+// Choices the paper leaves open (see also the functors of sph/physics/SphFunctors.hpp):
+// - Mass: m = rho0 / sum_j W_ij over a full lattice neighbourhood (self included), so an
+//   interior lattice particle has rho0 exactly (massCalibration volume: m = rho0 dp^D).
+// - Convergence: the error is taken over fluid particles only, as |rho* - rho0| / rho0
+//   where the particle carries pressure and the compression alone where p is clamped at
+//   zero (a free surface: its density deficit is the truncated kernel, not an error).
+//   Boundary particles get pressure but do not decide convergence; a wall that is pushed
+//   into shows as compression of the fluid beside it, which does.
+// - The pressure force uses the densities at the start of the step (eq. 1 at the current
+//   positions), p from the predicted densities; p starts at 0 every step (physics.md).
+// - Particles outside the domain are compacted away right after the step that took them
+//   there (they sort behind every cell), so the grid never sees them.
+// - NaN particles are not removed: they stay in cell 0 (no neighbour finds them) and are
+//   reported by StepReport::finite and badParticles().
 #pragma once
 
 #include <algorithm>
