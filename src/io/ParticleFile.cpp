@@ -31,6 +31,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkSmartPointer.h>
+#include <vtkTypeInt32Array.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
@@ -513,18 +514,23 @@ void writeParticles(const fs::path& file, const ParticleSet& particles)
     points->SetData(xyz);
     grid->SetPoints(points);
 
-    // One VTK_VERTEX per particle: connectivity 0..n-1, offsets 0..n.
-    auto offsets = vtkSmartPointer<vtkIdTypeArray>::New();
-    auto connectivity = vtkSmartPointer<vtkIdTypeArray>::New();
-    offsets->SetNumberOfValues(n + 1);
-    connectivity->SetNumberOfValues(n);
-    for (vtkIdType i = 0; i < n; ++i) {
-        offsets->SetValue(i, i);
-        connectivity->SetValue(i, i);
-    }
-    offsets->SetValue(n, n);
+    // One VTK_VERTEX per particle: connectivity 0..n-1, offsets 0..n, in 32 bits when the
+    // count allows (half the memory to fill and to compress).
     auto cells = vtkSmartPointer<vtkCellArray>::New();
-    cells->SetData(offsets, connectivity);
+    auto fillCells = [&](auto offsets, auto connectivity) {
+        offsets->SetNumberOfValues(n + 1);
+        connectivity->SetNumberOfValues(n);
+        auto* o = offsets->GetPointer(0);
+        auto* c = connectivity->GetPointer(0);
+        for (vtkIdType i = 0; i < n; ++i) o[i] = c[i] = decltype(+*c)(i);
+        o[n] = decltype(+*o)(n);
+        cells->SetData(offsets, connectivity);
+    };
+    const bool small = n < vtkIdType(std::numeric_limits<std::int32_t>::max());
+    if (small)
+        fillCells(vtkSmartPointer<vtkTypeInt32Array>::New(), vtkSmartPointer<vtkTypeInt32Array>::New());
+    else
+        fillCells(vtkSmartPointer<vtkIdTypeArray>::New(), vtkSmartPointer<vtkIdTypeArray>::New());
     grid->SetCells(VTK_VERTEX, cells);
 
     vtkPointData* pd = grid->GetPointData();
@@ -552,7 +558,10 @@ void writeParticles(const fs::path& file, const ParticleSet& particles)
     // Level 1: about as small as the default for particle data and several times faster.
     writer->SetCompressionLevel(1);
     writer->SetHeaderTypeToUInt64(); // blocks of more than 4 GB stay addressable
-    if (n < std::numeric_limits<std::int32_t>::max()) writer->SetIdTypeToInt32();
+    // zlib allocates and clears its state for every block: 1 MB blocks instead of VTK's
+    // 32 kB make that 32 times rarer (a fresh process wrote 1M particles 5x slower).
+    writer->SetBlockSize(std::size_t(1) << 20);
+    if (small) writer->SetIdTypeToInt32();
     const int ok = writer->Write();
     if (!ok || writer->GetErrorCode() != vtkErrorCode::NoError) {
         const unsigned long code = writer->GetErrorCode();
