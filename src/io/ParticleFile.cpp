@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -69,13 +70,17 @@ private:
 };
 vtkStandardNewMacro(CapturingOutputWindow);
 
+/// Serialises the captures: the output window is one per process, so two threads reading or
+/// writing at once would otherwise restore each other's (deleted) windows.
+std::mutex vtkMessageMutex;
+
 /// Installs a CapturingOutputWindow for its lifetime and restores the previous one. VTK 9
 /// also logs each error through vtkLogger straight to stderr; that is switched off meanwhile.
 class VtkMessageCapture
 {
 public:
     VtkMessageCapture()
-        : previous_(vtkOutputWindow::GetInstance()),
+        : lock_(vtkMessageMutex), previous_(vtkOutputWindow::GetInstance()),
           stderrVerbosity_(vtkLogger::GetCurrentVerbosityCutoff())
     {
         previous_->Register(nullptr);
@@ -113,6 +118,7 @@ public:
     bool anyError() const { return !window_->errors().empty(); }
 
 private:
+    std::lock_guard<std::mutex> lock_;
     vtkOutputWindow* previous_;
     vtkLogger::Verbosity stderrVerbosity_;
     vtkNew<CapturingOutputWindow> window_;

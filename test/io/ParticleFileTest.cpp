@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -345,6 +346,33 @@ BOOST_AUTO_TEST_CASE(missingOrWrongArraysAreInputErrors)
     requireInputError([&] { readParticles(dir / "noTime.vtu"); }, {"noTime.vtu", "missing field-data value 'TimeValue'"});
     writeFlawed(dir / "pts64.vtu", Flaw::pointsFloat64);
     requireInputError([&] { readParticles(dir / "pts64.vtu"); }, {"pts64.vtu", "Points are Float64, expected Float32"});
+}
+
+BOOST_AUTO_TEST_CASE(concurrentReadsAndFailuresDoNotInterfere)
+{
+    // VTK's message window is one per process: good and bad reads on several threads at
+    // once must each give their own answer (and not crash).
+    const fs::path dir = scratch("threads");
+    const ParticleSet written = sample(2000);
+    writeParticles(dir / "good.vtu", written);
+    spit(dir / "bad.vtu", "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\">\n<UnstructuredGrid><Piece "
+                          "NumberOfPoints=\"3\" NumberOfCells=\"3\"></Piece></UnstructuredGrid>\n</VTKFile>\n");
+    std::vector<int> good(4, 0), bad(4, 0);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            for (int k = 0; k < 5; ++k) {
+                if (readParticles(dir / "good.vtu").id == written.id) ++good[t];
+                try {
+                    readParticles(dir / "bad.vtu");
+                } catch (const InputError&) {
+                    ++bad[t];
+                }
+            }
+        });
+    for (auto& th : threads) th.join();
+    BOOST_TEST(good == std::vector<int>(4, 5), boost::test_tools::per_element());
+    BOOST_TEST(bad == std::vector<int>(4, 5), boost::test_tools::per_element());
 }
 
 BOOST_AUTO_TEST_SUITE_END()
