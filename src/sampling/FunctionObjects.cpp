@@ -177,7 +177,7 @@ public:
         dict.checkKeywords(withCommon({"direction", "origin", "linkDistance", "stripWidth"}));
         settings_.direction = readDirection(dict, "direction", {1, 0, 0});
         settings_.origin = dict.getOrDefault<Vec3>("origin", {0, 0, 0});
-        settings_.linkDistance = dict.getOrDefault<double>("linkDistance", 1.5 * context.dp);
+        settings_.linkDistance = dict.getOrDefault<double>("linkDistance", 2.0 * context.h);
         if (!(settings_.linkDistance > 0))
             dict.error("linkDistance", "linkDistance must be a positive length in metres");
         settings_.stripWidth = dict.getOrDefault<double>("stripWidth", 2.0 * context.h);

@@ -164,7 +164,7 @@ InterfaceHeight ParticleSampler::interfaceHeight(Vec3 location, Vec3 up) const
 SurgeFront ParticleSampler::surgeFront(const SurgeFrontSettings& settings) const
 {
     const ParticleSet& ps = *particles_;
-    const double link = settings.linkDistance > 0 ? settings.linkDistance : 1.5 * context_.dp;
+    const double link = settings.linkDistance > 0 ? settings.linkDistance : 2.0 * context_.h;
     const double strip = settings.stripWidth > 0 ? settings.stripWidth : 2.0 * context_.h;
     const Vec3 dir = normalised(settings.direction);
     const Vec3 upward = up();

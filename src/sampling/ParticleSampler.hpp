@@ -53,7 +53,7 @@ struct SurgeFrontSettings
 {
     Vec3 direction{1, 0, 0}; ///< direction of the flow (normalised when used)
     Vec3 origin{0, 0, 0};    ///< front and height are measured from here, m
-    double linkDistance = 0; ///< fluid particles closer than this belong to one body, m (0: 1.5 dp)
+    double linkDistance = 0; ///< fluid particles closer than this belong to one body, m (0: the kernel support 2h)
     double stripWidth = 0;   ///< width of the strip next to the wall for the column height, m (0: 2h)
 };
 
@@ -94,7 +94,10 @@ public:
     InterfaceHeight interfaceHeight(Vec3 location, Vec3 up) const;
 
     /// Front and column height of the main body: fluid particles are linked when closer than
-    /// linkDistance; the largest connected body is the main one, the others (splashes
+    /// linkDistance (default the kernel support 2h: a particle farther than that from every
+    /// particle of the body no longer interacts with it; 1.5 dp, the lattice diagonal with
+    /// some slack, cut the thin tongue at the tip of a 2D front into pieces and made the
+    /// front jump back); the largest connected body is the main one, the others (splashes
     /// detached from it, the paper's rule) are ignored. front = max over the main body of
     /// (x - origin).direction; the wall is at the rearmost particle of the main body along
     /// the direction, and columnHeight = max of (x - origin).up over the main-body particles
