@@ -106,8 +106,11 @@ void printHistogram(std::ostream& os, const char* what, const std::map<int, std:
         os << "    none\n";
         return;
     }
-    std::size_t maxCount = 0;
-    for (const auto& [k, c] : h) maxCount = std::max(maxCount, c);
+    std::size_t maxCount = 0, total = 0;
+    double sum = 0;
+    for (const auto& [k, c] : h) maxCount = std::max(maxCount, c), total += c, sum += double(k) * double(c);
+    os << "    min " << h.begin()->first << ", mean " << sum / double(total) << ", max "
+       << h.rbegin()->first << "\n";
     for (const auto& [k, c] : h) {
         const int bar = int(std::lround(40.0 * double(c) / double(maxCount)));
         os << "    " << std::setw(4) << k << " " << std::setw(10) << c << " "
