@@ -34,7 +34,14 @@ class TimeControl
 public:
     /// Reads <caseDir>/system/controlDict (every key of case-format.md, checked: a wrong
     /// value or an unknown keyword is an InputError naming file and line) and resolves
-    /// startFrom against the time directories present.
+    /// startFrom against the time directories present: firstTime the oldest, startTime the
+    /// directory of that value (missing: InputError), latestTime the newest one holding a
+    /// particles.vtu (else the newest). Required: endTime, deltaT, writeInterval (and
+    /// startTime with startFrom startTime). Defaults as OpenFOAM: startFrom latestTime,
+    /// stopAt endTime, writeControl timeStep, purgeWrite 0, timeFormat general,
+    /// timePrecision 6, runTimeModifiable yes, adjustTimeStep no. writeFormat,
+    /// writePrecision and writeCompression are accepted (and checked) for OpenFOAM
+    /// controlDicts; particle files are always compressed binary.
     explicit TimeControl(const std::filesystem::path& caseDir);
 
     const std::filesystem::path& caseDir() const { return caseDir_; }
@@ -80,6 +87,9 @@ public:
     double limitDeltaT(double wanted) const;
 
     /// Takes a step of dt (s): advances the time and the index, and decides writeTime().
+    /// The time is start + n dt from the count while dt stays the same, and snaps exactly
+    /// onto endTime and adjustableRunTime write times (k writeInterval) it lands within
+    /// 1e-6 dt of. endTime is always a write time (but for stopAt noWriteNow).
     void advance(double dt);
     /// True while the run should go on (time < endTime, no stop requested).
     bool running() const;
