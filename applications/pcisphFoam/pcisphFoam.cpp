@@ -170,8 +170,9 @@ int main(int argc, char** argv)
         TimeStepControl dtControl(timeStepSettings(runTime, settings));
         StopSignals::install();
 
-        auto writeState = [&](const ParticleSet& state) {
+        auto writeState = [&](ParticleSet& state) {
             const std::string name = runTime.timeName();
+            state.time = runTime.value();
             writeParticles(caseDir / name / "particles.vtu", state);
             series.add(name, runTime.value());
             for (const fs::path& old : runTime.purgeList()) {

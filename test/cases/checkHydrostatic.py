@@ -1,5 +1,5 @@
-"""Hydrostatic tank: the pressure at the probes settles to rho g d (within 5%), the particles
-stay at rest, no particle is lost, and every written file opens in meshio."""
+"""Hydrostatic tank: the pressure at the probes settles to rho g d (within 5%, mean over the
+second half of the run), the particles stay nearly at rest, no particle is lost, and every written file opens in meshio."""
 import json, math, os, sys
 
 import meshio
@@ -31,7 +31,10 @@ start = sorted(os.listdir(pdir))[0]
 rows = [l.split() for l in open(os.path.join(pdir, start, "p")) if not l.startswith("#")]
 locs = [l for l in open(os.path.join(pdir, start, "p")) if l.startswith("# Probe")]
 ys = [float(l.split("(")[1].split()[1]) for l in locs]
-final = [float(v) for v in rows[-1][1:]]
+# PCISPH pressure fluctuates step to step around the hydrostatic value; the settled
+# pressure is the mean over the second half of the run.
+half = rows[len(rows) // 2:]
+final = [sum(float(r[k]) for r in half) / len(half) for k in range(1, len(ys) + 1)]
 ok = True
 for y, p in zip(ys, final):
     expect = rho0 * g * (surface - y)
