@@ -112,6 +112,12 @@ lt="$top/bin/listTimes"
 same "listTimes: numeric order, no 0" "$("$lt" -case "$l" | tr '\n' ' ')" "0.05 0.1 0.25 1 2 10 "
 same "listTimes -withZero" "$("$lt" -case "$l" -withZero | tr '\n' ' ')" "0 0.05 0.1 0.25 1 2 10 "
 same "listTimes -latestTime" "$("$lt" -case "$l" -latestTime)" "10"
+same "listTimes -time ranges and a value" "$("$lt" -case "$l" -time '0.1:0.25, 2' | tr '\n' ' ')" "0.1 0.25 2 "
+same "listTimes -time open ranges" "$("$lt" -case "$l" -withZero -time ':0.05,9:' | tr '\n' ' ')" "0 0.05 10 "
+same "listTimes -time: a single value selects the closest" "$("$lt" -case "$l" -time 0.3)" "0.25"
+err=$("$lt" -case "$l" -time 0.1:x 2>&1); status=$?
+check "listTimes -time with a bad range fails" test $status -ne 0
+same "listTimes -time names the bad range" "$err" "listTimes: option -time: '0.1:x' is not a time or a range (expected e.g. '0.1:0.5,0.7', ':0.5', '0.5:')"
 same "listTimes in the case folder" "$(cd "$l" && "$lt" | head -n 1)" "0.05"
 "$lt" -case "$l" -latestTime -rm > /dev/null
 check "listTimes -latestTime -rm removes the latest only" test ! -e "$l/10" -a -d "$l/2"
