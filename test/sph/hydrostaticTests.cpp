@@ -78,6 +78,13 @@ Settled settle(const std::string& solverName, double endTime)
     return out;
 }
 
+/// The PCISPH tank after 1 s, computed once for both test cases.
+const Settled& pcisphSettled()
+{
+    static const Settled r = settle("PCISPH", 1.0);
+    return r;
+}
+
 /// rho0 g d at the mean height of a lattice row; the surface lies half a spacing above the
 /// top row (the top particles carry the volume up to it).
 double hydrostatic(int row) { return 1000 * g * ((ny + 0.5) * dp - row * dp); }
@@ -86,7 +93,7 @@ double hydrostatic(int row) { return 1000 * g * ((ny + 0.5) * dp - row * dp); }
 
 BOOST_AUTO_TEST_CASE(pcisphTankSettlesToHydrostaticPressure)
 {
-    const Settled r = settle("PCISPH", 1.0);
+    const Settled& r = pcisphSettled();
     BOOST_TEST(r.fluid == std::size_t(nx * ny));
     BOOST_TEST(!r.throughWall);
     BOOST_TEST(r.maxSpeed < 0.01 * std::sqrt(g * H));
@@ -104,7 +111,7 @@ BOOST_AUTO_TEST_CASE(pcisphTankSettlesToHydrostaticPressure)
 
 BOOST_AUTO_TEST_CASE(wcsphAndPcisphGiveTheSameProfile)
 {
-    const Settled p = settle("PCISPH", 1.0);
+    const Settled& p = pcisphSettled();
     const Settled w = settle("WCSPH", 1.0);
     BOOST_TEST(!w.throughWall);
     int checked = 0;
