@@ -81,6 +81,19 @@ application     pcisphFoam;   // the solver
 startFrom       latestTime;
 DICT
 same "getApplication reads application (sed fallback)" "$(getApplication)" "pcisphFoam"
+# With sphDictionary on PATH, getApplication asks it (a stand-in records the question).
+mkdir -p "$scratch/sphbin"
+cat > "$scratch/sphbin/sphDictionary" <<'SPH'
+#!/bin/bash
+echo "$*" > sphDictionary.args
+[ -n "$SPH_FAIL" ] && exit 1
+echo fromSphDictionary
+SPH
+chmod +x "$scratch/sphbin/sphDictionary"
+same "getApplication asks sphDictionary when on PATH" "$(PATH="$scratch/sphbin:$PATH" getApplication)" "fromSphDictionary"
+same "... as foamDictionary is asked" "$(cat sphDictionary.args)" "-entry application -value system/controlDict"
+same "getApplication falls back to sed when sphDictionary fails" "$(SPH_FAIL=1 PATH="$scratch/sphbin:$PATH" getApplication)" "pcisphFoam"
+rm -f sphDictionary.args
 (cd "$scratch" && getApplication > /dev/null 2>&1)
 check "getApplication without a controlDict fails" test $? -ne 0
 printf 'FoamFile { class dictionary; object controlDict; }\nstartFrom latestTime;\n' > system/controlDict
