@@ -434,17 +434,21 @@ private:
         const float eta = float(s_.maxDensityError);
         int iter = 0;
         float maxErr = 0;
+        // x*, v* with F^p = 0; later predictions are fused into the pressure-force pass.
+        thrust::for_each(pol, first(), last(), PredictPosition{view(), grid_, float(dt)});
         do
         {
-            thrust::for_each(pol, first(), last(), PredictPosition{view(), grid_, float(dt)});
             thrust::for_each(pol, first(), last(),
                              PredictDensityAndUpdatePressure{view(), neighbours(), grid_, k_, float(delta_)});
             // The one device-to-host copy of an iteration: the maximum error.
             maxErr = thrust::reduce(pol, err_.begin(), err_.begin() + n_, 0.f, thrust::maximum<float>());
-            thrust::for_each(pol, first(), last(),
-                             ComputePressureAcceleration{view(), neighbours(), grid_, k_});
             ++iter;
-        } while ((maxErr > eta || iter < s_.minIterations) && iter < s_.maxIterations);
+            const bool more = (maxErr > eta || iter < s_.minIterations) && iter < s_.maxIterations;
+            thrust::for_each(pol, first(), last(),
+                             ComputePressureAcceleration{view(), neighbours(), grid_, k_,
+                                                         more ? float(dt) : 0.f});
+            if (!more) break;
+        } while (true);
         r.iterations = iter;
         r.maxDensityError = maxErr;
         r.converged = maxErr <= eta;

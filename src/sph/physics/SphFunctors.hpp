@@ -204,12 +204,15 @@ struct TaitPressure
 
 /// F^p_i / m_i = - sum_j m (p_i + p_j)/(rho_i rho_j) grad_i W_ij at the current positions
 /// (paper eq. 1, symmetric: pairwise antisymmetric, so momentum is conserved). Fluid only.
+/// With predictDt > 0 it also makes the next PCISPH prediction of particle i in the same
+/// pass (x*_i = x_i + dt (v_i + dt (a^{v,g}_i + F^p_i/m))): nothing reads x* in this pass.
 struct ComputePressureAcceleration
 {
     ParticleView pv;
     NeighbourView nb;
     CellGrid grid;
     SphConstants k;
+    float predictDt = 0.f;
 
     PCISPH_HD void operator()(int i) const
     {
@@ -235,6 +238,11 @@ struct ComputePressureAcceleration
             a += c * d;
         }
         pv.aPressure[i] = a;
+        if (predictDt > 0.f)
+        {
+            const Real4 vStar = pv.v[i] + predictDt * (pv.aOther[i] + a);
+            pv.xPred[i] = xi + predictDt * vStar;
+        }
     }
 };
 
