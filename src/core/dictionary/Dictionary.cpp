@@ -32,6 +32,8 @@ DictionaryEntry& DictionaryEntry::operator=(const DictionaryEntry& o)
 bool DictionaryEntry::patternMatches(const std::string& name) const
 {
     if (!quoted) return false;
+    // std::regex recurses: a hostile pattern or a very long name could exhaust the stack.
+    if (keyword.size() > 1000 || name.size() > 10000) return false;
     if (!regexTried_) {
         regexTried_ = true;
         try {

@@ -472,3 +472,26 @@ BOOST_AUTO_TEST_CASE(writingAndEditing)
     BOOST_TEST(back.get<std::vector<double>>("new") == (std::vector<double>{1, 2, 3}));
     BOOST_TEST(text.find("a               2;\n") != std::string::npos);
 }
+
+BOOST_AUTO_TEST_CASE(hostileInputIsBounded)
+{
+    // A device is no dictionary: refused before it is read (/dev/zero would never end).
+    BOOST_TEST(contains(errorOf([] { Dictionary::parse("#include \"/dev/zero\"\n", "f"); }),
+                        "cannot include '/dev/zero': not a regular file in f line 1"));
+    // Nesting is bounded (no stack overflow).
+    std::string deep;
+    for (int i = 0; i < 600; ++i) deep += "a { ";
+    BOOST_TEST(contains(errorOf([&] { Dictionary::parse(deep, "f"); }), "dictionaries nested more than 500 deep"));
+    // $variables that double at every step stop with a message, not by exhausting memory.
+    std::string laughs = "a0 (x x);\n";
+    for (int i = 1; i <= 40; ++i)
+        laughs += "a" + std::to_string(i) + " ($a" + std::to_string(i - 1) + " $a" + std::to_string(i - 1) + ");\n";
+    BOOST_TEST(contains(errorOf([&] { Dictionary::parse(laughs, "f"); }), "$variable expansion exceeds 5000000 tokens"));
+    // A long list is fine.
+    std::string list = "values (";
+    for (int i = 0; i < 200000; ++i) list += std::to_string(i % 7) + " ";
+    list += ");\n";
+    const auto values = Dictionary::parse(list).get<std::vector<int>>("values");
+    BOOST_TEST(values.size() == 200000u);
+    BOOST_TEST(values[199999] == 199999 % 7);
+}
