@@ -270,8 +270,11 @@ BOOST_AUTO_TEST_CASE(failedWriteThrowsNamingThePathAndKeepsTheOldFile)
         },
         std::runtime_error);
     BOOST_TEST(message.find(file.string()) != std::string::npos, message);
+    BOOST_TEST(message.find("Error opening output file") != std::string::npos, message); // VTK's reason
     BOOST_TEST(slurp(file) == before);
     BOOST_TEST(fs::is_directory(blocker));
+    const std::string noise = stderrOf([&] { writeParticles(file, sample(20, 2.0)); });
+    BOOST_TEST(noise.empty(), "VTK printed: " << noise);
 
     // A folder that cannot be created: its parent is a regular file.
     spit(dir / "plainFile", "x");
