@@ -42,6 +42,17 @@ bool sameTime(double a, double b)
     return std::abs(a - b) <= 1e-9 * std::max({std::abs(a), std::abs(b), 1e-300});
 }
 
+/// k * writeInterval is a rounding error off the decimal time it stands for (3 * 0.01 is
+/// 0.030000000000000002): the double nearest that decimal, so that the time written into
+/// the files and the series is 0.03 itself.
+double decimalTime(double t)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.15g", t);
+    const double d = std::strtod(buf, nullptr);
+    return std::abs(d - t) <= 1e-14 * std::abs(t) ? d : t;
+}
+
 std::string joinNames(const std::vector<TimeDirectory>& dirs)
 {
     std::string s;
@@ -343,7 +354,7 @@ double TimeControl::nextWriteTime() const
     const State& st = *state_;
     if (st.s.writeControl != "runTime" && st.s.writeControl != "adjustableRunTime")
         return std::numeric_limits<double>::infinity();
-    return double(st.lastWriteIndex + 1) * st.s.writeInterval;
+    return decimalTime(double(st.lastWriteIndex + 1) * st.s.writeInterval);
 }
 
 double TimeControl::limitDeltaT(double wanted) const

@@ -179,8 +179,9 @@ BOOST_AUTO_TEST_CASE(adjustableRunTimeLandsExactlyOnEveryWriteTimeWithoutSlivers
     const Run r = runLoop(t, [&](const TimeControl&) { return 0.0031 + 0.0004 * std::sin(0.7 * i++); });
     BOOST_TEST(r.written == std::vector<std::string>({"0.01", "0.02", "0.03", "0.04", "0.05"}),
                boost::test_tools::per_element());
+    // Exactly the decimal times, not nearly: 0.03, not 3 * 0.01 = 0.030000000000000002.
     for (std::size_t k = 0; k < r.writtenValues.size(); ++k)
-        BOOST_TEST(r.writtenValues[k] == double(k + 1) * 0.01); // exactly, not nearly
+        BOOST_TEST(r.writtenValues[k] == std::stod(r.written[k]));
     for (double dt : r.steps) {
         BOOST_TEST(dt <= 0.0035 * 1.01);
         BOOST_TEST(dt >= 0.0027 / 2); // no sliver steps
