@@ -38,6 +38,9 @@ public:
 
     /// Writes the row of `time` from the sampled state.
     virtual void write(const ParticleSampler& sampler, double time) = 0;
+    /// Adds the boxes whose particles write() reads (point or line plus the kernel
+    /// support) and returns true; false when it needs every particle.
+    virtual bool addRegion(std::vector<Box>& boxes) const = 0;
 
     /// The keys every type accepts.
     static const std::vector<std::string>& commonKeys();

@@ -54,8 +54,10 @@ class Probes : public FunctionObject
 {
 public:
     Probes(const std::string& name, const Dictionary& dict, const fs::path& caseDir,
-           const std::string& startTimeName)
-        : FunctionObject(name, dict, caseDir, startTimeName)
+           const std::string& startTimeName, const SampleContext& context)
+        : FunctionObject(name, dict, caseDir, startTimeName),
+          support_(2 * context.h),
+          twoD_(context.dimension == 2)
     {
         dict.checkKeywords(withCommon({"fields", "probeLocations", "dryThreshold"}));
         fields_ = dict.get<std::vector<std::string>>("fields");
@@ -87,6 +89,18 @@ public:
         }
     }
 
+    bool addRegion(std::vector<Box>& boxes) const override
+    {
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        const Vec3 r{support_, support_, support_};
+        for (const Vec3& x : locations_) {
+            Box b{x - r, x + r};
+            if (twoD_) b.lo.z = -inf, b.hi.z = inf; // sampled at z = 0
+            boxes.push_back(b);
+        }
+        return true;
+    }
+
 protected:
     void writeHeader(const std::string&, std::ostream& os) const override
     {
@@ -101,6 +115,8 @@ private:
     std::vector<std::string> fields_;
     std::vector<Vec3> locations_;
     double dryThreshold_ = 0.5;
+    double support_;
+    bool twoD_;
 };
 
 // ---- interfaceHeight ---------------------------------------------------------------------
@@ -112,7 +128,9 @@ class InterfaceHeightObject : public FunctionObject
 public:
     InterfaceHeightObject(const std::string& name, const Dictionary& dict, const fs::path& caseDir,
                           const std::string& startTimeName, const SampleContext& context)
-        : FunctionObject(name, dict, caseDir, startTimeName)
+        : FunctionObject(name, dict, caseDir, startTimeName),
+          support_(2 * context.h),
+          twoD_(context.dimension == 2)
     {
         dict.checkKeywords(withCommon({"locations", "direction"}));
         locations_ = readPoints(dict, "locations");
@@ -139,6 +157,15 @@ public:
         endRow(p);
     }
 
+    bool addRegion(std::vector<Box>& boxes) const override
+    {
+        for (Vec3 x : locations_) {
+            if (twoD_) x.z = 0; // sampled in the plane z = 0
+            boxes.push_back(ParticleSampler::columnBox(x, direction_, support_));
+        }
+        return true;
+    }
+
 protected:
     void writeHeader(const std::string& fileName, std::ostream& os) const override
     {
@@ -162,6 +189,8 @@ protected:
 private:
     std::vector<Vec3> locations_;
     Vec3 direction_;
+    double support_;
+    bool twoD_;
 };
 
 // ---- surgeFront --------------------------------------------------------------------------
@@ -195,6 +224,8 @@ public:
         endRow(os);
     }
 
+    bool addRegion(std::vector<Box>&) const override { return false; } // the whole fluid
+
 protected:
     void writeHeader(const std::string&, std::ostream& os) const override
     {
@@ -218,7 +249,7 @@ std::unique_ptr<FunctionObject> FunctionObject::make(const std::string& name, co
                                                      const SampleContext& context)
 {
     const std::string type = dict.get<std::string>("type");
-    if (type == "probes") return std::make_unique<Probes>(name, dict, caseDir, startTimeName);
+    if (type == "probes") return std::make_unique<Probes>(name, dict, caseDir, startTimeName, context);
     if (type == "interfaceHeight")
         return std::make_unique<InterfaceHeightObject>(name, dict, caseDir, startTimeName, context);
     if (type == "surgeFront")
@@ -291,14 +322,28 @@ bool FunctionObjectList::due(long timeIndex, double time, bool writeTime) const
     return any;
 }
 
+namespace {
+/// The particles the function objects read: empty when one of them needs all.
+std::vector<Box> regionOf(const std::vector<FunctionObject*>& objects)
+{
+    std::vector<Box> boxes;
+    for (const FunctionObject* o : objects)
+        if (!o->addRegion(boxes)) return {};
+    return boxes;
+}
+} // namespace
+
 void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, double time,
                                  bool writeTime)
 {
-    std::unique_ptr<ParticleSampler> sampler;
-    for (const auto& o : objects_) {
-        if (!o->control().due(timeIndex, time, writeTime)) continue;
-        if (!sampler) sampler = std::make_unique<ParticleSampler>(particles, context_);
-        o->write(*sampler, time);
+    std::vector<FunctionObject*> due;
+    for (const auto& o : objects_)
+        if (o->control().due(timeIndex, time, writeTime)) due.push_back(o.get());
+    if (due.empty()) return;
+    // Binning only the particles near the gauges keeps sampling every step cheap on large sets.
+    const ParticleSampler sampler(particles, context_, regionOf(due));
+    for (FunctionObject* o : due) {
+        o->write(sampler, time);
         o->control().executed(timeIndex, time);
     }
 }
@@ -306,8 +351,10 @@ void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, d
 void FunctionObjectList::executeAll(const ParticleSet& particles, double time)
 {
     if (objects_.empty()) return;
-    const ParticleSampler sampler(particles, context_);
-    for (const auto& o : objects_) o->write(sampler, time);
+    std::vector<FunctionObject*> all;
+    for (const auto& o : objects_) all.push_back(o.get());
+    const ParticleSampler sampler(particles, context_, regionOf(all));
+    for (FunctionObject* o : all) o->write(sampler, time);
 }
 
 double FunctionObjectList::nextSampleTime(double time) const

@@ -7,13 +7,27 @@
 
 namespace pcisph {
 
-ParticleGrid::ParticleGrid(const ParticleSet& set, ParticleType type, double cellSize)
+bool ParticleGrid::cellRange(const Box& box, std::array<long, 3>& lo, std::array<long, 3>& hi) const
+{
+    for (int a = 0; a < 3; ++a) {
+        // Infinite bounds clamp to the grid; floor of a huge quotient must not overflow.
+        const double n = double(dims_[a]);
+        const double l = std::clamp(std::floor((box.lo[a] - origin_[a]) / cell_), -1.0, n);
+        const double h = std::clamp(std::floor((box.hi[a] - origin_[a]) / cell_), -1.0, n);
+        lo[a] = std::max(0L, long(l));
+        hi[a] = std::min(dims_[a] - 1, long(h));
+        if (!(box.lo[a] <= box.hi[a]) || lo[a] > hi[a]) return false;
+    }
+    return true;
+}
+
+ParticleGrid::ParticleGrid(const ParticleSet& set, ParticleType type, double cellSize,
+                           const std::vector<Box>& region)
     : set_(&set), cell_(cellSize)
 {
     if (!(cellSize > 0)) throw std::invalid_argument("ParticleGrid: cell size must be positive");
     const std::int32_t wanted = std::int32_t(type);
-    std::vector<std::size_t> members;
-    members.reserve(set.size());
+    std::size_t count = 0;
     Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
             std::numeric_limits<double>::max()};
     Vec3 hi = -lo;
@@ -21,19 +35,19 @@ ParticleGrid::ParticleGrid(const ParticleSet& set, ParticleType type, double cel
         if (set.type[i] != wanted) continue;
         const Vec3 x = set.position(i);
         if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z)) continue;
-        members.push_back(i);
+        ++count;
         for (int a = 0; a < 3; ++a) {
             lo[a] = std::min(lo[a], x[a]);
             hi[a] = std::max(hi[a], x[a]);
         }
     }
     cellStart_.assign(2, 0);
-    if (members.empty()) return;
+    if (count == 0) return;
     origin_ = lo;
 
     // Keep the number of cells proportional to the particles: a lone particle far away
     // would otherwise ask for an enormous, nearly empty grid.
-    const double maxCells = 8.0 * double(members.size()) + 64.0;
+    const double maxCells = 8.0 * double(count) + 64.0;
     for (;;) {
         double cells = 1;
         for (int a = 0; a < 3; ++a) cells *= std::floor((hi[a] - lo[a]) / cell_) + 1;
@@ -41,17 +55,39 @@ ParticleGrid::ParticleGrid(const ParticleSet& set, ParticleType type, double cel
         cell_ *= 1.5;
     }
     for (int a = 0; a < 3; ++a) dims_[a] = long(std::floor((hi[a] - lo[a]) / cell_)) + 1;
-
     const std::size_t nCells = std::size_t(dims_[0] * dims_[1] * dims_[2]);
-    std::vector<std::size_t> cellOf(members.size());
+
+    // The cells a region wants.
+    std::vector<char> wantedCell;
+    if (!region.empty()) {
+        wantedCell.assign(nCells, 0);
+        for (const Box& b : region) {
+            std::array<long, 3> cl, ch;
+            if (!cellRange(b, cl, ch)) continue;
+            for (long k = cl[2]; k <= ch[2]; ++k)
+                for (long j = cl[1]; j <= ch[1]; ++j)
+                    for (long i = cl[0]; i <= ch[0]; ++i)
+                        wantedCell[std::size_t((k * dims_[1] + j) * dims_[0] + i)] = 1;
+        }
+    }
+
+    std::vector<std::size_t> members;
+    std::vector<std::size_t> cellOf;
+    members.reserve(region.empty() ? count : 1024);
+    cellOf.reserve(members.capacity());
     cellStart_.assign(nCells + 1, 0);
-    for (std::size_t m = 0; m < members.size(); ++m) {
-        const Vec3 x = set.position(members[m]);
+    for (std::size_t i = 0; i < set.size(); ++i) {
+        if (set.type[i] != wanted) continue;
+        const Vec3 x = set.position(i);
+        if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z)) continue;
         long c[3];
         for (int a = 0; a < 3; ++a)
             c[a] = std::min(dims_[a] - 1, long(std::floor((x[a] - origin_[a]) / cell_)));
-        cellOf[m] = std::size_t((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
-        ++cellStart_[cellOf[m] + 1];
+        const std::size_t cell = std::size_t((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
+        if (!wantedCell.empty() && !wantedCell[cell]) continue;
+        members.push_back(i);
+        cellOf.push_back(cell);
+        ++cellStart_[cell + 1];
     }
     for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
     sorted_.resize(members.size());

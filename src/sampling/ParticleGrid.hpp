@@ -12,18 +12,43 @@
 
 namespace pcisph {
 
+/// An axis-aligned box, m; bounds may be infinite.
+struct Box
+{
+    Vec3 lo, hi;
+};
+
 class ParticleGrid
 {
 public:
     /// Bins the particles of `set` whose type is `type` into cubic cells of edge `cellSize`
     /// (m) over their bounding box (counting sort, O(N)). A few particles far away (a
-    /// runaway splash) make the cells larger rather than the grid huge.
-    ParticleGrid(const ParticleSet& set, ParticleType type, double cellSize);
+    /// runaway splash) make the cells larger rather than the grid huge. With a `region`,
+    /// only the particles in cells that touch one of its boxes are binned (a superset of
+    /// the particles inside the boxes): sampling a few gauges of a large set then costs a
+    /// pass over the positions, not a sort of them all.
+    ParticleGrid(const ParticleSet& set, ParticleType type, double cellSize,
+                 const std::vector<Box>& region = {});
 
     /// Indices (into the ParticleSet) of the binned particles.
     const std::vector<std::size_t>& members() const { return sorted_; }
     std::size_t size() const { return sorted_.size(); }
     double cellSize() const { return cell_; }
+
+    /// Calls f(index) for every binned particle in the cells that touch the box (a
+    /// superset of those inside it; the caller tests positions).
+    template <class F> void forEachInCellsOf(const Box& box, F&& f) const
+    {
+        if (sorted_.empty()) return;
+        std::array<long, 3> lo, hi;
+        if (!cellRange(box, lo, hi)) return;
+        for (long k = lo[2]; k <= hi[2]; ++k)
+            for (long j = lo[1]; j <= hi[1]; ++j)
+                for (long i = lo[0]; i <= hi[0]; ++i) {
+                    const std::size_t c = std::size_t((k * dims_[1] + j) * dims_[0] + i);
+                    for (std::size_t s = cellStart_[c]; s < cellStart_[c + 1]; ++s) f(sorted_[s]);
+                }
+    }
 
     /// Calls f(index, distance) for every binned particle within `radius` (m) of x.
     template <class F> void forEachWithin(Vec3 x, double radius, F&& f) const
@@ -52,6 +77,9 @@ public:
     }
 
 private:
+    /// The cells touched by a box, clamped to the grid; false when none.
+    bool cellRange(const Box& box, std::array<long, 3>& lo, std::array<long, 3>& hi) const;
+
     const ParticleSet* set_;
     double cell_;
     Vec3 origin_;

@@ -39,16 +39,45 @@ Vec3 normalised(Vec3 v) { return v / norm(v); }
 
 } // namespace
 
-ParticleSampler::ParticleSampler(const ParticleSet& particles, const SampleContext& context)
+ParticleSampler::ParticleSampler(const ParticleSet& particles, const SampleContext& context,
+                                 const std::vector<Box>& region)
     : particles_(&particles),
       context_(context),
       kernel_(context.smoothingKernel()),
       mass_(context.mass()),
       support_(kernel_.support()),
       cellVolume_(std::pow(context.dp, context.dimension)),
-      fluid_(particles, ParticleType::fluid, support_),
-      boundary_(particles, ParticleType::boundary, support_)
+      fluid_(particles, ParticleType::fluid, support_, region),
+      boundary_(particles, ParticleType::boundary, support_, region)
 {
+}
+
+Box ParticleSampler::columnBox(Vec3 location, Vec3 up, double radius)
+{
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    up = normalised(up);
+    int axis = -1;
+    for (int a = 0; a < 3; ++a)
+        if (std::abs(std::abs(up[a]) - 1) < 1e-12) axis = a;
+    Box b{{-inf, -inf, -inf}, {inf, inf, inf}};
+    if (axis < 0) return b;
+    for (int a = 0; a < 3; ++a)
+        if (a != axis) {
+            b.lo[a] = location[a] - radius;
+            b.hi[a] = location[a] + radius;
+        }
+    return b;
+}
+
+Box ParticleSampler::pointBox(Vec3 x) const
+{
+    const Vec3 r{support_, support_, support_};
+    Box b{inPlane(x) - r, inPlane(x) + r};
+    if (context_.dimension == 2) {
+        b.lo.z = -std::numeric_limits<double>::infinity();
+        b.hi.z = std::numeric_limits<double>::infinity();
+    }
+    return b;
 }
 
 Vec3 ParticleSampler::inPlane(Vec3 x) const
@@ -117,30 +146,35 @@ InterfaceHeight ParticleSampler::interfaceHeight(Vec3 location, Vec3 up) const
     // Where the line starts: the top of the cell of the highest wall particle below the
     // location (the first layer lies on the wall surface and owns the half cell above it,
     // see BlockParticles.hpp), else the bottom of the whole set.
+    // Particles near the line: s along it from the location, and their distance from it.
+    auto alongAndAcross = [&](std::size_t i, double& s) {
+        const Vec3 d = inPlane(ps.position(i)) - location;
+        s = dot(d, up);
+        return norm(d - s * up);
+    };
     double start = -std::numeric_limits<double>::infinity();
     double lowest = std::numeric_limits<double>::infinity();
-    for (std::size_t b = 0; b < ps.size(); ++b) {
-        const Vec3 d = inPlane(ps.position(b)) - location;
-        const double s = dot(d, up);
+    boundary_.forEachInCellsOf(columnBox(location, up, dp), [&](std::size_t b) {
+        double s;
+        if (alongAndAcross(b, s) > dp) return;
         lowest = std::min(lowest, s);
-        if (ps.type[b] != std::int32_t(ParticleType::boundary) || s > 1e-9 * dp) continue;
-        if (norm(d - s * up) <= dp) start = std::max(start, s);
-    }
+        if (s <= 1e-9 * dp) start = std::max(start, s);
+    });
+    // The top of the water near the line: nothing is integrated above it.
+    double top = -std::numeric_limits<double>::infinity();
+    fluid_.forEachInCellsOf(columnBox(location, up, support_), [&](std::size_t j) {
+        double s;
+        if (alongAndAcross(j, s) > support_) return;
+        lowest = std::min(lowest, s);
+        top = std::max(top, s);
+    });
+    top += support_;
+
     InterfaceHeight result;
-    if (ps.empty()) {
-        result.hB = 0;
-        result.hL = 0;
-        result.position = location;
-        return result;
-    }
     if (std::isfinite(start))
         start += 0.5 * dp;
     else
-        start = std::min(lowest, 0.0);
-
-    double top = -std::numeric_limits<double>::infinity();
-    for (std::size_t j : fluid_.members()) top = std::max(top, dot(inPlane(ps.position(j)) - location, up));
-    top += support_;
+        start = std::isfinite(lowest) ? std::min(lowest, 0.0) : 0.0;
 
     // The integral of the liquid fraction, trapezoidal in steps of at most dp/4 (the
     // fraction varies over h, so this resolves the surface to well under dp/10).

@@ -70,8 +70,17 @@ class ParticleSampler
 {
 public:
     /// Builds cell grids (cell edge 2h) of the fluid and the boundary particles. The set must
-    /// outlive the sampler.
-    ParticleSampler(const ParticleSet& particles, const SampleContext& context);
+    /// outlive the sampler. With a `region`, only the particles near its boxes are binned;
+    /// then every sample point, with its support, and every interface line, with 2h around
+    /// it, must lie inside the boxes (columnBox() gives a line's). surgeFront needs all.
+    ParticleSampler(const ParticleSet& particles, const SampleContext& context,
+                    const std::vector<Box>& region = {});
+
+    /// The box around the line through `location` along `up` within `radius` (m) of it,
+    /// unbounded along the line when it runs along an axis, else unbounded everywhere.
+    static Box columnBox(Vec3 location, Vec3 up, double radius);
+    /// The box around a sample point within the kernel support of it (all z in 2D).
+    Box pointBox(Vec3 x) const;
 
     /// The fields at x (in 2D, x.z is taken as 0).
     PointSample sample(Vec3 x, double dryThreshold = 0.5) const;
@@ -86,8 +95,9 @@ public:
     /// The free surface on the line through `location` along `up` (unit vector). The line
     /// starts dp/2 above the highest boundary particle within dp of the line at or below
     /// the location (the wall's first layer lies on its surface and owns the half cell
-    /// above it, so the fluid's cells begin there; else at the lowest particle of the set)
-    /// and runs to 2h above the highest fluid particle. hB is the integral of the liquid
+    /// above it, so the fluid's cells begin there; else at the lowest particle near the
+    /// line, or the location) and runs to 2h above the highest fluid particle within 2h of
+    /// the line. hB is the integral of the liquid
     /// fraction along it, as OpenFOAM integrates alpha: the depth of water (its volume per
     /// unit area, spray included) above the wall. hL = hB minus the distance from the start
     /// to the location; position = start + hB up.

@@ -308,3 +308,47 @@ BOOST_AUTO_TEST_CASE(lattice_mass_is_the_solvers_mass)
                        calibratedMass(s, latticePrototype(k, dim, s.dp)));
         }
 }
+
+BOOST_AUTO_TEST_CASE(sampling_a_region_gives_the_same_values_as_sampling_everything)
+{
+    const SampleContext c = context(3, 0.04);
+    ParticleSet ps = restingLayer(c, 0.6, 0.24);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> jitter(-0.004f, 0.004f);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.isFluid(i)) ps.x[i] += jitter(rng), ps.z[i] += jitter(rng), ps.p[i] += 100 * jitter(rng);
+    const std::vector<Vec3> probes{{0.3, 0.3, 0.1}, {0.05, 0.5, 0.0}, {0.5, 0.2, 0.3}};
+    const std::vector<Vec3> lines{{0.29, 0.31, 0.1}, {0.55, 0.1, 0}};
+    const ParticleSampler all(ps, c);
+    std::vector<Box> region;
+    for (const Vec3& x : probes) region.push_back(all.pointBox(x));
+    for (const Vec3& x : lines) region.push_back(ParticleSampler::columnBox(x, all.up(), 2 * c.h));
+    const ParticleSampler some(ps, c, region);
+    for (const Vec3& x : probes) {
+        const PointSample a = all.sample(x), b = some.sample(x);
+        BOOST_TEST(a.kernelSum == b.kernelSum);
+        BOOST_TEST(a.boundarySum == b.boundarySum);
+        BOOST_TEST((a.p == b.p || (std::isnan(a.p) && std::isnan(b.p))));
+    }
+    for (const Vec3& x : lines) {
+        BOOST_TEST(all.interfaceHeight(x, all.up()).hB == some.interfaceHeight(x, all.up()).hB);
+        BOOST_TEST(all.interfaceHeight(x, all.up()).hB > 0.2);
+    }
+    // and binned only a part of the set
+    const ParticleGrid full(ps, ParticleType::fluid, 2 * c.h);
+    const ParticleGrid part(ps, ParticleType::fluid, 2 * c.h, region);
+    BOOST_TEST(part.size() < full.size() / 2);
+    for (std::size_t i : full.members()) {
+        bool inside = false;
+        for (const Box& b : region) {
+            const Vec3 x = ps.position(i);
+            inside = inside || (x.x >= b.lo.x && x.x <= b.hi.x && x.y >= b.lo.y && x.y <= b.hi.y &&
+                                x.z >= b.lo.z && x.z <= b.hi.z);
+        }
+        if (inside) {
+            bool binned = false;
+            part.forEachWithin(ps.position(i), 0.0, [&](std::size_t j, double) { binned = binned || j == i; });
+            BOOST_TEST(binned);
+        }
+    }
+}
