@@ -195,7 +195,7 @@ copy $inlet;
 nested
 {
     level 5;
-    sub { up $..level; root $:top.a; here 7; again $.here; bare $rho; }
+    sub { up $..level; root $:top.a; here 7; again $.here; bare $rho; braced ${..level}; rootBraced ${:top.inner.b}; }
 }
 list ($rho $rho);
 boundaryField { ".*" { v $rho; } }
@@ -212,6 +212,8 @@ boundaryField { ".*" { v $rho; } }
     BOOST_TEST(sub.get<int>("root") == 1);
     BOOST_TEST(sub.get<int>("again") == 7);
     BOOST_TEST(sub.get<int>("bare") == 1000);
+    BOOST_TEST(sub.get<int>("braced") == 5);
+    BOOST_TEST(sub.get<int>("rootBraced") == 2);
     BOOST_TEST(d.get<std::vector<double>>("list") == (std::vector<double>{1000, 1000}));
     // A $variable never matches a pattern keyword (the ".*" here would otherwise catch $rho).
     BOOST_TEST(d.subDict("boundaryField").subDict("anyPatch").get<double>("v") == 1000.0);
@@ -316,12 +318,14 @@ over { x 1; y 2; }
 over { y 3; }
 #inputMode protect
 a 100;
+#inputMode warn
+a 200;
 #inputMode merge
 merged 1;
 merged 2;
 )");
     BOOST_TEST(d.keywords() == (std::vector<std::string>{"a", "sub", "over", "merged"}));
-    BOOST_TEST(d.get<int>("a") == 1);
+    BOOST_TEST(d.get<int>("a") == 1); // protect and warn keep the first value
     BOOST_TEST(d.subDict("sub").get<int>("x") == 1);
     BOOST_TEST(d.subDict("sub").get<int>("y") == 3);
     BOOST_TEST(!d.subDict("over").found("x")); // overwrite replaces the whole dictionary
