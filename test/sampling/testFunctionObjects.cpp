@@ -290,3 +290,24 @@ BOOST_AUTO_TEST_CASE(include_func_templates_give_working_function_objects)
     BOOST_TEST(p.points.size() == 1u);
     BOOST_TEST(!fs::exists(tc.dir / "postProcessing" / functions.names()[2] / "0" / "U"));
 }
+
+BOOST_AUTO_TEST_CASE(the_tutorials_function_objects_are_valid)
+{
+    const fs::path tutorials = fs::path(PCISPH_SOURCE_DIR) / "tutorials";
+    std::size_t objects = 0;
+    for (const auto& entry : fs::directory_iterator(tutorials)) {
+        const fs::path cd = entry.path() / "system" / "controlDict";
+        if (!fs::exists(cd)) continue;
+        BOOST_TEST_CONTEXT(cd)
+        {
+            TempCase tc;
+            DictionaryReadOptions options;
+            options.caseDir = entry.path();
+            const Dictionary dict = Dictionary::read(cd, options);
+            const int dim = entry.path().filename().string().find("3D") != std::string::npos ? 3 : 2;
+            FunctionObjectList list(dict, tc.dir, "0", context(dim, 0.01));
+            objects += list.size();
+        }
+    }
+    BOOST_TEST(objects >= 3u);
+}
