@@ -165,3 +165,21 @@ BOOST_AUTO_TEST_CASE(a_run_that_ends_early_is_bad_input)
     BOOST_TEST(c.report() == 2);
     BOOST_TEST(c.read("log").find("surgeFront") != std::string::npos, c.read("log"));
 }
+
+BOOST_AUTO_TEST_CASE(the_experiments_time_uncertainty_can_be_allowed_for)
+{
+    // Ours equals the experiment 0.05 t_rel late: off at t_abs, exact within t_rel +- 0.1.
+    Case c;
+    const double late = 0.05 * std::sqrt(25 / 9.81);
+    std::vector<std::array<double, 3>> rows{{0, 25, 25}};
+    for (const Row& r : table) rows.push_back({r.tAbs + late, 25 * r.srExp, 25 * r.htExp});
+    rows.push_back({6, 130, 7});
+    c.writeFront("0", rows);
+    BOOST_TEST(c.report("-tolerance 0.03") == 1, c.read("log"));
+    BOOST_TEST(c.report("-tolerance 0.03 -timeUncertainty 0.1") == 0, c.read("log"));
+    const std::string md = c.read("validation.md");
+    BOOST_TEST(md.find("SR ours within t_rel +- 0.1 |") != std::string::npos, md);
+    // the window's best value is the experiment's own
+    BOOST_TEST(md.find(" 1.330 |\n") != std::string::npos, md);
+    BOOST_TEST(md.find("allowing the time uncertainty") != std::string::npos);
+}
