@@ -121,6 +121,10 @@ public:
 };
 using DictImpl = DictionaryParser::Impl;
 
+/// A file name as the user would write it in messages: "./system/./controlDict" reads
+/// "system/controlDict" (".." segments stay).
+std::string displayName(const std::string& given);
+
 /// Sets the parent links of a dictionary's direct children to itself (after copies and moves).
 void relinkChildren(DictImpl& impl);
 

@@ -123,8 +123,7 @@ std::vector<std::string> splitScopedName(const std::string& s)
 DictionaryEditor DictionaryEditor::read(const fs::path& file, const DictionaryReadOptions& opts)
 {
     std::ifstream in(file, std::ios::binary);
-    std::string shown = file.string();
-    while (shown.size() > 2 && shown.compare(0, 2, "./") == 0) shown.erase(0, 2);
+    const std::string shown = displayName(file.string());
     if (!in || fs::is_directory(file)) throw InputError(shown, 0, "cannot open dictionary file (no such file or not readable)");
     std::ostringstream ss;
     ss << in.rdbuf();

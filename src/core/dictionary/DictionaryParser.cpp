@@ -14,6 +14,21 @@ namespace fs = std::filesystem;
 
 namespace pcisph {
 
+// A file name as the user would write it: "./system/./controlDict" reads "system/controlDict".
+std::string displayName(const std::string& given)
+{
+    if (given.empty() || given[0] == '<') return given; // "<string>", "<value of x>"
+    // Drop "." segments and doubled slashes; ".." stays as typed.
+    std::string out = given[0] == '/' ? "/" : "";
+    std::stringstream ss(given);
+    for (std::string part; std::getline(ss, part, '/');) {
+        if (part.empty() || part == ".") continue;
+        if (!out.empty() && out.back() != '/') out += '/';
+        out += part;
+    }
+    return out.empty() ? given : out;
+}
+
 namespace {
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
@@ -50,15 +65,6 @@ bool fullyNumeric(const std::string& s)
            std::all_of(s.begin(), s.end(), isNumberChar);
 }
 
-std::string displayName(const std::string& given)
-{
-    std::string s = given;
-    while (s.size() > 2 && s[0] == '.' && s[1] == '/') {
-        s.erase(0, 2);
-        while (!s.empty() && s[0] == '/') s.erase(0, 1);
-    }
-    return s;
-}
 
 // Splits text into tokens one at a time, so a huge file is never held as tokens all at once.
 class Lexer
@@ -879,9 +885,13 @@ void Parser::includeFunc(Source& src, DictImpl& dict, const Token& d, const std:
         std::string list = "(";
         for (const auto& p : positional) list += (list.size() > 1 ? " " : "") + p;
         list += ")";
-        if (funcDict.found("objects")) funcDict.set("objects", list);
-        else if (positional.size() == 1 && funcDict.found("field")) funcDict.set("field", positional[0]);
-        else funcDict.set("fields", list);
+        // As OpenFOAM: the fields named go to 'fields', a single one to 'field' too.
+        if (funcDict.found("objects")) {
+            funcDict.set("objects", list);
+        } else {
+            if (positional.size() == 1 && funcDict.found("field")) funcDict.set("field", positional[0]);
+            funcDict.set("fields", list);
+        }
     }
     // The entry is named after the call, as OpenFOAM names it: "probes", "mag(U)".
     std::string entryName;

@@ -106,8 +106,8 @@ PCISPH
     limits { maxDensityError 0.01; }
 }
 )",
-                                     "./system/sphSolution");
-    BOOST_TEST(d.fileName() == "system/sphSolution"); // a leading ./ is dropped
+                                     "./system/./sphSolution");
+    BOOST_TEST(d.fileName() == "system/sphSolution"); // "./" segments are dropped
     BOOST_TEST(d.isDict("PCISPH"));
     BOOST_TEST(!d.isDict("solver"));
     const Dictionary& p = d.subDict("PCISPH");
