@@ -1,0 +1,68 @@
+// sampleGauges after a real pcisphFoam run (generator, solver, then sampleGauges on the
+// written times) writes the rows the solver wrote at those times.
+#define BOOST_TEST_MODULE sampleGaugesAfterRun
+#include <boost/test/unit_test.hpp>
+
+#include "SampleGaugesCase.hpp"
+
+using namespace pcisph;
+using namespace pcisph::test;
+
+BOOST_AUTO_TEST_CASE(after_a_pcisphFoam_run_the_rows_equal_the_run_time_rows)
+{
+    // The tutorial's column collapse at dp = 0.5 m for 0.3 s: pcisphFoam evaluates the
+    // function objects every step; sampleGauges afterwards on the written 0.1, 0.2, 0.3.
+    SyntheticCase k("run");
+    const fs::path tutorial = fs::path(PCISPH_SOURCE_DIR) / "tutorials" / "damBreak2D";
+    for (const char* f : {"system/blockParticlesDict", "system/sphSchemes", "system/sphSolution"})
+        fs::copy_file(tutorial / f, k.dir / f, fs::copy_options::overwrite_existing);
+    fs::copy(tutorial / "constant", k.dir / "constant", fs::copy_options::overwrite_existing | fs::copy_options::recursive);
+    {
+        std::ifstream in(k.dir / "system" / "blockParticlesDict");
+        std::string text(std::istreambuf_iterator<char>(in), {});
+        const auto at = text.find("\ndp ");
+        BOOST_REQUIRE(at != std::string::npos);
+        text.replace(at, text.find(';', at) - at, "\ndp 0.5");
+        std::ofstream(k.dir / "system" / "blockParticlesDict") << text;
+    }
+    writeText(k.dir / "system" / "controlDict", R"(
+application pcisphFoam;
+startFrom startTime; startTime 0; stopAt endTime; endTime 0.3;
+deltaT 0.01; adjustTimeStep yes; maxCo 0.4; maxDeltaT 0.02;
+writeControl adjustableRunTime; writeInterval 0.1;
+functions
+{
+    gauges { type probes; fields (p U rho); probeLocations ((3 3 0) (0 10 0) (20 30 0) (12 1 0)); }
+    heights { type interfaceHeight; locations ((5 0 0) (24 0 0) (40 0 0)); }
+    front { type surgeFront; }
+}
+)");
+    const std::string bin = std::string(PCISPH_BINARY_DIR) + "/bin/";
+    const std::string quiet = " -case " + k.dir.string() + " > " + (k.dir / "log").string() + " 2>&1";
+    const int generated = std::system((bin + "blockParticles" + quiet).c_str());
+    BOOST_REQUIRE_MESSAGE(generated == 0, "blockParticles: " << generated << "\n" << k.log("log"));
+    BOOST_REQUIRE_MESSAGE(std::system((bin + "pcisphFoam -backend cpu" + quiet).c_str()) == 0, k.log("log"));
+    fs::rename(k.dir / "postProcessing", k.dir / "runTime");
+    BOOST_REQUIRE(k.run("-time 0.1:") == 0);
+    BOOST_TEST_MESSAGE(k.log());
+    for (const auto& [object, file] : std::vector<std::pair<std::string, std::string>>{
+             {"gauges", "p"}, {"gauges", "U"}, {"gauges", "rho"}, {"heights", "height.dat"},
+             {"front", "front.dat"}}) {
+        BOOST_TEST_CONTEXT(object << "/" << file)
+        {
+            const auto runTime = rowsByTime(k.dir / "runTime" / object / "0" / file);
+            const auto after = rowsByTime(k.dir / "postProcessing" / object / "0.1" / file);
+            BOOST_TEST(runTime.size() > 10u); // every step
+            BOOST_REQUIRE(after.size() == 3u);
+            for (const auto& [t, row] : after) {
+                const auto it = runTime.find(t);
+                BOOST_REQUIRE_MESSAGE(it != runTime.end(), "no run-time row at t = " << t);
+                BOOST_TEST(row == it->second, "at t = " << t);
+            }
+        }
+    }
+    // The column has started to move: the front is past the column's 25 m.
+    const auto front = PostProcessingFile::read(k.dir / "postProcessing" / "front" / "0.1" / "front.dat");
+    BOOST_TEST(front.rows.back()[0] > 25.0);
+    BOOST_TEST(front.rows.back()[1] < 25.0);
+}
