@@ -158,7 +158,9 @@ InterfaceHeight ParticleSampler::interfaceHeight(Vec3 location, Vec3 up) const
         double s;
         if (alongAndAcross(b, s) > dp) return;
         lowest = std::min(lowest, s);
-        if (s <= 1e-9 * dp) start = std::max(start, s);
+        // At or below the location; a location on the wall's surface counts it even when
+        // the float positions put the first layer a hair above.
+        if (s <= 0.25 * dp) start = std::max(start, s);
     });
     // The top of the water near the line: nothing is integrated above it.
     double top = -std::numeric_limits<double>::infinity();

@@ -94,7 +94,7 @@ public:
 
     /// The free surface on the line through `location` along `up` (unit vector). The line
     /// starts dp/2 above the highest boundary particle within dp of the line at or below
-    /// the location (the wall's first layer lies on its surface and owns the half cell
+    /// the location (or less than dp/4 above it) (the wall's first layer lies on its surface and owns the half cell
     /// above it, so the fluid's cells begin there; else at the lowest particle near the
     /// line, or the location) and runs to 2h above the highest fluid particle within 2h of
     /// the line. hB is the integral of the liquid

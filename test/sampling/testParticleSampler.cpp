@@ -180,6 +180,9 @@ BOOST_AUTO_TEST_CASE(interface_height_of_a_resting_layer_is_its_depth)
                 BOOST_TEST(std::abs(dot(ih.position, up) - (ih.hB + 0.5 * dp)) < 1e-9);
             }
         }
+        // A location on the floor's surface, a rounding error below it: the same floor.
+        const Vec3 onFloor = dim == 2 ? Vec3{0.37, -1e-6, 0} : Vec3{0.29, 0.31, -1e-6};
+        BOOST_TEST(std::abs(sampler.interfaceHeight(onFloor, up).hB - depth) < 0.25 * dp);
         // A dry spot beyond the water: no height.
         const Vec3 beyond = dim == 2 ? Vec3{width + 0.07, 0.1, 0} : Vec3{width + 0.07, 0.3, 0.1};
         BOOST_TEST(sampler.interfaceHeight(beyond, up).hB < 0.05 * dp);
