@@ -72,6 +72,27 @@ inline ParticleSet tank2D(double dp, int nx, int ny, int layers = 3, int wallRow
     return ps;
 }
 
+/// A 3D tank with z up: fluid n x n x nz particles from (dp, dp, dp); walls of `layers`
+/// layers with the first on x, y = 0 and (n + 1) dp and the floor z = 0, up to z = wallTop dp.
+inline ParticleSet tank3D(double dp, int n, int nz, int layers, int wallTop)
+{
+    ParticleSet ps;
+    ps.dimension = 3;
+    ps.dp = dp;
+    addLattice(ps, 3, dp, n, n, nz, {dp, dp, dp}, ParticleType::fluid);
+    const int lo = -(layers - 1), hi = n + layers; // lattice indices of the wall region
+    for (int k = lo; k <= wallTop; ++k)
+        for (int j = lo; j <= hi; ++j)
+            for (int i = lo; i <= hi; ++i)
+            {
+                const bool inside = i >= 1 && i <= n && j >= 1 && j <= n && k >= 1;
+                if (inside) continue;
+                ps.push_back({i * dp, j * dp, k * dp}, {}, 0.f, 1000.f, ParticleType::boundary,
+                             std::int64_t(ps.size()));
+            }
+    return ps;
+}
+
 /// Settings for tests: dimension, dp, laminar viscosity nu, gravity g.
 inline SphSettings testSettings(int dimension, double dp, double nu = 1e-6, Vec3 g = {0, -9.81, 0})
 {

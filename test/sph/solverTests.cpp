@@ -339,3 +339,47 @@ BOOST_AUTO_TEST_CASE(badSettingsAreRejected)
     s.solver = "WCSPH"; // no gravity and no soundSpeed: c0 undefined
     BOOST_CHECK_THROW(makeParticleSolver(backendUnderTest(), s, ps), InputError);
 }
+
+BOOST_AUTO_TEST_CASE(threeDimensionalTankWithZUp)
+{
+    // Gravity along -z (physics.md: in 3D z is up): the water stays in the tank, compresses
+    // by no more than the tolerance, and the bottom carries about rho0 g H.
+    const double dp = 0.02;
+    SphSettings s = testSettings(3, dp, 1e-6, {0, 0, -9.81});
+    s.viscosity = "artificial";
+    s.artificialAlpha = 0.1;
+    const int n = 6, nz = 8;
+    auto solver = makeParticleSolver(backendUnderTest(), s, tank3D(dp, n, nz, 3, nz + 3));
+    BOOST_TEST(solver->fluidCount() == std::size_t(n * n * nz));
+    int converged = 0;
+    const int steps = 150;
+    for (int i = 0; i < steps; ++i)
+    {
+        const StepReport r = solver->step(std::min(2e-3, solver->stableDeltaT(0.4)));
+        BOOST_REQUIRE(r.finite);
+        converged += r.converged;
+        BOOST_TEST(r.maxNeighbours >= 57); // an interior particle has its full 56 + self
+    }
+    BOOST_TEST(converged >= 0.95 * steps);
+    ParticleSet out;
+    solver->download(out);
+    double bottom = 0;
+    int nBottom = 0;
+    for (std::size_t i = 0; i < out.size(); ++i)
+    {
+        if (!out.isFluid(i)) continue;
+        BOOST_TEST(out.z[i] > 0.f);
+        BOOST_TEST(out.x[i] > 0.f);
+        BOOST_TEST(out.x[i] < float((n + 1) * dp));
+        if (out.z[i] < 2.5 * dp && out.x[i] > 2.5 * dp && out.x[i] < (n - 1.5) * dp &&
+            out.y[i] > 2.5 * dp && out.y[i] < (n - 1.5) * dp)
+        {
+            bottom += out.p[i];
+            ++nBottom;
+        }
+    }
+    BOOST_REQUIRE(nBottom > 0);
+    const double expected = 1000 * 9.81 * (nz + 0.5 - 1.5) * dp; // mean depth of rows 1-2
+    BOOST_TEST_MESSAGE("bottom pressure " << bottom / nBottom << " Pa, rho g d " << expected);
+    BOOST_TEST(std::abs(bottom / nBottom - expected) < 0.25 * expected); // a rough check after 0.3 s
+}
