@@ -15,7 +15,8 @@ namespace pcisph {
 /// naming the path when the disk is full or the folder unwritable (nothing else touched;
 /// an earlier file of that name stays as it was); std::logic_error when the arrays of
 /// `particles` differ in length. TimeValue is particles.time: the caller sets it.
-/// About 0.4 s and 12 MB per million particles (zlib level 1, 1 MB blocks).
+/// About half a second of one core and 12 MB per million particles (zlib level 1, 1 MB
+/// blocks); reading takes about as long.
 void writeParticles(const std::filesystem::path& file, const ParticleSet& particles);
 
 /// Reads a particles.vtu; arrays U, p, rho, type, id and field data TimeValue, dp, h,
