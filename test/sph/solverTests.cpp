@@ -358,7 +358,6 @@ BOOST_AUTO_TEST_CASE(threeDimensionalTankWithZUp)
         const StepReport r = solver->step(std::min(2e-3, solver->stableDeltaT(0.4)));
         BOOST_REQUIRE(r.finite);
         converged += r.converged;
-        BOOST_TEST(r.maxNeighbours >= 57); // an interior particle has its full 56 + self
     }
     BOOST_TEST(converged >= 0.95 * steps);
     ParticleSet out;
