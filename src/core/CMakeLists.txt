@@ -5,7 +5,7 @@ add_library(pcisphCore ${coreSources})
 target_include_directories(pcisphCore PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pcisphCore PUBLIC Boost::program_options PRIVATE pcisph_warnings)
 target_compile_definitions(pcisphCore PUBLIC PCISPH_VERSION="${PROJECT_VERSION}"
-  PRIVATE PCISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  PRIVATE PCISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PCISPH_BUILD_TYPE="$<CONFIG>")
 if(PCISPH_HAVE_CUDA)
   target_compile_definitions(pcisphCore PUBLIC PCISPH_HAVE_CUDA=1)
 endif()
