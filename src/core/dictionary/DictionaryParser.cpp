@@ -324,7 +324,7 @@ private:
 
     static constexpr std::size_t maxDepth = 500;        // nested dictionaries
     static constexpr std::size_t maxIncludeDepth = 128; // nested #includes
-    static constexpr std::size_t maxExpanded = 5000000; // tokens copied by $variables per read
+    static constexpr std::size_t maxExpanded = 2000000; // tokens copied by $variables per read
     static constexpr std::size_t maxTokens = 200000000; // tokens in one value
     std::size_t expanded_ = 0;
 

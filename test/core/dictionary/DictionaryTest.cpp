@@ -490,7 +490,7 @@ BOOST_AUTO_TEST_CASE(hostileInputIsBounded)
     std::string laughs = "a0 (x x);\n";
     for (int i = 1; i <= 40; ++i)
         laughs += "a" + std::to_string(i) + " ($a" + std::to_string(i - 1) + " $a" + std::to_string(i - 1) + ");\n";
-    BOOST_TEST(contains(errorOf([&] { Dictionary::parse(laughs, "f"); }), "$variable expansion exceeds 5000000 tokens"));
+    BOOST_TEST(contains(errorOf([&] { Dictionary::parse(laughs, "f"); }), "$variable expansion exceeds 2000000 tokens"));
     // A long list is fine.
     std::string list = "values (";
     for (int i = 0; i < 200000; ++i) list += std::to_string(i % 7) + " ";
