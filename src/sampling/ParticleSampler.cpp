@@ -15,7 +15,7 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 /// The smallest fluid-accessible fraction of a support that wetness divides by: a point
 /// deep inside a wall would otherwise turn a stray fluid particle into "wet".
-constexpr double minFreeFraction = 0.25;
+constexpr double minFreeFraction = 0.1;
 
 /// Disjoint sets with path halving, for the connected bodies of fluid.
 struct UnionFind

@@ -7,11 +7,15 @@
 //   value        f(x)   = sum_j f_j V_j W_j / S(x)      (Shepard: exact for constants, and
 //                                                        for linear fields on a full lattice)
 //   boundary sum B(x)   = sum_b dp^D W_b over boundary particles b
-//   wetness      w(x)   = S(x) / max(1 - B(x), 0.25)
+//   wetness      w(x)   = S(x) / max(1 - B(x), 0.1)
 // A point is dry when w(x) < dryThreshold (default 0.5) and then every value is NaN.
 // Away from walls B = 0 and w = S. Walls: a point on a wall (the MARIN pressure sensors sit
-// on the box faces) has only half a support of fluid, S ~ 0.5 even under deep water; the
-// boundary particles fill the other half (B ~ 0.5), so w ~ 1 there. The fluid fraction of
+// on the box faces) has at most half a support of fluid, S ~ 0.2 (3D) to 0.5 (2D) even
+// under deep water, since the wall's first layer lies on its surface and owns the half
+// cell in front of it; the boundary particles fill the rest (S + B ~ 1), so w ~ 1 there.
+// The floor 0.1 keeps a stray drop near a point inside a wall from making it wet; it also
+// makes a point exactly in a concave corner of two walls read dry (w ~ 0.35 in 3D): put
+// such a probe half a spacing off the corner. The fluid fraction of
 // the part of the support that is not wall is what the threshold is compared with, so no
 // probe has to be marked or moved: its value is the Shepard average of the fluid particles
 // within 2h, on the fluid side of the wall. A boundary particle's volume is the lattice cell
@@ -86,7 +90,7 @@ public:
     PointSample sample(Vec3 x, double dryThreshold = 0.5) const;
 
     /// Liquid volume fraction at x in [0, 1]: sum_j dp^D W_j over fluid divided by
-    /// max(1 - B(x), 0.25). Each particle counts with the lattice cell it stands for, not
+    /// max(1 - B(x), 0.1). Each particle counts with the lattice cell it stands for, not
     /// m/rho_j: the SPH density of a free-surface particle is low only for lack of
     /// neighbours, and with m/rho_j the fraction would overshoot below the surface; dp^D
     /// (rather than m/rho0) makes the mean over a lattice cell exactly 1.

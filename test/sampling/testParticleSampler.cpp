@@ -355,3 +355,49 @@ BOOST_AUTO_TEST_CASE(sampling_a_region_gives_the_same_values_as_sampling_everyth
         }
     }
 }
+
+BOOST_AUTO_TEST_CASE(probes_on_a_vertical_wall_see_the_water_beside_them)
+{
+    // 3D: water of depth 0.2 m against a wall at x = 0 on a floor at z = 0, as the MARIN
+    // sensors sit on the box face. Probes on the wall face below the surface are wet with
+    // the hydrostatic pressure of their height (within the change over 2h); above, dry.
+    const SampleContext c = context(3, 0.02);
+    const double dp = c.dp, depth = 0.2, width = 0.3;
+    ParticleSet ps;
+    ps.dimension = 3;
+    ps.dp = dp;
+    ps.h = c.h;
+    std::int64_t id = 0;
+    const long n = std::lround(width / dp), nd = std::lround(depth / dp);
+    for (long k = 1; k <= nd; ++k)
+        for (long j = 0; j <= n; ++j)
+            for (long i = 1; i <= n; ++i)
+                ps.push_back({i * dp, j * dp, k * dp}, {}, float(c.rho0 * 9.81 * (depth - k * dp)),
+                             float(c.rho0), ParticleType::fluid, id++);
+    for (long k = -3; k <= 2 * nd; ++k)
+        for (long j = -4; j <= n + 4; ++j)
+            for (long i = -3; i <= n + 4; ++i)
+                if (k <= 0 || i <= 0)
+                    ps.push_back({i * dp, j * dp, k * dp}, {}, 0, float(c.rho0), ParticleType::boundary, id++);
+    sumDensities(ps, c);
+    const ParticleSampler sampler(ps, c);
+    for (double z : {0.05, 0.1, 0.15}) {
+        const PointSample s = sampler.sample({0, width / 2, z});
+        BOOST_TEST_CONTEXT("z " << z)
+        {
+            BOOST_TEST(s.kernelSum < 0.3); // a plain kernel-sum threshold would call it dry
+            BOOST_TEST(s.wetness > 0.9);
+            BOOST_TEST(s.wet);
+            BOOST_TEST(std::abs(s.p - c.rho0 * 9.81 * (depth - z)) < c.rho0 * 9.81 * 2 * c.h);
+        }
+    }
+    // Half a spacing above the corner of wall and floor, where nine tenths of the support
+    // are wall: still wet (in the corner itself it reads dry, see ParticleSampler.hpp).
+    const PointSample corner = sampler.sample({0, width / 2, dp / 2});
+    BOOST_TEST(corner.boundarySum > 0.85);
+    BOOST_TEST(corner.wet, "S " << corner.kernelSum << " B " << corner.boundarySum);
+    BOOST_TEST(std::abs(corner.p - c.rho0 * 9.81 * depth) < c.rho0 * 9.81 * 2 * c.h);
+    // On the wall above the water: dry.
+    BOOST_TEST(!sampler.sample({0, width / 2, depth + 2 * c.h + dp}).wet);
+    BOOST_TEST(std::isnan(sampler.sample({0, width / 2, depth + 2 * c.h + dp}).p));
+}
