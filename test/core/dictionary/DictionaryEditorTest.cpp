@@ -261,6 +261,10 @@ BOOST_AUTO_TEST_CASE(sphDictionaryCommand)
     expected = replaced(expected, "        probeLocations  ((0.1 0.1 0) (0.2 0.1 0));\n",
                         "        probeLocations  ((0.1 0.1 0) (0.2 0.1 0));\n        writeControl    timeStep;\n");
     BOOST_TEST(readFile(file) == expected);
+    // -add of a dictionary into an existing one merges (foamDictionary's -add).
+    BOOST_TEST(runCommand(s + f + " -entry functions.front -add '{ writeControl timeStep; }'", out) == 0);
+    expected = replaced(expected, "front { type surgeFront; }", "front { type surgeFront; writeControl    timeStep; }");
+    BOOST_TEST(readFile(file) == expected);
     // A bad edit: exit 1, one message on stderr naming the file, the file untouched.
     BOOST_TEST(runCommand(s + f + " -entry endTime -set '(1 2' 2>&1", out) == 1);
     BOOST_TEST(out.find("setting 'endTime' to '(1 2'") != std::string::npos);

@@ -293,10 +293,13 @@ BOOST_AUTO_TEST_CASE(includeFunc)
     opts.etcDirs = {t.path / "etc"};
     const fs::path file = t.write("system/controlDict",
                                   "functions\n{\n    #includeFunc myProbes(fields=(p U), writeInterval=2)\n"
-                                  "    #includeFunc heights\n}\n");
+                                  "    #includeFunc heights\n    #includeFunc heights(rho)\n}\n");
     const auto d = Dictionary::read(file, opts);
     const auto& f = d.subDict("functions");
-    BOOST_TEST(f.keywords() == (std::vector<std::string>{"myProbes(fields=(pU),writeInterval=2)", "heights"}));
+    BOOST_TEST(f.keywords() ==
+               (std::vector<std::string>{"myProbes(fields=(pU),writeInterval=2)", "heights", "heights(rho)"}));
+    // A bare argument names the fields, as OpenFOAM's #includeFunc mag(U) does.
+    BOOST_TEST(f.subDict("heights(rho)").get<std::vector<std::string>>("fields") == (std::vector<std::string>{"rho"}));
     const auto& p = f.subDict("myProbes(fields=(pU),writeInterval=2)");
     BOOST_TEST(p.get<std::string>("type") == "probes");
     BOOST_TEST(p.get<std::vector<std::string>>("fields") == (std::vector<std::string>{"p", "U"}));
