@@ -600,9 +600,9 @@ const DictionaryEntry* Parser::lookupVariable(const Source& src, const DictImpl&
     if (e) return e;
     // Not found: is it the entry being defined (or one enclosing it)?
     if (name.find_first_of(".:/") != std::string::npos) return nullptr;
-    for (const auto& [where, key] : open_) {
+    for (const auto& open : open_) {
+        const std::string& key = open.second;
         if (key == name) {
-            (void)where;
             fail(src, t.line, "recursive variable '" + t.text + "': it refers to the entry '" + key +
                                   "' that is being defined",
                  "a $variable can only refer to an entry defined before it");
@@ -946,8 +946,7 @@ void Parser::directive(Source& src, DictImpl& dict)
         }
         const bool optional = name == "#includeIfPresent" || name == "#sinclude" || name == "#sincludeEtc" ||
                               name == "#includeIfPresentEtc";
-        std::string given = arg.kind == TokenKind::String ? arg.text : arg.text;
-        given = expandString(src, dict, given, d.line);
+        const std::string given = expandString(src, dict, arg.text, d.line);
         if (name.find("Etc") != std::string::npos) {
             fs::path p(given);
             if (p.is_absolute()) {
@@ -981,8 +980,6 @@ void Parser::directive(Source& src, DictImpl& dict)
     if (name == "#includeFunc") {
         // The call runs to the end of the line: #includeFunc probes(fields=(p U))
         const std::size_t firstArg = src.pos;
-        std::size_t lineEnd = d.end;
-        while (lineEnd < src.text->size() && (*src.text)[lineEnd] != '\n') ++lineEnd;
         int depth = 0;
         while (!src.atEnd() && src.cur().line == d.line) {
             const Token& t = src.cur();
@@ -1002,7 +999,6 @@ void Parser::directive(Source& src, DictImpl& dict)
             call += src.text->substr(t.begin, t.end - t.begin);
             if (k + 1 < src.pos) call += src.text->substr(t.end, src.tok(k + 1).begin - t.end);
         }
-        (void)lineEnd;
         includeFunc(src, dict, d, call);
         return;
     }
