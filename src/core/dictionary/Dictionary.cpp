@@ -542,11 +542,32 @@ template <class T> T readValue(const DictImpl& d, const DictionaryEntry& e)
     return v;
 }
 
+// Throws when the keyword is absent because the value before it ran on into it.
+void checkSwallowed(const DictImpl& d, const std::string& keyword)
+{
+    // A keyword swallowed by the value before it ("endTime 10" without ';') is the usual cause.
+    for (const auto& other : d.entries) {
+        if (other.isDict || other.tokens.empty()) continue;
+        const int firstLine = other.tokens.front().line;
+        for (const auto& t : other.tokens) {
+            if (t.kind == TokenKind::Word && t.text == keyword && t.line > firstLine) {
+                int lineEnd = firstLine;
+                for (const auto& u : other.tokens)
+                    if (u.line < t.line) lineEnd = u.line;
+                throw InputError(*d.file, d.line, "missing keyword '" + scoped(d, keyword) + "'",
+                                 "the value of '" + other.keyword + "' runs on into it: missing ';' at the end of line " +
+                                     std::to_string(lineEnd) + "?");
+            }
+        }
+    }
+}
+
 const DictionaryEntry& require(const DictImpl& d, const std::string& keyword)
 {
     const DictionaryEntry* e = d.find(keyword);
-    if (!e) throw InputError(*d.file, d.line, "missing keyword '" + scoped(d, keyword) + "'");
-    return *e;
+    if (e) return *e;
+    checkSwallowed(d, keyword);
+    throw InputError(*d.file, d.line, "missing keyword '" + scoped(d, keyword) + "'");
 }
 
 template <class T> std::string show(const T& v)
@@ -566,6 +587,7 @@ template <class T> T Dictionary::get(const std::string& keyword) const
 template <class T> T Dictionary::getOrDefault(const std::string& keyword, const T& deflt) const
 {
     const DictionaryEntry* e = impl_->find(keyword);
+    if (!e) checkSwallowed(*impl_, keyword); // a default must not hide a forgotten ';'
     return e ? readValue<T>(*impl_, *e) : deflt;
 }
 
@@ -581,6 +603,7 @@ template <class T> T Dictionary::getInRange(const std::string& keyword, T lo, T 
 template <class T>
 T Dictionary::getInRangeOrDefault(const std::string& keyword, T lo, T hi, const T& deflt) const
 {
+    if (!found(keyword)) checkSwallowed(*impl_, keyword);
     return found(keyword) ? getInRange<T>(keyword, lo, hi) : deflt;
 }
 
@@ -597,6 +620,7 @@ std::string Dictionary::getWord(const std::string& keyword, const std::vector<st
 std::string Dictionary::getWordOrDefault(const std::string& keyword, const std::vector<std::string>& allowed,
                                          const std::string& deflt) const
 {
+    if (!found(keyword)) checkSwallowed(*impl_, keyword);
     return found(keyword) ? getWord(keyword, allowed) : deflt;
 }
 

@@ -410,6 +410,11 @@ BOOST_AUTO_TEST_CASE(syntaxErrors)
     BOOST_TEST(errorOf([&] { d.get<double>("endTime"); }) ==
                "expected a number for 'endTime' in system/controlDict line 1; found '10 deltaT 0.1'; missing ';' "
                "at the end of line 1?");
+    BOOST_TEST(errorOf([&] { d.get<double>("deltaT"); }) ==
+               "missing keyword 'deltaT' in system/controlDict; the value of 'endTime' runs on into it: missing ';' "
+               "at the end of line 1?");
+    BOOST_TEST(contains(errorOf([&] { d.getOrDefault<double>("deltaT", 1.0); }), "runs on into it"));
+    BOOST_TEST(contains(errorOf([&] { d.getInRangeOrDefault<double>("deltaT", 0, 1, 1.0); }), "runs on into it"));
     BOOST_TEST(errorOf([] { Dictionary::parse("sub { a 1; }\n}\n", "f"); }) ==
                "unexpected '}' (no dictionary is open) in f line 2");
     BOOST_TEST(errorOf([] { Dictionary::parse("sub { a 1;\n", "f"); }) ==
