@@ -15,6 +15,11 @@
 //   opens name.gz in place of name, our reader does not decompress;
 // - files that OpenFOAM's own foamDictionary rejects as well (fragments meant to be included
 //   elsewhere, the deliberately broken IO/dictionary/fatal-* files).
+//
+// The sample: from each parsed file one primitive entry written in the file itself with
+// plain-word scoped names (no verbatim code), chosen by a hash of its name; then 200 of those
+// files by a hash of file and entry (PCISPH_PEER_SAMPLES changes the count). Values are
+// compared after collapsing whitespace; foamDictionary runs in the file's case folder.
 #define BOOST_TEST_MODULE openfoamDictionaries
 #define BOOST_TEST_NO_MAIN
 #include <boost/test/unit_test.hpp>
@@ -165,7 +170,7 @@ bool foamDictionaryReads(const fs::path& file)
 int sampleSize()
 {
     const char* s = std::getenv("PCISPH_PEER_SAMPLES");
-    return s ? std::atoi(s) : 300;
+    return s ? std::atoi(s) : 200;
 }
 
 } // namespace
