@@ -41,9 +41,11 @@ functions
     const std::string quiet = " -case " + k.dir.string() + " > " + (k.dir / "log").string() + " 2>&1";
     const int generated = std::system((bin + "blockParticles" + quiet).c_str());
     BOOST_REQUIRE_MESSAGE(generated == 0, "blockParticles: " << generated << "\n" << k.log("log"));
-    BOOST_REQUIRE_MESSAGE(std::system((bin + "pcisphFoam -backend cpu" + quiet).c_str()) == 0, k.log("log"));
+    const int solved = std::system((bin + "pcisphFoam -backend cpu" + quiet).c_str());
+    BOOST_REQUIRE_MESSAGE(solved == 0, "pcisphFoam: " << solved << "\n" << k.log("log"));
     fs::rename(k.dir / "postProcessing", k.dir / "runTime");
-    BOOST_REQUIRE(k.run("-time 0.1:") == 0);
+    const int sampled = k.run("-time 0.1:");
+    BOOST_REQUIRE_MESSAGE(sampled == 0, k.log());
     BOOST_TEST_MESSAGE(k.log());
     for (const auto& [object, file] : std::vector<std::pair<std::string, std::string>>{
              {"gauges", "p"}, {"gauges", "U"}, {"gauges", "rho"}, {"heights", "height.dat"},
