@@ -63,6 +63,12 @@ struct StepReport
 {
     int iterations = 0;            ///< PCISPH prediction-correction iterations (0 for WCSPH)
     double maxDensityError = 0;    ///< max |rho* - rho0| / rho0 over fluid, final iteration
+    /// max (rho - rho0) / rho0 over fluid at the start of the step, before any correction:
+    /// the compression the step inherited. PCISPH removes it within the step, so the speeds
+    /// it needs grow as startDensityError h / dt: when it is near maxDensityError, retrying
+    /// with a smaller dt cannot converge and makes the step violent; accept the step (or
+    /// shrink the next ones) instead.
+    double startDensityError = 0;
     bool converged = true;         ///< maxDensityError <= settings.maxDensityError
     double maxSpeed = 0;           ///< m/s, fluid, after the step
     double maxAcceleration = 0;    ///< m/s2, fluid, total

@@ -97,6 +97,9 @@ public:
         timed(2, [&] {
             thrust::for_each(Backend::policy(), first(), last(),
                              ComputeDensity{view(), neighbours(), grid_, k_});
+            r.startDensityError = thrust::transform_reduce(
+                Backend::policy(), first(), last(), FluidCompressionOf{raw(rho_), raw(type_), k_.rho0},
+                0.f, thrust::maximum<float>());
         });
         timed(3, [&] {
             thrust::for_each(Backend::policy(), first(), last(),

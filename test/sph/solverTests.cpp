@@ -382,3 +382,22 @@ BOOST_AUTO_TEST_CASE(threeDimensionalTankWithZUp)
     BOOST_TEST_MESSAGE("bottom pressure " << bottom / nBottom << " Pa, rho g d " << expected);
     BOOST_TEST(std::abs(bottom / nBottom - expected) < 0.25 * expected); // a rough check after 0.3 s
 }
+
+BOOST_AUTO_TEST_CASE(startDensityErrorReportsTheInheritedCompression)
+{
+    // A lattice squeezed by 1% along x at rest: the step starts with that compression.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp, 1e-6, {0, 0, 0});
+    ParticleSet ps;
+    ps.dimension = 2;
+    addLattice(ps, 2, dp, 16, 16, 1, {0, 0, 0}, ParticleType::fluid);
+    // (Near the edges the Liu quartic's missing negative lobe leaves +0.17%.)
+    auto relaxed = makeParticleSolver(backendUnderTest(), s, ps);
+    const double e0 = relaxed->step(1e-4).startDensityError;
+    BOOST_TEST(e0 < 0.0025);
+    for (auto& x : ps.x) x *= 0.99f;
+    auto squeezed = makeParticleSolver(backendUnderTest(), s, ps);
+    const StepReport r = squeezed->step(1e-4);
+    BOOST_TEST(r.startDensityError > e0 + 0.008);
+    BOOST_TEST(r.startDensityError < e0 + 0.012);
+}
