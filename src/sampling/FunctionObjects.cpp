@@ -56,7 +56,7 @@ public:
     Probes(const std::string& name, const Dictionary& dict, const fs::path& caseDir,
            const std::string& startTimeName, const SampleContext& context)
         : FunctionObject(name, dict, caseDir, startTimeName),
-          support_(2 * context.h),
+          support_(2.001 * context.h), // the kernel support, with room for float rounding
           twoD_(context.dimension == 2)
     {
         dict.checkKeywords(withCommon({"fields", "probeLocations", "dryThreshold"}));
@@ -129,7 +129,7 @@ public:
     InterfaceHeightObject(const std::string& name, const Dictionary& dict, const fs::path& caseDir,
                           const std::string& startTimeName, const SampleContext& context)
         : FunctionObject(name, dict, caseDir, startTimeName),
-          support_(2 * context.h),
+          support_(2.001 * context.h), // the kernel support, with room for float rounding
           twoD_(context.dimension == 2)
     {
         dict.checkKeywords(withCommon({"locations", "direction"}));
