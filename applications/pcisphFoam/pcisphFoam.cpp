@@ -14,6 +14,10 @@
 #include "core/signals/StopSignals.hpp"
 #include "core/time/TimeControl.hpp"
 #include "io/ParticleFile.hpp"
+#include "run/GuardedStep.hpp"
+#include "run/ParticleDiagnostics.hpp"
+#include "run/RestartSetup.hpp"
+#include "run/TimeWriter.hpp"
 #include "sampling/FunctionObjectList.hpp"
 #include "sph/ParticleSolver.hpp"
 #include "sph/TimeStepControl.hpp"
@@ -33,16 +37,32 @@ Examples:
   pcisphFoam -case tutorials/damBreak2D -backend cpu
   pcisphFoam -noFunctionObjects      # skip probes and gauges
 
-Ctrl-C (SIGINT) or SIGTERM finishes the current step, writes it and stops; a second signal
-stops at once. Setting 'stopAt writeNow;' in controlDict during the run does the same.
+Ctrl-C (SIGINT), SIGTERM or SIGHUP finishes the current step, writes it and stops (exit 0);
+a second signal stops at once. Setting 'stopAt writeNow;' in controlDict during the run does
+the same. 'startFrom latestTime;' (the default) then continues from the newest complete time.
+
+Reliability:
+  Time directories appear complete or not at all (written in a hidden folder, flushed and
+  renamed), and particles.vtu.series lists only complete files, whenever the run is killed.
+  A full disk or an unwritable case stops the run with an error naming the path (exit 1);
+  the times written before stay intact.
+  A step that gives NaN/Inf, a diverging density error (above 100%) or shoots more than
+  5% of the fluid out of the domain is retried with a smaller step (adjustTimeStep yes) or,
+  with a fixed deltaT, stops the run (exit 1) after writing the last good state; the log
+  names the particles (id, position, velocity). Particles that leave the domain are
+  removed and named; a neighbour list that overflows grows and is logged.
+  Deterministic mode: with a fixed deltaT (adjustTimeStep no) on the cpu backend, a run
+  stopped at a written time and restarted gives the same particles as one that was not
+  interrupted, whatever the thread count. With adjustTimeStep yes a restart begins again
+  at controlDict's deltaT, so it agrees within the accuracy of the time stepping only.
+  writeControl timeStep counts steps from the restart (as the time index restarts at 0).
 )";
 
 namespace {
 
 /// The backend named by -backend, or CUDA when this binary has it and a device is present.
-Backend selectBackend(const ArgList& args)
+Backend selectBackend(const ArgList& args, std::string& whyNot)
 {
-    std::string whyNot;
     const bool cudaHere = cudaBackendAvailable(&whyNot);
     if (!args.found("backend")) return cudaHere ? Backend::cuda : Backend::cpu;
     const std::string name = args.get("backend");
@@ -67,6 +87,10 @@ ParticleSet readStartParticles(const TimeControl& runTime)
         throw InputError(name, 0, "field data 'dp' is not a positive spacing");
     if (particles.count(ParticleType::fluid) == 0)
         throw InputError(name, 0, "no fluid particles", "nothing to simulate");
+    const auto bad = nonFiniteParticles(particles, particles.size());
+    if (!bad.empty())
+        throw InputError(name, 0, "NaN or Inf in " + std::to_string(bad.size()) + " particle" +
+                                      (bad.size() == 1 ? "" : "s"), "the first:" + describe(bad, 5));
 
     // The generator's dictionary, when the case has one, must describe the same lattice.
     const fs::path genFile = runTime.caseDir() / "system" / "blockParticlesDict";
@@ -106,7 +130,7 @@ std::string percent(double fraction)
 
 /// The log of one step, as OpenFOAM's solvers print it.
 void logStep(const TimeControl& runTime, const SphSettings& settings, const ParticleSolver& solver,
-             const StepReport& r)
+             const StepReport& r, const std::string& notes)
 {
     std::cout << "Time = " << runTime.timeName() << "  deltaT = " << runTime.deltaT() << "  ";
     if (settings.solver == "PCISPH")
@@ -120,7 +144,7 @@ void logStep(const TimeControl& runTime, const SphSettings& settings, const Part
     std::cout << "; neighbours mean " << std::setprecision(3) << r.meanNeighbours << " max "
               << r.maxNeighbours << ", list width " << r.neighbourListWidth
               << (r.neighbourListGrew ? " (grown)" : "") << "; max |U| " << r.maxSpeed
-              << " m/s" << std::setprecision(6) << '\n';
+              << " m/s" << std::setprecision(6) << '\n' << notes;
 
     const double clock = runTime.elapsedClockTime();
     const double done = runTime.value() - runTime.startTime();
@@ -141,85 +165,75 @@ int main(int argc, char** argv)
         args.addBoolOption("noFunctionObjects", "do not run the function objects of controlDict");
         if (!args.parse(argc, argv)) return 0;
         const fs::path& caseDir = args.caseDir();
+        // A file size limit or a closed log pipe must fail a write, not kill the run.
+        StopSignals::ignoreWriteFailureSignals();
 
         // ---- set up: the case's clock, particles and physics, all checked before any step
         TimeControl runTime(caseDir);
-        const Backend backend = selectBackend(args);
+        std::string noCuda;
+        const Backend backend = selectBackend(args, noCuda);
         ParticleSet particles = readStartParticles(runTime);
-        const SphSettings settings = readSphSettings(caseDir, particles.dimension, particles.dp);
+        SphSettings settings = readSphSettings(caseDir, particles.dimension, particles.dp);
+        const std::string restart = keepFirstTimeSetup(settings, caseDir, runTime.startTimeName());
         args.printBanner(std::cout);
 
         std::unique_ptr<ParticleSolver> solver = makeParticleSolver(backend, settings, particles);
-        std::cout << "Backend  : " << solver->backendDescription() << '\n'
+        std::cout << "Backend  : " << solver->backendDescription()
+                  << (args.found("backend") || noCuda.empty() ? "" : " (" + noCuda + ")") << '\n'
                   << "Solver   : " << settings.solver << ", kernel " << settings.kernel
                   << ", h = " << settings.h() << " m, particle mass " << solver->particleMass()
                   << " kg\n"
                   << "Particles: " << solver->fluidCount() << " fluid, " << solver->boundaryCount()
-                  << " boundary, from " << runTime.startTimeName() << "/particles.vtu\n\n";
+                  << " boundary, from " << runTime.startTimeName() << "/particles.vtu\n";
+        const std::size_t outside = particles.size() - solver->fluidCount() - solver->boundaryCount();
+        if (outside > 0) std::cout << "           (" << outside << " outside the domain, removed)\n";
+        if (!restart.empty()) std::cout << "Restart  : " << restart << '\n';
 
         FunctionObjectList functions = args.found("noFunctionObjects")
             ? FunctionObjectList()
             : FunctionObjectList(runTime.controlDict(), caseDir, runTime.startTimeName(),
                                  SampleContext::from(settings, solver->particleMass()));
 
-        ParticleSeries series = ParticleSeries::read(caseDir);
-        series.dropAfter(runTime.startTime()); // a restart forgets the times it will redo
-        series.add(runTime.startTimeName(), runTime.startTime());
-        series.write(caseDir);
+        TimeWriter writer(caseDir, runTime.startTimeName(), runTime.startTime());
+        for (const std::string& line : writer.tidied()) std::cout << "Tidied   : " << line << '\n';
+        std::cout << '\n';
 
         TimeStepControl dtControl(timeStepSettings(runTime, settings));
         StopSignals::install();
 
+        long writtenIndex = 0; // the start time is on disk already
         auto writeState = [&](ParticleSet& state) {
             const std::string name = runTime.timeName();
             state.time = runTime.value();
-            writeParticles(caseDir / name / "particles.vtu", state);
-            series.add(name, runTime.value());
-            for (const fs::path& old : runTime.purgeList()) {
-                series.remove(old.filename().string());
-                fs::remove_all(old);
+            try {
+                writer.write(name, runTime.value(), state, runTime.purgeList());
+            } catch (const std::runtime_error& e) {
+                const auto& listed = writer.series().entries();
+                throw std::runtime_error(std::string(e.what()) + "\n    The run stopped at t = " + name +
+                                         "; the times written before are complete (the newest: " +
+                                         (listed.empty() ? runTime.startTimeName() : listed.back().name) +
+                                         "). Make room, then run again: startFrom latestTime goes on from there.");
             }
-            series.write(caseDir);
+            writtenIndex = runTime.timeIndex();
             std::cout << "Writing " << name << "/particles.vtu\n" << std::flush;
         };
+        GuardedStep guardedStep(*solver, dtControl, settings, std::cout, [&](ParticleSet& lastGood) {
+            if (runTime.timeIndex() > writtenIndex) writeState(lastGood);
+        });
+
+        guardedStep.checkStart(particles);
 
         // ---- the time loop
         std::cout << "Starting time loop\n\n";
         while (runTime.running()) {
-            if (runTime.readIfModified()) std::cout << "Re-read system/controlDict\n";
+            if (runTime.readIfModified())
+                std::cout << "Re-read system/controlDict (stopAt " << runTime.stopAt() << ", endTime "
+                          << runTime.endTime() << ")\n";
 
-            // One step, retried with a smaller dt while the density error does not converge.
-            StepReport report;
-            double dt = 0;
-            solver->saveState();
-            for (;;) {
-                dt = runTime.limitDeltaT(dtControl.next(solver->stableDeltaT(runTime.maxCo())));
-                report = solver->step(dt);
-                const bool blewUp = !report.finite || report.maxDensityError > 1.0;
-                if (!blewUp && dtControl.accept(dt, report.iterations, report.converged)) break;
-                if (blewUp && (!dtControl.settings().adjustTimeStep || dtControl.atMinimum(dt))) {
-                    const auto bad = solver->badParticles(5);
-                    solver->restoreState();
-                    solver->download(particles);
-                    if (runTime.timeIndex() > 0) writeState(particles);
-                    std::ostringstream msg;
-                    msg << "the step from t = " << runTime.timeName() << " with deltaT = " << dt
-                        << (report.finite ? " diverged (max density error " +
-                                                percent(report.maxDensityError) + ")"
-                                          : " produced NaN or Inf")
-                        << "; the last good state is " << runTime.timeName()
-                        << "/particles.vtu. Particles:";
-                    for (const auto& b : bad)
-                        msg << "\n    id " << b.id << " at " << b.position << ": " << b.what;
-                    throw std::runtime_error(msg.str());
-                }
-                if (blewUp) dtControl.reject(dt);
-                std::cout << "    deltaT = " << dt << (blewUp ? ": the step blew up" : ": not converged")
-                          << ", retrying with a smaller step\n";
-                solver->restoreState();
-            }
-            runTime.advance(dt);
-            logStep(runTime, settings, *solver, report);
+            // One step: retried with a smaller dt, or the run stopped with its last good state.
+            const GuardedStep::Result step = guardedStep.take(runTime);
+            runTime.advance(step.dt);
+            logStep(runTime, settings, *solver, step.report, step.notes);
 
             // ---- function objects and writing, with one copy from the device when due
             const bool sample = functions.due(runTime.timeIndex(), runTime.value(), runTime.writeTime());
@@ -228,11 +242,14 @@ int main(int argc, char** argv)
             if (sample) functions.execute(particles, runTime.timeIndex(), runTime.value(), runTime.writeTime());
             if (runTime.writeTime() || stopNow) writeState(particles);
             if (stopNow) {
-                std::cout << "Signal " << StopSignals::signalNumber() << ": wrote " << runTime.timeName()
-                          << " and stopped\n";
+                std::cout << StopSignals::signalName() << ": wrote " << runTime.timeName()
+                          << "/particles.vtu and stopped; startFrom latestTime goes on from there\n";
                 break;
             }
         }
+        if (!StopSignals::requested() && runTime.value() < runTime.endTime() && runTime.stopAt() != "endTime")
+            std::cout << "stopAt " << runTime.stopAt() << ": stopped at " << runTime.timeName()
+                      << (writtenIndex == runTime.timeIndex() ? " (written)" : " (not written)") << '\n';
 
         std::cout << "End\n" << std::flush;
         return 0;

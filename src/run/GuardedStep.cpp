@@ -1,0 +1,182 @@
+// GuardedStep: retry, diagnose, or stop with the last good state written.
+#include "run/GuardedStep.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <ostream>
+#include <stdexcept>
+
+#include "run/ParticleDiagnostics.hpp"
+#include "sph/SolverInspection.hpp"
+#include "sph/SolverSetup.hpp"
+
+namespace pcisph {
+
+namespace {
+
+std::string percent(double fraction)
+{
+    std::ostringstream os;
+    os << std::setprecision(3) << 100 * fraction << '%';
+    return os.str();
+}
+
+std::string number(double v)
+{
+    std::ostringstream os;
+    os << std::setprecision(6) << v;
+    return os.str();
+}
+
+std::string plural(std::size_t n, const char* word)
+{
+    return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
+}
+
+/// Enough tries to halve dt from deltaT to the smallest step (1/1000) several times over:
+/// a bound, so that no combination of limits can loop for ever.
+constexpr int maxTries = 64;
+
+} // namespace
+
+GuardedStep::GuardedStep(ParticleSolver& solver, TimeStepControl& dtControl, const SphSettings& settings,
+                         std::ostream& log, std::function<void(ParticleSet&)> writeLastGood,
+                         GuardedStepOptions options)
+    : solver_(solver), dtControl_(dtControl), settings_(settings), log_(log),
+      writeLastGood_(std::move(writeLastGood)), options_(options)
+{
+}
+
+void GuardedStep::checkStart(const ParticleSet& initial)
+{
+    const auto* inspect = dynamic_cast<const SolverInspection*>(&solver_);
+    if (!inspect) return;
+    // The width a lattice needs (as the solver starts with); more means the start set
+    // overflowed it.
+    const SmoothingKernel kernel(kernelTypeFromName(settings_.kernel), settings_.dimension, float(settings_.h()));
+    const int latticeWidth = initialListWidth(latticePrototype(kernel, settings_.dimension, settings_.dp));
+    if (inspect->neighbourListWidth() <= latticeWidth) return;
+    log_ << "Neighbours: the list grew at the start from room for " << latticeWidth - 1 << " to "
+         << inspect->neighbourListWidth() - 1 << " neighbours a particle; the most crowded:"
+         << describe(mostCrowded(initial, 2 * settings_.h(), 3), 3) << "\n";
+}
+
+GuardedStep::Result GuardedStep::take(const TimeControl& runTime)
+{
+    notes_.str("");
+    const bool adaptive = dtControl_.settings().adjustTimeStep;
+    double previousDt = std::numeric_limits<double>::infinity();
+    solver_.saveState();
+    const std::size_t fluidBefore = solver_.fluidCount();
+    for (int tries = 1;; ++tries) {
+        const double dt = runTime.limitDeltaT(dtControl_.next(solver_.stableDeltaT(runTime.maxCo())));
+        // The smallest step, or one that no longer shrinks (a landing on a write time can
+        // stretch it): retrying cannot help.
+        const bool lastTry = !adaptive || dtControl_.atMinimum(dt) || dt >= previousDt || tries >= maxTries;
+        previousDt = dt;
+
+        StepReport r;
+        try {
+            r = solver_.step(dt);
+        } catch (const std::exception& e) {
+            stop(runTime, "failed in the solver with deltaT = " + number(dt) + ": " + e.what());
+        }
+        const bool lostFluid = double(r.removedParticles) > options_.lostFluidFraction * double(fluidBefore);
+
+        if (r.finite && !(r.maxDensityError > options_.divergedDensityError) && !lostFluid) {
+            if (dtControl_.accept(dt, r.iterations, r.converged) || lastTry) {
+                if (r.removedParticles > 0) nameEscapes(dt, r);
+                if (r.neighbourListGrew) nameCrowding(r);
+                return {dt, r, notes_.str()};
+            }
+            notes_ << "    deltaT = " << dt << ": not converged (max density error "
+                   << percent(r.maxDensityError) << "), retrying with a smaller step\n";
+            solver_.restoreState();
+            continue;
+        }
+
+        // Blown up: which particles, then retry or stop.
+        ParticleSet failed;
+        solver_.download(failed);
+        std::vector<ParticleNote> bad;
+        std::ostringstream what;
+        what << "with deltaT = " << dt;
+        if (!r.finite) {
+            bad = nonFiniteParticles(failed, failed.size());
+            what << " produced NaN or Inf in " << plural(bad.size(), "particle") << " (the first listed)";
+        } else if (r.maxDensityError > options_.divergedDensityError) {
+            what << " diverged: max density error " << percent(r.maxDensityError) << ", above "
+                 << percent(options_.divergedDensityError) << " (the largest errors listed)";
+            bad = largestDensityErrors(failed, settings_.rho0, options_.named);
+        } else {
+            ParticleSet before;
+            solver_.restoreState();
+            solver_.download(before);
+            bad = missingParticles(before, failed);
+            what << " shot " << plural(bad.size(), "fluid particle") << " of " << fluidBefore
+                 << " out of the domain, more than " << percent(options_.lostFluidFraction)
+                 << " (their state before the step listed)";
+        }
+        if (!lastTry) {
+            dtControl_.reject(dt);
+            notes_ << "    the step " << what.str() << ", retrying with a smaller step" << describe(bad, 3) << '\n';
+            solver_.restoreState();
+            continue;
+        }
+        what << describe(bad, options_.named);
+        what << (adaptive ? "\n    (the smallest step, 1/1000 of controlDict's deltaT, did not help either)"
+                          : "\n    (a smaller deltaT, or adjustTimeStep yes to retry with smaller steps, "
+                            "may get through)");
+        stop(runTime, what.str());
+    }
+}
+
+void GuardedStep::stop(const TimeControl& runTime, const std::string& what)
+{
+    log_ << notes_.str() << std::flush;
+    std::string saved;
+    try {
+        solver_.restoreState();
+        ParticleSet good;
+        solver_.download(good);
+        writeLastGood_(good);
+        saved = "the last good state is " + runTime.timeName() + "/particles.vtu";
+    } catch (const std::exception& e) {
+        saved = "the last good state could not be written (" + std::string(e.what()) +
+                "); the newest complete time directory holds the latest one";
+    }
+    throw std::runtime_error("the step from t = " + runTime.timeName() + " " + what + "\n    Stopped: " + saved);
+}
+
+void GuardedStep::nameEscapes(double dt, StepReport& r)
+{
+    if (escapesNamed_ >= options_.namedEscapes) return;
+    ++escapesNamed_;
+    // The step removed them; their ids are what the state before it has and the state after
+    // it lacks. The step is taken once more from the saved state: the same step.
+    ParticleSet after, before;
+    solver_.download(after);
+    solver_.restoreState();
+    solver_.download(before);
+    const bool grew = r.neighbourListGrew;
+    r = solver_.step(dt);
+    r.neighbourListGrew = r.neighbourListGrew || grew;
+    const std::vector<ParticleNote> gone = missingParticles(before, after);
+    notes_ << "    " << plural(gone.size(), "particle") << " left the domain and "
+           << (gone.size() == 1 ? "was" : "were") << " removed (state before the step):"
+           << describe(gone, options_.named) << '\n';
+    if (escapesNamed_ == options_.namedEscapes)
+        notes_ << "    (later removals are counted in the step log only)\n";
+}
+
+void GuardedStep::nameCrowding(const StepReport& r)
+{
+    ParticleSet now;
+    solver_.download(now);
+    notes_ << "    the neighbour list grew to room for " << r.neighbourListWidth - 1
+           << " neighbours a particle; the most crowded (neighbours within 2h after the step):"
+           << describe(mostCrowded(now, 2 * settings_.h(), 3), 3) << '\n';
+}
+
+} // namespace pcisph

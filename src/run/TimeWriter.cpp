@@ -1,0 +1,198 @@
+// TimeWriter: time directories that appear complete or not at all, and a series file that
+// lists only them.
+#include "run/TimeWriter.hpp"
+
+#include <cctype>
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+#include <system_error>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "core/error/InputError.hpp"
+#include "core/time/TimeControl.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pcisph {
+
+namespace {
+
+const std::string stagingPrefix = ".pcisphFoam-writing-";
+const std::string purgingPrefix = ".pcisphFoam-purging-";
+
+/// Flushes a file or a folder to the disk, so that a rename after it never exposes a file
+/// whose data is still only in memory (a power cut after the rename keeps complete data).
+/// Returns the errno of a failure, 0 on success; folders on file systems that cannot sync
+/// them (EINVAL) count as success.
+int syncToDisk(const fs::path& path, bool folder)
+{
+    const int fd = ::open(path.c_str(), O_RDONLY | (folder ? O_DIRECTORY : 0));
+    if (fd < 0) return errno;
+    int err = ::fsync(fd) == 0 ? 0 : errno;
+    if (folder && (err == EINVAL || err == EROFS)) err = 0;
+    ::close(fd);
+    return err;
+}
+
+/// Whether a temporary name of src/io (".<file>.tmp<pid>") belongs to a process that is gone.
+bool abandonedTemporary(const std::string& name, const std::string& file)
+{
+    const std::string prefix = "." + file + ".tmp";
+    if (name.compare(0, prefix.size(), prefix) != 0 || name.size() == prefix.size()) return false;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) return false;
+    const pid_t pid = pid_t(std::atol(digits.c_str()));
+    if (pid <= 0 || pid == ::getpid()) return false;
+    return ::kill(pid, 0) != 0 && errno == ESRCH;
+}
+
+void replaceAll(std::string& s, const std::string& from, const std::string& to)
+{
+    if (from.empty()) return;
+    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+        s.replace(at, from.size(), to);
+}
+
+/// VTK reports a failed write by the system's errno as its error code ("VTK error code 28"):
+/// the user reads "No space left on device" instead.
+std::string withSystemReason(std::string what)
+{
+    const std::string key = "VTK error code ";
+    const std::size_t at = what.find(key);
+    if (at == std::string::npos) return what;
+    std::size_t end = at + key.size();
+    while (end < what.size() && std::isdigit(static_cast<unsigned char>(what[end]))) ++end;
+    const int code = std::atoi(what.c_str() + at + key.size());
+    if (code > 0 && code < 200) what.replace(at, end - at, std::string(std::strerror(code)));
+    return what;
+}
+
+[[noreturn]] void writeFailed(const fs::path& file, const std::string& why)
+{
+    throw std::runtime_error("cannot write " + file.string() + ": " + why);
+}
+
+} // namespace
+
+std::string TimeWriter::stagingName(const std::string& timeName) { return stagingPrefix + timeName; }
+
+TimeWriter::TimeWriter(const fs::path& caseDir, const std::string& startTimeName, double startTime)
+    : caseDir_(caseDir)
+{
+    // Leftovers of a run that was killed while writing: never a complete time.
+    std::error_code ec;
+    auto removeLeftover = [&](const fs::path& p) {
+        std::error_code rc;
+        fs::remove_all(p, rc);
+        if (rc) std::cerr << "--> warning: cannot remove " << p.string() << ": " << rc.message() << '\n';
+        else tidied_.push_back("removed " + p.string() + ", left by an interrupted write");
+    };
+    for (const auto& entry : fs::directory_iterator(caseDir_, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.compare(0, stagingPrefix.size(), stagingPrefix) == 0 ||
+            name.compare(0, purgingPrefix.size(), purgingPrefix) == 0 ||
+            abandonedTemporary(name, "particles.vtu.series"))
+            removeLeftover(entry.path());
+    }
+    for (const TimeDirectory& t : listTimeDirectories(caseDir_))
+        for (const auto& entry : fs::directory_iterator(caseDir_ / t.name, ec))
+            if (abandonedTemporary(entry.path().filename().string(), "particles.vtu"))
+                removeLeftover(entry.path());
+
+    // The series: a broken one (edited by hand) is rebuilt from the time directories.
+    try {
+        series_ = ParticleSeries::read(caseDir_);
+    } catch (const InputError& e) {
+        std::cerr << "--> warning: " << e.what() << "; rebuilding particles.vtu.series from the time "
+                  << "directories\n";
+        series_ = ParticleSeries();
+        for (const TimeDirectory& t : listParticleTimes(caseDir_)) series_.add(t.name, t.value);
+    }
+    // Only entries whose file is there (a time removed by hand, or by listTimes -rm).
+    ParticleSeries kept;
+    for (const auto& e : series_.entries()) {
+        const fs::path name(e.name);
+        if (name.filename() == "particles.vtu" && fs::is_regular_file(caseDir_ / name, ec))
+            kept.add(name.parent_path().string(), e.time);
+        else
+            tidied_.push_back("dropped " + e.name + " from particles.vtu.series: no such particle file");
+    }
+    series_ = kept;
+    series_.dropAfter(startTime); // a restart forgets the times it will compute again
+    series_.add(startTimeName, startTime);
+    series_.write(caseDir_);
+}
+
+void TimeWriter::write(const std::string& timeName, double time, const ParticleSet& particles,
+                       const std::vector<fs::path>& purge)
+{
+    const fs::path dir = caseDir_ / timeName;
+    const fs::path file = dir / "particles.vtu";
+    std::error_code ec;
+    const fs::file_status status = fs::status(dir, ec);
+
+    if (fs::is_directory(status)) {
+        // A time written before (a restart that computes it again): the file is replaced
+        // by a rename inside the folder, so the folder always holds a complete file.
+        try {
+            writeParticles(file, particles);
+        } catch (const std::runtime_error& e) {
+            throw std::runtime_error(withSystemReason(e.what()));
+        }
+        if (const int err = syncToDisk(file, false)) writeFailed(file, std::strerror(err));
+    } else if (fs::exists(status)) {
+        writeFailed(file, dir.string() + " exists and is not a folder");
+    } else {
+        // A new time: written whole in a hidden folder, then renamed into place.
+        const fs::path stage = caseDir_ / stagingName(timeName);
+        fs::remove_all(stage, ec);
+        try {
+            writeParticles(stage / "particles.vtu", particles);
+            int err = syncToDisk(stage / "particles.vtu", false);
+            if (!err) err = syncToDisk(stage, true);
+            if (err) writeFailed(file, std::strerror(err));
+            fs::rename(stage, dir, ec);
+            if (ec) writeFailed(file, "cannot rename " + stage.string() + " to " + dir.string() + ": " +
+                                          ec.message());
+        } catch (const std::runtime_error& e) {
+            std::error_code rc;
+            fs::remove_all(stage, rc);
+            // The user knows the time directory, not the staging folder.
+            std::string what = withSystemReason(e.what());
+            replaceAll(what, stage.string(), dir.string());
+            throw std::runtime_error(what);
+        }
+    }
+    syncToDisk(caseDir_, true);
+
+    // The series lists the new time, and no longer the purged ones, before they go.
+    series_.add(timeName, time);
+    std::vector<fs::path> doomed;
+    for (const fs::path& old : purge) {
+        const std::string name = old.filename().string();
+        if (name == timeName || old.parent_path() != caseDir_) continue;
+        series_.remove(name);
+        doomed.push_back(old);
+    }
+    series_.write(caseDir_);
+
+    // A purged time leaves by a rename first: a kill during the removal leaves a hidden
+    // folder (tidied at the next start), never a time directory without its particles.
+    for (const fs::path& old : doomed) {
+        const fs::path gone = caseDir_ / (purgingPrefix + old.filename().string());
+        std::error_code rc;
+        fs::remove_all(gone, rc);
+        fs::rename(old, gone, rc);
+        if (!rc) fs::remove_all(gone, rc);
+        if (rc && fs::exists(old, ec))
+            std::cerr << "--> warning: purgeWrite cannot remove " << old.string() << ": " << rc.message() << '\n';
+    }
+}
+
+} // namespace pcisph

@@ -1,0 +1,183 @@
+"""Item 5, numerical failure, one case per kind (numerical.py CASE):
+  nan       a step that produces NaN (a step so short that the PCISPH pressure coefficient
+            overflows) stops with exit 1, names the particles and keeps the last good state
+  nanInput  NaN in the start particles is refused before any step, naming the particle
+  lost      a fixed step far too long shoots the water out through the floor: stopped after
+            writing the last good state (not a listed write time), the particles named
+  retry     with adjustTimeStep, a water column slammed into the floor makes steps that do not
+            converge: retried with smaller steps, the run completes and keeps every particle
+  escape    a particle shot out of the open tank is removed and named; every other stays
+  overflow  the column slammed into the floor with a fixed step packs particles closer than
+            the neighbour list allows: it grows, the log says so with the most crowded ids
+  clump     a dense clump in the start particles: the list grows at the start, logged
+Every case ends with the checks of a killed run: only complete times, a consistent series."""
+import os
+import re
+import sys
+import tempfile
+
+import numpy as np
+
+import rcase as R
+import particles as P
+
+
+def edit_start(case, change):
+    path = os.path.join(case, "0", "particles.vtu")
+    p = P.read(path)
+    change(p)
+    P.write(path, p)
+    return p
+
+
+def fluid(p):
+    return np.where(p["type"] == 0)[0]
+
+
+def expect(cond, message, out):
+    if not cond:
+        R.fail(message, out)
+
+
+def named(text):
+    return re.findall(r"id (\d+) at \(", text)
+
+
+def case_nan(work):
+    case = R.make_case(work, "nan", functions=False, deltaT="1e-25", endTime="1e-23", writeInterval="1e-24")
+    out = R.run(case)
+    expect(out.returncode == 1, f"exit {out.returncode}, expected 1", out)
+    expect("produced NaN or Inf" in out.stderr and named(out.stderr), "the NaN particles are not named", out)
+    expect("the last good state is 0/particles.vtu" in out.stderr, "the last good state is not given", out)
+    times, _, _ = P.check_case(case)
+    expect(times == ["0"], f"times {times} after a failed first step", out)
+    return f"NaN in the first step: stopped, {len(named(out.stderr))} particles named, 0/ kept"
+
+
+def case_nan_input(work):
+    case = R.make_case(work, "nanInput", functions=False)
+    p = edit_start(case, lambda p: p["U"].__setitem__((fluid(p)[7], 1), np.nan))
+    out = R.run(case)
+    expect(out.returncode == 1, f"exit {out.returncode}, expected 1", out)
+    expect("NaN or Inf in 1 particle" in out.stderr and f"id {p['id'][fluid(p)[7]]} at" in out.stderr,
+           "the NaN particle of the start file is not named", out)
+    expect("Starting time loop" not in out.stdout, "steps were taken from a NaN start", out)
+    return "NaN in the start particles: refused before any step, the particle named"
+
+
+def case_lost(work):
+    case = R.make_case(work, "lost", functions=False, deltaT="0.1", endTime="0.6", writeInterval="0.3")
+
+    def overlap(p):
+        for i in fluid(p)[300:320]:
+            p["x"][i, 0] += 0.0199  # nearly onto the next particle of the row
+
+    edit_start(case, overlap)
+    out = R.run(case)
+    expect(out.returncode == 1, f"exit {out.returncode}, expected 1", out)
+    expect("out of the domain" in out.stderr and len(named(out.stderr)) >= 5, "the lost particles are not named", out)
+    m = re.search(r"the last good state is (\S+)/particles.vtu", out.stderr)
+    expect(m is not None, "no last good state", out)
+    times, listed, _ = P.check_case(case)
+    expect(times[-1] == m.group(1) and listed[-1] == m.group(1) + "/particles.vtu",
+           f"the last good state {m.group(1)} is not the newest listed time ({times})", out)
+    expect(float(m.group(1)) > 0, "the last good state is the start", out)
+    last = P.read(os.path.join(case, m.group(1), "particles.vtu"))
+    expect(np.isfinite(last["x"]).all(), "the last good state holds non-finite positions", out)
+    return f"water shot out by a huge fixed step: stopped, last good state {m.group(1)} written"
+
+
+def slam(speed):
+    def change(p):
+        p["U"][fluid(p), 1] = -speed
+    return change
+
+
+def case_retry(work):
+    case = R.make_case(work, "retry", functions=False, deltaT="0.05", adjustTimeStep="yes", maxCo="50",
+                       maxDeltaT="0.05", endTime="0.002", writeInterval="0.001")
+    edit_start(case, slam(8))
+    out = R.run(case)
+    expect(out.returncode == 0, f"exit {out.returncode}", out)
+    retries = out.stdout.count("retrying with a smaller step")
+    expect(retries >= 1, "no step was retried", out)
+    end = P.read(os.path.join(case, "0.002", "particles.vtu"))
+    expect((end["type"] == 0).sum() == 1250, "fluid particles were lost", out)
+    P.check_case(case)
+    return f"slammed column, adaptive: {retries} retries with smaller steps, completed, no particle lost"
+
+
+def case_escape(work):
+    case = R.make_case(work, "escape", functions=False, endTime="0.01")
+    shot = {}
+
+    def shoot(p):
+        i = fluid(p)[-1]  # from the free surface, straight up through the open top
+        p["x"][i] = [0.5, 0.7, 0]
+        p["U"][i] = [0, 60, 0]
+        shot["id"] = int(p["id"][i])
+
+    start = edit_start(case, shoot)
+    out = R.run(case)
+    expect(out.returncode == 0, f"exit {out.returncode}", out)
+    expect("1 particle left the domain and was removed" in out.stdout, "the removal is not logged", out)
+    expect(f"id {shot['id']} at" in out.stdout, "the escaped particle is not named", out)
+    end = P.read(os.path.join(case, "0.01", "particles.vtu"))
+    expect(sorted(end["id"]) == sorted(set(start["id"]) - {shot["id"]}), "other particles were lost", out)
+    P.check_case(case)
+    return f"particle {shot['id']} shot out: removed, named, every other kept"
+
+
+def case_overflow(work):
+    case = R.make_case(work, "overflow", functions=False, deltaT="0.002", endTime="0.004", writeInterval="0.002")
+    edit_start(case, slam(40))
+    out = R.run(case)
+    expect(out.returncode == 0, f"exit {out.returncode}", out)
+    m = re.search(r"the neighbour list grew to room for (\d+) neighbours", out.stdout)
+    expect(m is not None and "(grown)" in out.stdout, "the growth of the list is not logged", out)
+    expect(int(m.group(1)) > 30 and named(out.stdout[out.stdout.index("the neighbour list grew"):]),
+           "the most crowded particles are not named", out)
+    P.check_case(case)
+    return f"list overflow in a step: grown to {m.group(1)} neighbours, logged with ids"
+
+
+def case_clump(work):
+    case = R.make_case(work, "clump", functions=False, endTime="0.001", writeInterval="0.001")
+    added = {}
+
+    def clump(p):
+        xs = np.array([[0.4 + a * 0.005, 0.6 + b * 0.005, 0] for a in range(12) for b in range(12)])
+        m = len(xs)
+        first = int(p["id"].max()) + 1
+        p["x"] = np.vstack([p["x"], xs])
+        p["U"] = np.vstack([p["U"], np.zeros((m, 3))])
+        for k, v in (("p", 0), ("rho", 1000), ("type", 0)):
+            p[k] = np.concatenate([p[k], np.full(m, v)])
+        p["id"] = np.concatenate([p["id"], first + np.arange(m)])
+        added["ids"] = range(first, first + m)
+
+    edit_start(case, clump)
+    out = R.run(case)
+    expect(out.returncode == 0, f"exit {out.returncode}", out)
+    m = re.search(r"the list grew at the start from room for (\d+) to (\d+) neighbours", out.stdout)
+    expect(m is not None, "the growth at the start is not logged", out)
+    ids = [int(i) for i in named(out.stdout[out.stdout.index("the list grew at the start"):])[:3]]
+    expect(ids and all(i in added["ids"] for i in ids), f"the named particles {ids} are not of the clump", out)
+    P.check_case(case)
+    return f"dense clump at the start: list grown from {m.group(1)} to {m.group(2)}, clump particles named"
+
+
+CASES = {"nan": case_nan, "nanInput": case_nan_input, "lost": case_lost, "retry": case_retry,
+         "escape": case_escape, "overflow": case_overflow, "clump": case_clump}
+
+
+def main(argv):
+    names = argv or list(CASES)
+    work = tempfile.mkdtemp(prefix="numerical.", dir=os.environ.get("TEST_WORK", None))
+    for name in names:
+        print(f"{name}: {CASES[name](work)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
