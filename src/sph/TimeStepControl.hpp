@@ -23,6 +23,9 @@ public:
         /// The step never shrinks below deltaT * minDeltaTFraction; a step that does not
         /// converge there stops the run.
         double minDeltaTFraction = 1e-3;
+        /// Steps that do not converge shrink the step to deltaT * convergenceFloorFraction
+        /// at the least.
+        double convergenceFloorFraction = 0.1;
     };
 
     explicit TimeStepControl(const Settings& s) : s_(s), feedbackDeltaT_(s.deltaT) {}
@@ -43,11 +46,16 @@ public:
     {
         if (!s_.adjustTimeStep || !s_.iterationFeedback) return true;
         if (!converged) {
-            if (dt > minDeltaT() * (1 + 1e-9)) {
-                feedbackDeltaT_ = std::max(0.5 * dt, minDeltaT());
+            // A smaller step helps a density error that grew from a too large step; it does
+            // not cure one that comes from the particle arrangement (a pair closer than the
+            // lattice spacing): below convergenceFloor() the step is taken unconverged, as
+            // the fixed-step PCISPH of the paper does at maxIterations.
+            if (dt > convergenceFloor() * (1 + 1e-9)) {
+                feedbackDeltaT_ = std::max(0.5 * dt, convergenceFloor());
                 return false;
             }
-            return true; // at the smallest step: the caller decides whether to stop
+            feedbackDeltaT_ = std::max(feedbackDeltaT_, dt);
+            return true;
         }
         // Few iterations: the step can grow; many: shrink before convergence is lost.
         const int low = s_.minIterations + 1;
@@ -60,6 +68,9 @@ public:
 
     /// A step of dt blew up (NaN or a diverging density error): the next try takes half.
     void reject(double dt) { feedbackDeltaT_ = std::max(0.5 * dt, minDeltaT()); }
+
+    /// Non-convergence shrinks the step down to this (s); only a blow-up goes further.
+    double convergenceFloor() const { return s_.deltaT * s_.convergenceFloorFraction; }
 
     /// Whether dt is already the smallest step allowed.
     bool atMinimum(double dt) const { return dt <= minDeltaT() * (1 + 1e-9); }
