@@ -17,7 +17,7 @@ import time
 import rcase as R
 import particles as P
 
-END = "0.3"
+END = "1"
 # Frequent writes and purges, so that kills land inside them too.
 CONTROL = dict(endTime=END, writeControl="timeStep", writeInterval="2", purgeWrite="3")
 
