@@ -3,7 +3,8 @@ naming the path and a non-zero exit; the earlier time directories stay intact an
 nothing half-written is left. Three ways to fail: a regular file where the next time
 directory must go, a file size limit (RLIMIT_FSIZE, as `ulimit -f`: the solver ignores
 SIGXFSZ, so the write returns EFBIG), and, where this process may mount one, a tmpfs that
-fills up (ENOSPC)."""
+fills up (ENOSPC). With purgeWrite the last complete time is never deleted for a write that
+failed."""
 import os
 import resource
 import shutil
@@ -42,6 +43,13 @@ def main():
     check_failed(case, out, os.path.join(case, "0.03", "particles.vtu"), ["0", "0.01", "0.02"], "file in the way")
     if "is not a folder" not in out.stderr:
         R.fail("file in the way: the reason is not given", out)
+
+    # The same with purgeWrite 1: the newest complete time stays when the next write fails.
+    case = R.make_case(work, "purge", functions=False, purgeWrite="1")
+    with open(os.path.join(case, "0.03"), "w") as f:
+        f.write("not a time directory\n")
+    out = R.run(case)
+    check_failed(case, out, os.path.join(case, "0.03", "particles.vtu"), ["0", "0.02"], "purgeWrite 1")
 
     # A file size limit below the size of a particle file, for the restart after 0.02.
     case = R.make_case(work, "sizeLimit", functions=False, endTime="0.02")

@@ -1,5 +1,6 @@
 """Item 1, restart: startFrom latestTime continues from the newest complete time (an empty
-later time directory and a staging folder left by a killed write are passed over and tidied),
+later time directory and a staging folder left by a killed write are passed over and tidied,
+a series file broken by hand is rebuilt),
 and a run stopped at a written time and restarted ends with the same particles (same ids,
 positions equal by id) as one uninterrupted run, also when the restart uses another thread
 count; the probes continue in postProcessing/<name>/<restartTime>/ and, joined, give the
@@ -57,6 +58,10 @@ def main():
     with open(os.path.join(stage, "particles.vtu"), "w") as f:
         f.write("<?xml version=\"1.0\"?>\n<VTKFile")
 
+    # And a series file broken by hand: rebuilt from the time directories.
+    with open(os.path.join(case, "particles.vtu.series"), "w") as f:
+        f.write('{"file-series-version": "1.0", "files": [{"name": "0/parti')
+
     R.set_entries(os.path.join(case, "system", "controlDict"), {"endTime": "0.06"})
     env = dict(R.ENV, OMP_NUM_THREADS="2")  # the result does not depend on the thread count
     import subprocess
@@ -68,10 +73,14 @@ def main():
         R.fail("the restart did not start from the newest complete time 0.03", second)
     if "Tidied" not in second.stdout or os.path.exists(stage):
         R.fail("the staging folder of a killed write was not tidied", second)
+    if "rebuilding particles.vtu.series" not in second.stderr:
+        R.fail("the broken series was not reported", second)
     if "2 threads" not in second.stdout:
         R.fail("the restart did not run on 2 threads", second)
 
-    P.check_case(case)
+    _, listed, _ = P.check_case(case)
+    if listed != [t + "/particles.vtu" for t in ["0", "0.01", "0.02", "0.03", "0.04", "0.05", "0.06"]]:
+        raise AssertionError(f"the rebuilt series lists {listed}")
     times = P.time_dirs(case)
     if times != ["0", "0.01", "0.02", "0.03", "0.04", "0.05", "0.06"]:
         raise AssertionError(f"time directories after the restart: {times}")
