@@ -118,6 +118,7 @@ TimeStepControl::Settings timeStepSettings(const TimeControl& runTime, const Sph
     s.iterationFeedback = (sph.solver == "PCISPH");
     s.minIterations = sph.minIterations;
     s.maxIterations = sph.maxIterations;
+    s.maxDensityError = sph.maxDensityError;
     return s;
 }
 

@@ -138,6 +138,7 @@ int main(int argc, char** argv)
         dtSettings.iterationFeedback = settings.solver == "PCISPH";
         dtSettings.minIterations = settings.minIterations;
         dtSettings.maxIterations = settings.maxIterations;
+        dtSettings.maxDensityError = settings.maxDensityError;
         TimeStepControl dtControl(dtSettings);
 
         Backend backend = cudaBackendAvailable() ? Backend::cuda : Backend::cpu;
@@ -162,7 +163,7 @@ int main(int argc, char** argv)
         auto stepOnce = [&](StepReport& r) {
             const double dt = dtControl.next(solver->stableDeltaT(dtSettings.maxCo));
             r = solver->step(dt);
-            dtControl.accept(dt, r.iterations, r.converged);
+            dtControl.accept(dt, r.iterations, r.converged, r.maxDensityError);
             if (!r.finite) throw std::runtime_error("the benchmark case blew up (NaN)");
             return dt;
         };

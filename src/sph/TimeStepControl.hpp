@@ -20,11 +20,12 @@ public:
         bool iterationFeedback = true; ///< PCISPH only
         int minIterations = 3;
         int maxIterations = 18;
+        double maxDensityError = 0.01; ///< the PCISPH limit, fraction of rho0
         /// The step never shrinks below deltaT * minDeltaTFraction; a step that does not
         /// converge there stops the run.
         double minDeltaTFraction = 1e-3;
-        /// Steps that do not converge shrink the step to deltaT * convergenceFloorFraction
-        /// at the least.
+        /// Steps that do not converge shrink the next step to deltaT *
+        /// convergenceFloorFraction at the least.
         double convergenceFloorFraction = 0.1;
     };
 
@@ -39,30 +40,25 @@ public:
         return std::max(dt, minDeltaT());
     }
 
-    /// After a step of dt that took `iterations` and converged (or not): adapts the
-    /// feedback limit. Returns false when the step must be retried with a smaller dt
-    /// (not converged, adaptive, and dt still above the minimum).
-    bool accept(double dt, int iterations, bool converged)
+    /// After a step of dt that took `iterations`, converged (or not) and ended with
+    /// `maxDensityError` (fraction of rho0; 0 when unknown): adapts the step for the next
+    /// one. Returns true: the step is taken. A non-converged step is not retried: a retry
+    /// starts from the same compressed state and PCISPH removes all of it within the shorter
+    /// step, so its pressure grows as 1/dt^2; the step is kept, as the paper's fixed-step
+    /// PCISPH keeps it at maxIterations, and the next one is shorter. Only a blow-up (NaN,
+    /// a diverging error) is retried, through reject().
+    bool accept(double dt, int iterations, bool converged, double maxDensityError = 0)
     {
         if (!s_.adjustTimeStep || !s_.iterationFeedback) return true;
-        if (!converged) {
-            // A smaller step helps a density error that grew from a too large step; it does
-            // not cure one that comes from the particle arrangement (a pair closer than the
-            // lattice spacing): below convergenceFloor() the step is taken unconverged, as
-            // the fixed-step PCISPH of the paper does at maxIterations.
-            if (dt > convergenceFloor() * (1 + 1e-9)) {
-                feedbackDeltaT_ = std::max(0.5 * dt, convergenceFloor());
-                return false;
-            }
-            feedbackDeltaT_ = std::max(feedbackDeltaT_, dt);
-            return true;
-        }
-        // Few iterations: the step can grow; many: shrink before convergence is lost.
         const int low = s_.minIterations + 1;
         const int high = std::max(low + 1, int(0.75 * s_.maxIterations));
-        if (iterations <= low) feedbackDeltaT_ = std::max(feedbackDeltaT_, dt) * 1.05;
-        else if (iterations >= high) feedbackDeltaT_ = dt * 0.9;
-        else feedbackDeltaT_ = std::max(feedbackDeltaT_, dt);
+        if (!converged) feedbackDeltaT_ = std::max(0.7 * dt, convergenceFloor());
+        else if (iterations >= high) feedbackDeltaT_ = std::max(0.9 * dt, convergenceFloor());
+        // Grow only while the error stays well inside the limit: deep water needs a
+        // compression of its own to carry its weight, and a step grown to that point fails.
+        else if (iterations <= low && maxDensityError <= 0.5 * s_.maxDensityError)
+            feedbackDeltaT_ = 1.02 * dt; // at most 2% a step: the limits may loosen at once
+        else feedbackDeltaT_ = dt;
         return true;
     }
 
