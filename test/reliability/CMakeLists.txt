@@ -22,6 +22,12 @@ foreach(c nan nanInput lost retry escape overflow clump)
   add_test(NAME reliability_numerical_${c} COMMAND /usr/bin/python3 ${here}/numerical.py ${c})
   list(APPEND tests reliability_numerical_${c})
 endforeach()
+# Known failure, kept disabled until TimeStepControl (src/sph/TimeStepControl.hpp) stops
+# halving dt when halving does not lower the density error: overlapping start particles
+# with adjustTimeStep yes are driven to 1/1000 of deltaT and shot about at over 50 m/s.
+add_test(NAME reliability_numerical_overlapAdaptive COMMAND /usr/bin/python3 ${here}/numerical.py overlapAdaptive)
+set_tests_properties(reliability_numerical_overlapAdaptive PROPERTIES DISABLED TRUE
+  LABELS "reliability;cpu" ENVIRONMENT "${env}" TIMEOUT 300)
 # 7. -backend cuda without a device.
 add_test(NAME reliability_cudaBackend COMMAND /usr/bin/python3 ${here}/cudaBackend.py)
 

@@ -10,6 +10,10 @@
   overflow  the column slammed into the floor with a fixed step packs particles closer than
             the neighbour list allows: it grows, the log says so with the most crowded ids
   clump     a dense clump in the start particles: the list grows at the start, logged
+  overlapAdaptive  (fails today; disabled in CMakeLists.txt) overlapping start particles with
+            adjustTimeStep: the density error does not depend on dt, yet every step that
+            does not converge halves dt down to 1/1000 of deltaT, where the pressure kicks
+            are a thousand times larger: the water must not be shot about at > 5 m/s
 Every case ends with the checks of a killed run: only complete times, a consistent series."""
 import os
 import re
@@ -167,12 +171,31 @@ def case_clump(work):
     return f"dense clump at the start: list grown from {m.group(1)} to {m.group(2)}, clump particles named"
 
 
+def case_overlap_adaptive(work):
+    case = R.make_case(work, "overlapAdaptive", functions=False, deltaT="0.01", adjustTimeStep="yes",
+                       endTime="0.01", writeInterval="0.01")
+
+    def overlap(p):
+        for i in fluid(p)[300:320]:
+            p["x"][i, 0] += 0.0199
+
+    edit_start(case, overlap)
+    out = R.run(case)
+    expect(out.returncode == 0, f"exit {out.returncode}", out)
+    end = P.read(os.path.join(case, "0.01", "particles.vtu"))
+    speed = np.linalg.norm(end["U"][end["type"] == 0], axis=1).max()
+    # With a fixed deltaT of 0.005 the same start settles below 1.1 m/s.
+    expect(speed < 5, f"overlapping start, adaptive: max |U| {speed:.3g} m/s after 0.01 s", out)
+    return f"overlapping start, adaptive: max |U| {speed:.3g} m/s"
+
+
 CASES = {"nan": case_nan, "nanInput": case_nan_input, "lost": case_lost, "retry": case_retry,
-         "escape": case_escape, "overflow": case_overflow, "clump": case_clump}
+         "escape": case_escape, "overflow": case_overflow, "clump": case_clump,
+         "overlapAdaptive": case_overlap_adaptive}
 
 
 def main(argv):
-    names = argv or list(CASES)
+    names = argv or [c for c in CASES if c != "overlapAdaptive"]
     work = tempfile.mkdtemp(prefix="numerical.", dir=os.environ.get("TEST_WORK", None))
     for name in names:
         print(f"{name}: {CASES[name](work)}")
