@@ -2,7 +2,7 @@
 # where needed, run through its own Allrun, and its results checked.
 set(run ${CMAKE_CURRENT_SOURCE_DIR}/runTutorial)
 set(work ${CMAKE_CURRENT_BINARY_DIR})
-set(env "PCISPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCISPH_BINARY_DIR=${PROJECT_BINARY_DIR};OMP_NUM_THREADS=2")
+set(env "PCISPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCISPH_BINARY_DIR=${PROJECT_BINARY_DIR};OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")
 
 # Water at rest: pressure settles to rho g d at the probes.
 add_test(NAME tutorial_hydrostaticTank2D COMMAND bash -c
