@@ -17,17 +17,12 @@ add_test(NAME reliability_signals COMMAND /usr/bin/python3 ${here}/signals.py)
 add_test(NAME reliability_kills COMMAND /usr/bin/python3 ${here}/kills.py 10)
 # 4. A file in the way of a time directory, a file size limit, a full tmpfs.
 add_test(NAME reliability_diskFull COMMAND /usr/bin/python3 ${here}/diskFull.py)
-# 5. NaN, NaN input, fluid shot out, retries, an escaped particle, list overflow, a clump.
-foreach(c nan nanInput lost retry escape overflow clump)
+# 5. NaN, NaN input, fluid shot out, retries, an escaped particle, list overflow, a clump,
+#    an overlapping start with adjustTimeStep.
+foreach(c nan nanInput lost retry escape overflow clump overlapAdaptive)
   add_test(NAME reliability_numerical_${c} COMMAND /usr/bin/python3 ${here}/numerical.py ${c})
   list(APPEND tests reliability_numerical_${c})
 endforeach()
-# Known failure, kept disabled until TimeStepControl (src/sph/TimeStepControl.hpp) stops
-# halving dt when halving does not lower the density error: overlapping start particles
-# with adjustTimeStep yes are driven to 1/1000 of deltaT and shot about at over 50 m/s.
-add_test(NAME reliability_numerical_overlapAdaptive COMMAND /usr/bin/python3 ${here}/numerical.py overlapAdaptive)
-set_tests_properties(reliability_numerical_overlapAdaptive PROPERTIES DISABLED TRUE
-  LABELS "reliability;cpu" ENVIRONMENT "${env}" TIMEOUT 300)
 # 7. -backend cuda without a device.
 add_test(NAME reliability_cudaBackend COMMAND /usr/bin/python3 ${here}/cudaBackend.py)
 

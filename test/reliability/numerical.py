@@ -4,16 +4,15 @@
   nanInput  NaN in the start particles is refused before any step, naming the particle
   lost      a fixed step far too long shoots the water out through the floor: stopped after
             writing the last good state (not a listed write time), the particles named
-  retry     with adjustTimeStep, a water column slammed into the floor makes steps that do not
-            converge: retried with smaller steps, the run completes and keeps every particle
+  retry     with adjustTimeStep, a step that gives NaN is retried with halved steps, a bounded
+            number of times, then the run stops at the smallest step with the last good state
   escape    a particle shot out of the open tank is removed and named; every other stays
   overflow  the column slammed into the floor with a fixed step packs particles closer than
             the neighbour list allows: it grows, the log says so with the most crowded ids
   clump     a dense clump in the start particles: the list grows at the start, logged
-  overlapAdaptive  (fails today; disabled in CMakeLists.txt) overlapping start particles with
-            adjustTimeStep: the density error does not depend on dt, yet every step that
-            does not converge halves dt down to 1/1000 of deltaT, where the pressure kicks
-            are a thousand times larger: the water must not be shot about at > 5 m/s
+  overlapAdaptive  overlapping start particles with adjustTimeStep: the density error does
+            not depend on dt, so halving dt for it would only make the pressure kicks larger:
+            the water must not be shot about at > 5 m/s
 Every case ends with the checks of a killed run: only complete times, a consistent series."""
 import os
 import re
@@ -98,17 +97,19 @@ def slam(speed):
 
 
 def case_retry(work):
-    case = R.make_case(work, "retry", functions=False, deltaT="0.05", adjustTimeStep="yes", maxCo="50",
-                       maxDeltaT="0.05", endTime="0.002", writeInterval="0.001")
-    edit_start(case, slam(8))
-    out = R.run(case)
-    expect(out.returncode == 0, f"exit {out.returncode}", out)
-    retries = out.stdout.count("retrying with a smaller step")
-    expect(retries >= 1, "no step was retried", out)
-    end = P.read(os.path.join(case, "0.002", "particles.vtu"))
-    expect((end["type"] == 0).sum() == 1250, "fluid particles were lost", out)
-    P.check_case(case)
-    return f"slammed column, adaptive: {retries} retries with smaller steps, completed, no particle lost"
+    # A step that blows up (NaN: the PCISPH pressure coefficient overflows in a step this
+    # short) with adjustTimeStep: retried with ever smaller steps, bounded, then stopped.
+    case = R.make_case(work, "retry", functions=False, deltaT="1e-25", adjustTimeStep="yes",
+                       endTime="1e-23", writeInterval="1e-24")
+    out = R.run(case, timeout=120)
+    retries = len(re.findall(r"produced NaN or Inf .*retrying with a smaller step", out.stdout))
+    expect(retries >= 5, f"{retries} retries with smaller steps, expected several", out)
+    expect(out.returncode == 1 and "the smallest step" in out.stderr, "no stop at the smallest step", out)
+    expect("the last good state is 0/particles.vtu" in out.stderr and named(out.stderr),
+           "the last good state or the particles are not given", out)
+    times, _, _ = P.check_case(case)
+    expect(times == ["0"], f"times {times}", out)
+    return f"NaN with adjustTimeStep: {retries} retries with halved steps, then stopped at the smallest"
 
 
 def case_escape(work):
@@ -195,7 +196,7 @@ CASES = {"nan": case_nan, "nanInput": case_nan_input, "lost": case_lost, "retry"
 
 
 def main(argv):
-    names = argv or [c for c in CASES if c != "overlapAdaptive"]
+    names = argv or list(CASES)
     work = tempfile.mkdtemp(prefix="numerical.", dir=os.environ.get("TEST_WORK", None))
     for name in names:
         print(f"{name}: {CASES[name](work)}")
