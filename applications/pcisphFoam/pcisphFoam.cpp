@@ -179,6 +179,9 @@ int main(int argc, char** argv)
         args.printBanner(std::cout);
 
         std::unique_ptr<ParticleSolver> solver = makeParticleSolver(backend, settings, particles);
+#ifndef PCISPH_HAVE_CUDA
+        noCuda.clear(); // a CPU-only build always runs on the CPU: nothing to explain
+#endif
         std::cout << "Backend  : " << solver->backendDescription()
                   << (args.found("backend") || noCuda.empty() ? "" : " (" + noCuda + ")") << '\n'
                   << "Solver   : " << settings.solver << ", kernel " << settings.kernel
