@@ -117,7 +117,7 @@ Outcome isolated(const std::function<void()>& fn, int seconds = 30, long memoryM
         const int sig = WTERMSIG(status);
         o.kind = sig == SIGALRM ? Outcome::timedOut : Outcome::crashed;
         o.message = std::string("signal ") + std::to_string(sig) + " (" + strsignal(sig) + ")" +
-                    (sig == SIGSEGV ? ", e.g. a stack overflow" : "");
+                    (sig == SIGSEGV ? ": a bad pointer or a stack overflow" : "");
     } else if (got.empty()) {
         o.kind = Outcome::crashed;
         o.message = "the child exited with status " + std::to_string(WEXITSTATUS(status)) +
@@ -490,6 +490,23 @@ BOOST_AUTO_TEST_CASE(parseOfTextNamesTheGivenName)
                                 "system/sphSolution");
 }
 
+BOOST_AUTO_TEST_CASE(keptDictionaryReproducersAreInputErrors)
+{
+    // The inputs that once made the fuzz targets fail, read as files here too.
+    for (const char* target : {"fuzzDictionary", "fuzzDictionaryInclude"}) {
+        const fs::path dir = fs::path(PCISPH_SOURCE_DIR) / "test" / "fuzz" / "regressions" / target;
+        if (!fs::is_directory(dir)) continue;
+        for (const auto& entry : fs::directory_iterator(dir)) {
+            const fs::path file = entry.path();
+            BOOST_TEST_MESSAGE(file.filename().string());
+            BOOST_TEST_CONTEXT(file.filename().string())
+            {
+                requireNoFailure(isolated([&] { readAndLookUp(file); }, 30, 2048), file.string());
+            }
+        }
+    }
+}
+
 BOOST_AUTO_TEST_SUITE_END()
 
 // =============================================================================================
@@ -590,7 +607,8 @@ BOOST_AUTO_TEST_CASE(corruptedDataBlocksAreInputErrors)
         std::uint64_t value;
         const char* what;
     };
-    for (const Word& w : {Word{0, std::uint64_t(1) << 27, "block count 2^27"},
+    for (const Word& w : {Word{1, 0, "block size 0"},
+                          Word{0, std::uint64_t(1) << 27, "block count 2^27"},
                           Word{0, std::uint64_t(1) << 40, "block count 2^40"},
                           Word{2, std::uint64_t(1) << 33, "last block size 8 GB"},
                           Word{3, std::uint64_t(0x7800000000), "compressed size 480 GB"}}) {
@@ -673,6 +691,25 @@ BOOST_AUTO_TEST_CASE(arraysOfTheWrongSizeOrTypeAreInputErrors)
         fuzz::writeBytes(file, text);
         BOOST_TEST_MESSAGE(v.what);
         BOOST_TEST_CONTEXT(v.what)
+        {
+            const Outcome o = isolated([&] { readParticles(file); }, 30, 2048);
+            requireInputErrorNaming(o, file.string());
+            requireBoundedMemory(o, 256);
+        }
+    }
+}
+
+BOOST_AUTO_TEST_CASE(keptParticleFileReproducersAreInputErrors)
+{
+    // The inputs that once made the fuzz target fail: an InputError naming the file, in bounded
+    // time and memory.
+    const fs::path dir = fs::path(PCISPH_SOURCE_DIR) / "test" / "fuzz" / "regressions" / "fuzzParticleFile";
+    if (!fs::is_directory(dir)) return;
+    const fs::path file = scratch("vtuKept") / "particles.vtu";
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        fs::copy_file(entry.path(), file, fs::copy_options::overwrite_existing);
+        BOOST_TEST_MESSAGE(entry.path().filename().string());
+        BOOST_TEST_CONTEXT(entry.path().filename().string())
         {
             const Outcome o = isolated([&] { readParticles(file); }, 30, 2048);
             requireInputErrorNaming(o, file.string());
