@@ -87,7 +87,9 @@ for t in "${targets[@]}"; do
             if ! "$bin" "${limits[@]}" "$f" > "$FUZZ_DIR/replay.log" 2>&1; then
                 failedReplays=$((failedReplays + 1))
                 echo "=== $t: regression input FAILS: ${f#"$SOURCE_DIR"/}"
-                grep -E 'ERROR|SUMMARY|terminate|what\(\)|out-of-memory|timeout|#[0-9]+ 0x' "$FUZZ_DIR/replay.log" | head -20
+                # The report's first line and the innermost frames.
+                grep -E 'ERROR|terminate|what\(\)|inconsistent|InputError|#[0-4] 0x' "$FUZZ_DIR/replay.log" |
+                    sed 's/ (BuildId: [0-9a-f]*)//' | head -6
             fi
         done
     fi
