@@ -1,7 +1,7 @@
 # Hostile input: one-by-one tests of bad files (fuzzHostileInput, built with the project), and
-# libFuzzer targets for the dictionary parser and the particle-file reader, built with clang++
-# apart from the main build (Fuzzers.mk) and run for a bounded time by runFuzzers.sh
-# (fuzzTargets; PCISPH_FUZZ_SECONDS per target, default 60).
+# libFuzzer targets for the dictionary parser and the particle-file and series readers, built
+# with clang++ apart from the main build (Fuzzers.mk) and run for a bounded time by
+# runFuzzers.sh (fuzzTargets; PCISPH_FUZZ_SECONDS per target, default 60).
 
 # ---- one-by-one hostile files -----------------------------------------------------------------
 if(TARGET pcisphCore)
@@ -20,7 +20,6 @@ endif()
 # ---- libFuzzer targets (clang++, ASan + UBSan) ------------------------------------------------
 find_program(PCISPH_FUZZ_CLANGXX NAMES clang++ clang++-19 clang++-18 clang++-17 clang++-16
   clang++-15 clang++-14 DOC "clang++ with libFuzzer for the fuzz targets")
-find_program(PCISPH_FUZZ_MAKE NAMES make gmake)
 
 # The system VTK as the reader uses it: include folders and shared libraries of the imported
 # targets, handed to the script (evaluated at generate time).
@@ -48,15 +47,14 @@ set(fuzzSeconds 60)
 if(DEFINED ENV{PCISPH_FUZZ_SECONDS})
   set(fuzzSeconds $ENV{PCISPH_FUZZ_SECONDS})
 endif()
-math(EXPR fuzzTimeout "3 * ${fuzzSeconds} + 900")
+math(EXPR fuzzTimeout "4 * ${fuzzSeconds} + 900")
 
-if(PCISPH_FUZZ_MAKE)
-  # cmake --build <build> --target pcisphFuzzers: build them without running.
-  add_custom_target(pcisphFuzzers
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runFuzzers.sh ${fuzzDir}/fuzzConfig.sh --build-only
-    USES_TERMINAL)
-  add_test(NAME fuzzTargets
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runFuzzers.sh ${fuzzDir}/fuzzConfig.sh)
-  set_tests_properties(fuzzTargets PROPERTIES LABELS "fuzz;unit" SKIP_RETURN_CODE 77
-    TIMEOUT ${fuzzTimeout})
-endif()
+# cmake --build <build> --target pcisphFuzzers: build them without running.
+add_custom_target(pcisphFuzzers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runFuzzers.sh ${fuzzDir}/fuzzConfig.sh --build-only
+  USES_TERMINAL)
+# Skipped (77) where clang++ with libFuzzer or make is missing.
+add_test(NAME fuzzTargets
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runFuzzers.sh ${fuzzDir}/fuzzConfig.sh)
+set_tests_properties(fuzzTargets PROPERTIES LABELS "fuzz;unit" SKIP_RETURN_CODE 77
+  TIMEOUT ${fuzzTimeout})

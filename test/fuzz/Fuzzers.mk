@@ -18,7 +18,8 @@ obj = $(patsubst $(SRC)/%.cpp,$(OUT)/obj/%.o,$(1))
 CORE_OBJ := $(call obj,$(CORE))
 IO_OBJ := $(call obj,$(IO))
 
-TARGETS := $(OUT)/fuzzDictionary $(OUT)/fuzzDictionaryInclude $(OUT)/fuzzParticleFile $(OUT)/writeVtuSeeds
+TARGETS := $(OUT)/fuzzDictionary $(OUT)/fuzzDictionaryInclude $(OUT)/fuzzParticleFile \
+  $(OUT)/fuzzParticleSeries $(OUT)/writeVtuSeeds
 all: $(TARGETS)
 
 # The library sources and the targets: coverage for libFuzzer in everything it should explore.
@@ -33,6 +34,9 @@ $(OUT)/fuzzDictionaryInclude: $(OUT)/obj/test/fuzz/FuzzDictionaryInclude.o $(COR
 	$(CXX) $(SANITIZE) -fsanitize=fuzzer $^ -o $@
 
 $(OUT)/fuzzParticleFile: $(OUT)/obj/test/fuzz/FuzzParticleFile.o $(IO_OBJ) $(CORE_OBJ)
+	$(CXX) $(SANITIZE) -fsanitize=fuzzer $^ $(VTK_LIBS) -o $@
+
+$(OUT)/fuzzParticleSeries: $(OUT)/obj/test/fuzz/FuzzParticleSeries.o $(IO_OBJ) $(CORE_OBJ)
 	$(CXX) $(SANITIZE) -fsanitize=fuzzer $^ $(VTK_LIBS) -o $@
 
 # A plain program (no libFuzzer main) on the same instrumented objects.

@@ -1,6 +1,6 @@
 // Hostile input, one case at a time: truncated, empty, wrong-typed, huge and deeply nested
 // dictionaries, #include cycles, $variable recursion, a directory for a file, and broken
-// particles.vtu files. Each must give a pcisph::InputError that names the file, in bounded
+// particles.vtu and particles.vtu.series files. Each must give a pcisph::InputError that names the file, in bounded
 // time and memory, never a crash. Every case runs in a child process with limits on time and
 // address space, so that a crash or a runaway allocation fails that case alone.
 #define BOOST_TEST_MODULE fuzzHostileInput
@@ -733,6 +733,64 @@ BOOST_AUTO_TEST_CASE(oddButHarmlessFilesReadRightOrFailCleanly)
     fuzz::writeBytes(file, fuzz::replace(ascii, R"(Name="p" format="ascii")", R"(Name="p" format="morse")"));
     BOOST_TEST_MESSAGE("an unknown format attribute");
     requireNoFailure(isolated([&] { check(readParticles(file)); }), file.string());
+}
+
+BOOST_AUTO_TEST_CASE(badSeriesFilesAreInputErrors)
+{
+    const fs::path dir = scratch("series");
+    const fs::path file = dir / "particles.vtu.series";
+    const std::string valid =
+        R"({"file-series-version": "1.0", "files": [{"name": "0/particles.vtu", "time": 0}, )"
+        R"({"name": "0.05/particles.vtu", "time": 0.05}]})";
+    struct Variant
+    {
+        const char* what;
+        std::string text;
+    };
+    const std::vector<Variant> variants = {
+        {"empty", ""},
+        {"truncated", valid.substr(0, valid.size() / 2)},
+        {"not JSON", "particles: 0/particles.vtu 0\n"},
+        {"a bad \\u escape", R"({"files": [{"name": "\uzzzz", "time": 0}]})"},
+        {"a short \\u escape", R"({"files": [{"name": "\u1)"},
+        {"a time that is a string", R"({"files": [{"name": "0/particles.vtu", "time": "0"}]})"},
+        {"a time out of range", R"({"files": [{"name": "0/particles.vtu", "time": 1e999}]})"},
+        {"files not a list", R"({"files": {"name": "0/particles.vtu"}})"},
+        {"100000 nested lists", std::string(100000, '[')},
+        {"100000 nested objects", [] {
+             std::string t;
+             for (int i = 0; i < 100000; ++i) t += "{\"a\":";
+             return t;
+         }()},
+    };
+    for (const Variant& v : variants) {
+        fuzz::writeBytes(file, v.text);
+        BOOST_TEST_MESSAGE(v.what);
+        BOOST_TEST_CONTEXT(v.what)
+        {
+            requireInputErrorNaming(isolated([&] { (void)ParticleSeries::read(dir); }), file.string());
+        }
+    }
+    fs::remove(file);
+    fs::create_directories(file);
+    BOOST_TEST_MESSAGE("a directory");
+    requireInputErrorNaming(isolated([&] { (void)ParticleSeries::read(dir); }), file.string());
+}
+
+BOOST_AUTO_TEST_CASE(keptSeriesReproducersAreInputErrors)
+{
+    const fs::path dir = fs::path(PCISPH_SOURCE_DIR) / "test" / "fuzz" / "regressions" / "fuzzParticleSeries";
+    if (!fs::is_directory(dir)) return;
+    const fs::path caseDir = scratch("seriesKept");
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        fs::copy_file(entry.path(), caseDir / "particles.vtu.series", fs::copy_options::overwrite_existing);
+        BOOST_TEST_MESSAGE(entry.path().filename().string());
+        BOOST_TEST_CONTEXT(entry.path().filename().string())
+        {
+            requireInputErrorNaming(isolated([&] { (void)ParticleSeries::read(caseDir); }),
+                                    (caseDir / "particles.vtu.series").string());
+        }
+    }
 }
 
 BOOST_AUTO_TEST_SUITE_END()

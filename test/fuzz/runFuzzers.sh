@@ -6,7 +6,8 @@
 #   exception other than pcisph::InputError, an input slower than 10 s or over 2048 MB.
 #   CONFIG (written by test/fuzz/CMakeLists.txt) sets CLANGXX, SOURCE_DIR, FUZZ_DIR,
 #   VTK_INCLUDES and VTK_LIBS.
-#   Exit status: 0 no finding, 1 a finding or a failed build, 77 no clang with libFuzzer here.
+#   Exit status: 0 no finding, 1 a finding or a failed build, 77 no clang with libFuzzer (or
+#   no make) here.
 #   Environment: PCISPH_FUZZ_SECONDS (per target), PCISPH_FUZZ_JOBS (build jobs, default 2),
 #   PCISPH_FUZZ_RSS_MB (default 2048), PCISPH_FUZZ_ROUNDTRIP=1 (toString must parse again).
 set -u
@@ -18,13 +19,17 @@ source "$config"
 buildOnly=0
 if [ "${1:-}" = "--build-only" ]; then buildOnly=1; shift; fi
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fuzzDictionary fuzzDictionaryInclude fuzzParticleFile)
+[ ${#targets[@]} -eq 0 ] && targets=(fuzzDictionary fuzzDictionaryInclude fuzzParticleFile fuzzParticleSeries)
 seconds=${PCISPH_FUZZ_SECONDS:-60}
 rssMb=${PCISPH_FUZZ_RSS_MB:-2048}
 here="$SOURCE_DIR/test/fuzz"
 
 if [ -z "${CLANGXX:-}" ] || ! command -v "$CLANGXX" > /dev/null 2>&1; then
     echo "runFuzzers: clang++ not found; the fuzz targets are skipped"
+    exit 77
+fi
+if ! command -v make > /dev/null 2>&1; then
+    echo "runFuzzers: make not found; the fuzz targets are skipped"
     exit 77
 fi
 mkdir -p "$FUZZ_DIR/tmp" "$FUZZ_DIR/artifacts"
@@ -69,8 +74,20 @@ if ! "$FUZZ_DIR/writeVtuSeeds" "$seedVtu"; then
     exit 1
 fi
 
-seedsOf() { case $1 in fuzzParticleFile) echo "$seedVtu" ;; *) echo "$seedDict" ;; esac; }
-dictOf() { case $1 in fuzzParticleFile) echo "$here/vtu.dict" ;; *) echo "$here/dictionary.dict" ;; esac; }
+seedsOf() {
+    case $1 in
+    fuzzParticleFile) echo "$seedVtu" ;;
+    fuzzParticleSeries) echo "$here/corpus/series" ;;
+    *) echo "$seedDict" ;;
+    esac
+}
+dictOf() {
+    case $1 in
+    fuzzParticleFile) echo "$here/vtu.dict" ;;
+    fuzzParticleSeries) echo "$here/json.dict" ;;
+    *) echo "$here/dictionary.dict" ;;
+    esac
+}
 limits=(-timeout=10 -rss_limit_mb="$rssMb" -malloc_limit_mb="$rssMb")
 
 status=0
