@@ -1,9 +1,10 @@
-# pcisphIO: particle files (VTK XML .vtu through VTK) and the particles.vtu.series index.
+# pcisphIO: particle files (VTK XML .vtu written through VTK, read by our own validating reader
+# with VTK's zlib compressor) and the particles.vtu.series index.
 file(GLOB ioSources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pcisphIO ${ioSources})
 target_link_libraries(pcisphIO
   PUBLIC pcisphCore
-  PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML pcisph_warnings)
+  PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOCore VTK::IOXML pcisph_warnings)
 if(ZLIB_FOUND)
   target_link_libraries(pcisphIO PRIVATE ZLIB::ZLIB)
 endif()

@@ -3,7 +3,9 @@
 #define BOOST_TEST_MODULE ioParticleFile
 #include <boost/test/unit_test.hpp>
 
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -23,6 +25,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include "core/error/InputError.hpp"
@@ -192,6 +195,57 @@ void writeFlawed(const fs::path& file, Flaw flaw)
     BOOST_REQUIRE(writer->Write() == 1);
 }
 
+
+/// How VTK's writer may lay out a particle file that ParaView writes: the data mode, the
+/// compression, the header words, the block size.
+struct Layout
+{
+    const char* what;
+    int mode;            // vtkXMLWriter::Ascii, Binary or Appended
+    bool encodeAppended; // base64 instead of raw appended data
+    bool zlib;
+    bool header64;
+    std::size_t blockSize;
+};
+
+/// Reads `from` with VTK's reader (a valid file) and writes it again in `layout`, as ParaView
+/// would save it.
+void rewriteWithVtk(const fs::path& from, const fs::path& to, const Layout& layout)
+{
+    auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+    reader->SetFileName(from.c_str());
+    reader->Update();
+    auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
+    writer->SetInputData(reader->GetOutput());
+    writer->SetFileName(to.c_str());
+    writer->SetDataMode(layout.mode);
+    writer->SetEncodeAppendedData(layout.encodeAppended);
+    if (layout.zlib) writer->SetCompressorTypeToZLib();
+    else writer->SetCompressorTypeToNone();
+    if (layout.header64) writer->SetHeaderTypeToUInt64();
+    else writer->SetHeaderTypeToUInt32();
+    writer->SetBlockSize(layout.blockSize);
+    BOOST_REQUIRE(writer->Write() == 1);
+}
+
+/// Where the binary data of the array `name` begins in a file of ours (raw appended): the
+/// offset after AppendedData's '_' plus the array's offset attribute.
+std::size_t dataOf(const std::string& text, const std::string& name)
+{
+    const std::size_t start = text.find('_', text.find("<AppendedData")) + 1;
+    const std::size_t at = text.find("Name=\"" + name + "\"");
+    BOOST_REQUIRE(at != std::string::npos);
+    const std::size_t offset = text.find("offset=\"", at) + 8;
+    return start + std::stoul(text.substr(offset, text.find('"', offset) - offset));
+}
+
+/// Overwrites the 64-bit header word `index` of the block header at `at`.
+std::string withWord(std::string text, std::size_t at, std::size_t index, std::uint64_t value)
+{
+    for (std::size_t k = 0; k < 8; ++k) text[at + 8 * index + k] = char((value >> (8 * k)) & 0xff);
+    return text;
+}
+
 } // namespace
 
 BOOST_AUTO_TEST_SUITE(vtu)
@@ -349,6 +403,216 @@ BOOST_AUTO_TEST_CASE(missingOrWrongArraysAreInputErrors)
     requireInputError([&] { readParticles(dir / "noTime.vtu"); }, {"noTime.vtu", "missing field-data value 'TimeValue'"});
     writeFlawed(dir / "pts64.vtu", Flaw::pointsFloat64);
     requireInputError([&] { readParticles(dir / "pts64.vtu"); }, {"pts64.vtu", "Points are Float64, expected Float32"});
+}
+
+BOOST_AUTO_TEST_CASE(everyLayoutOfVtksWriterReadsExactly)
+{
+    // ParaView's and VTK's other ways of saving the same particles: appended raw or base64,
+    // inline base64, ascii; zlib or none; 32- or 64-bit headers; one block or many (the last
+    // one partial or full).
+    const fs::path dir = scratch("layouts");
+    const ParticleSet written = sample(1000);
+    writeParticles(dir / "ours.vtu", written);
+    const Layout layouts[] = {
+        {"appended raw zlib UInt32", vtkXMLWriter::Appended, false, true, false, 32768},
+        {"appended base64 zlib UInt64", vtkXMLWriter::Appended, true, true, true, 32768},
+        {"appended base64 zlib UInt32", vtkXMLWriter::Appended, true, true, false, 1000},
+        {"appended raw uncompressed UInt64", vtkXMLWriter::Appended, false, false, true, 32768},
+        {"appended base64 uncompressed UInt32", vtkXMLWriter::Appended, true, false, false, 32768},
+        {"inline binary zlib UInt64", vtkXMLWriter::Binary, false, true, true, 32768},
+        {"inline binary zlib small blocks", vtkXMLWriter::Binary, false, true, false, 1024},
+        {"inline binary uncompressed UInt32", vtkXMLWriter::Binary, false, false, false, 32768},
+        {"ascii", vtkXMLWriter::Ascii, false, false, true, 32768},
+        {"appended raw zlib, blocks of 4000 bytes (the last full)", vtkXMLWriter::Appended, false, true, true, 4000},
+    };
+    for (const Layout& layout : layouts) {
+        BOOST_TEST_CONTEXT(layout.what)
+        {
+            rewriteWithVtk(dir / "ours.vtu", dir / "theirs.vtu", layout);
+            checkEqual(written, readParticles(dir / "theirs.vtu"));
+        }
+    }
+}
+
+BOOST_AUTO_TEST_CASE(readingAMillionParticlesIsFast)
+{
+    const fs::path dir = scratch("million");
+    ParticleSet s = sample(1000000);
+    writeParticles(dir / "particles.vtu", s);
+    const auto t0 = std::chrono::steady_clock::now();
+    const ParticleSet back = readParticles(dir / "particles.vtu");
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    BOOST_TEST_MESSAGE("read 1M particles in " << seconds << " s");
+    BOOST_TEST(back.size() == s.size());
+    BOOST_TEST(back.id == s.id, boost::test_tools::per_element());
+    BOOST_TEST(seconds < 2.0); // about 0.2 s on one core; generous for a loaded machine
+}
+
+BOOST_AUTO_TEST_CASE(corruptedBlockHeadersAreInputErrorsNamingTheArray)
+{
+    const fs::path dir = scratch("blockHeaders");
+    writeParticles(dir / "good.vtu", sample(3000));
+    const std::string good = slurp(dir / "good.vtu");
+    const std::size_t p = dataOf(good, "p");
+    const fs::path bad = dir / "bad.vtu";
+    struct Case
+    {
+        const char* what;
+        std::string text;
+        std::vector<std::string> parts;
+    };
+    const std::vector<Case> cases = {
+        {"a block count larger than the file", withWord(good, p, 0, std::uint64_t(1) << 40),
+         {"point-data array 'p'", "blocks, more than the file holds"}},
+        {"a block size of 0", withWord(good, p, 1, 0), {"point-data array 'p'", "block size of 0"}},
+        {"a last block larger than the array", withWord(good, p, 2, std::uint64_t(1) << 33),
+         {"point-data array 'p'", "larger than the block size"}},
+        {"a wrong total size", withWord(good, p, 2, 11999),
+         {"point-data array 'p'", "expected 12000 bytes (3000 values)"}},
+        {"a compressed size past the end", withWord(good, p, 3, std::uint64_t(0x7800000000)),
+         {"point-data array 'p'", "runs past the end of the file"}},
+        {"a compressed size too small for its block", withWord(good, p, 3, 1),
+         {"point-data array 'p'", "cannot inflate to 12000 bytes"}},
+        {"a compressed size one short", withWord(good, p, 3, std::uint64_t(good[p + 24] & 0xff) - 1),
+         {"point-data array 'p'", "does not inflate"}},
+    };
+    for (const Case& c : cases) {
+        BOOST_TEST_CONTEXT(c.what)
+        {
+            spit(bad, c.text);
+            auto parts = c.parts;
+            parts.push_back(bad.string());
+            parts.push_back("unreadable particle file");
+            requireInputError([&] { readParticles(bad); }, parts);
+        }
+    }
+    // The compressed bytes themselves damaged: zlib's check fails.
+    std::string damaged = good;
+    for (std::size_t k = p + 40; k < p + 48; ++k) damaged[k] = char(damaged[k] ^ 0x55);
+    spit(bad, damaged);
+    requireInputError([&] { readParticles(bad); }, {"point-data array 'p'", "does not inflate", "corrupted zlib data"});
+    const std::string noise = stderrOf([&] { readParticles(bad); });
+    BOOST_TEST(noise.empty(), "printed: " << noise);
+    // The data of an array pointed past the end, or before its '_' marker.
+    const std::string past = "offset=\"" + std::to_string(good.size()) + "\"";
+    const std::size_t at = good.find("offset=\"", good.find("Name=\"rho\""));
+    std::string moved = good;
+    moved.replace(at, good.find('"', at + 8) + 1 - at, past);
+    spit(bad, moved);
+    requireInputError([&] { readParticles(bad); }, {"point-data array 'rho'", "past the end of the appended data"});
+    std::string noMarker = good;
+    noMarker[good.find('_', good.find("<AppendedData"))] = 'x';
+    spit(bad, noMarker);
+    requireInputError([&] { readParticles(bad); }, {"does not start with '_'"});
+}
+
+BOOST_AUTO_TEST_CASE(uncompressedDataOfTheWrongSizeIsAnInputError)
+{
+    const fs::path dir = scratch("uncompressed");
+    writeParticles(dir / "ours.vtu", sample(100));
+    rewriteWithVtk(dir / "ours.vtu", dir / "plain.vtu", {"raw", vtkXMLWriter::Appended, false, false, true, 32768});
+    const std::string good = slurp(dir / "plain.vtu");
+    BOOST_REQUIRE(readParticles(dir / "plain.vtu").size() == 100u);
+    const std::size_t id = dataOf(good, "id");
+    spit(dir / "bad.vtu", withWord(good, id, 0, 792));
+    requireInputError([&] { readParticles(dir / "bad.vtu"); },
+                      {"point-data array 'id'", "gives 792 bytes, expected 800 bytes (100 values)"});
+    spit(dir / "bad.vtu", withWord(good, id, 0, std::uint64_t(1) << 50));
+    requireInputError([&] { readParticles(dir / "bad.vtu"); }, {"point-data array 'id'", "expected 800 bytes"});
+}
+
+BOOST_AUTO_TEST_CASE(unsupportedEncodingsAreInputErrorsSayingWhatIsSupported)
+{
+    const fs::path dir = scratch("encodings");
+    writeParticles(dir / "good.vtu", sample(10));
+    const std::string good = slurp(dir / "good.vtu");
+    const auto replaced = [&](const std::string& from, const std::string& to) {
+        std::string t = good;
+        const std::size_t at = t.find(from);
+        BOOST_REQUIRE(at != std::string::npos);
+        return t.replace(at, from.size(), to);
+    };
+    struct Case
+    {
+        const char* what;
+        std::string text;
+        std::vector<std::string> parts;
+    };
+    const std::vector<Case> cases = {
+        {"LZ4", replaced("vtkZLibDataCompressor", "vtkLZ4DataCompressor"),
+         {"compressor=\"vtkLZ4DataCompressor\" is not supported", "vtkZLibDataCompressor or none"}},
+        {"big-endian", replaced("LittleEndian", "BigEndian"), {"BigEndian\" is not supported", "LittleEndian"}},
+        {"a header type", replaced("header_type=\"UInt64\"", "header_type=\"UInt16\""),
+         {"UInt16\" is not supported", "UInt32 or UInt64"}},
+        {"an appended encoding", replaced("encoding=\"raw\"", "encoding=\"hex\""), {"\"hex\" is not supported", "raw or base64"}},
+        {"a data format", replaced("Name=\"p\" format=\"appended\"", "Name=\"p\" format=\"hex\""),
+         {"point-data array 'p'", "format=\"hex\" is not supported", "ascii, binary or appended"}},
+        {"a DTD", replaced("<VTKFile", "<!DOCTYPE VTKFile []>\n<VTKFile"), {"DOCTYPE", "not supported"}},
+        {"an entity", replaced("Name=\"p\"", "Name=\"&p;\""), {"unsupported entity"}},
+        {"two pieces", replaced("</Piece>", "</Piece><Piece NumberOfPoints=\"0\" NumberOfCells=\"0\"></Piece>"),
+         {"expected one <Piece>", "found 2"}},
+        {"unbalanced elements", replaced("</PointData>", "</Points>"), {"malformed XML", "</Points> closes <PointData>"}},
+        {"a negative count", replaced("NumberOfPoints=\"10\"", "NumberOfPoints=\"-10\""),
+         {"NumberOfPoints=\"-10\"", "expected a whole number"}},
+        {"two arrays of one name", replaced("Name=\"rho\"", "Name=\"p\""), {"two point-data arrays named 'p'"}},
+    };
+    for (const Case& c : cases) {
+        BOOST_TEST_CONTEXT(c.what)
+        {
+            spit(dir / "bad.vtu", c.text);
+            auto parts = c.parts;
+            parts.push_back((dir / "bad.vtu").string());
+            requireInputError([&] { readParticles(dir / "bad.vtu"); }, parts);
+        }
+    }
+    std::string deep = "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\">";
+    for (int i = 0; i < 100000; ++i) deep += "<a>";
+    spit(dir / "deep.vtu", deep + "\n</VTKFile>\n");
+    requireInputError([&] { readParticles(dir / "deep.vtu"); }, {"deep.vtu", "nested too deeply"});
+}
+
+BOOST_AUTO_TEST_CASE(inlineAndAsciiArraysOfTheWrongShapeAreInputErrors)
+{
+    const fs::path dir = scratch("inline");
+    writeParticles(dir / "ours.vtu", sample(4));
+    rewriteWithVtk(dir / "ours.vtu", dir / "ascii.vtu", {"ascii", vtkXMLWriter::Ascii, false, false, true, 32768});
+    rewriteWithVtk(dir / "ours.vtu", dir / "binary.vtu", {"binary", vtkXMLWriter::Binary, false, true, true, 32768});
+    const std::string ascii = slurp(dir / "ascii.vtu");
+    const std::string binary = slurp(dir / "binary.vtu");
+    // The text of the DataArray `name` replaced by `data`.
+    const auto withData = [](std::string text, const std::string& name, const std::string& data) {
+        const std::size_t tag = text.find("Name=\"" + name + "\"");
+        BOOST_REQUIRE(tag != std::string::npos);
+        const std::size_t begin = text.find('>', tag) + 1;
+        const std::size_t end = text.find("</DataArray>", begin);
+        return text.replace(begin, end - begin, data);
+    };
+    struct Case
+    {
+        const char* what;
+        std::string text;
+        std::vector<std::string> parts;
+    };
+    const std::vector<Case> cases = {
+        {"ascii: too few", withData(ascii, "p", "1 2 3"), {"point-data array 'p'", "has 3 values, expected 4"}},
+        {"ascii: too many", withData(ascii, "p", "1 2 3 4 5"), {"point-data array 'p'", "has 5 values, expected 4"}},
+        {"ascii: not a number", withData(ascii, "rho", "1 2 x 4"), {"point-data array 'rho'", "'x' is not a number"}},
+        {"ascii: Int32 out of range", withData(ascii, "type", "0 1 4294967296 0"), {"point-data array 'type'", "not a number of its type"}},
+        {"ascii: a fraction in an integer", withData(ascii, "id", "0 1 2.5 3"), {"point-data array 'id'", "'2.5'"}},
+        {"ascii: offsets not one vertex each", withData(ascii, "offsets", "1 2 4 5"), {"cell 2 ends at offset 4, expected 3"}},
+        {"ascii: a cell that is not a vertex", withData(ascii, "types", "1 1 3 1"), {"cell 2 is not a VTK_VERTEX"}},
+        {"binary: not base64", withData(binary, "p", "!!!!"), {"point-data array 'p'", "block header"}},
+        {"binary: data cut short", withData(binary, "U", "AQAAAAAAAAAAgAAAAAAAADAAAAAAAAAA"), {"'U'", "unreadable particle file"}},
+    };
+    for (const Case& c : cases) {
+        BOOST_TEST_CONTEXT(c.what)
+        {
+            spit(dir / "bad.vtu", c.text);
+            auto parts = c.parts;
+            parts.push_back((dir / "bad.vtu").string());
+            requireInputError([&] { readParticles(dir / "bad.vtu"); }, parts);
+        }
+    }
 }
 
 BOOST_AUTO_TEST_CASE(concurrentReadsAndFailuresDoNotInterfere)
