@@ -21,7 +21,6 @@
 #include <limits>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -29,7 +28,9 @@
 
 #include <unistd.h>
 
+#include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
+#include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkErrorCode.h>
@@ -592,8 +593,11 @@ public:
                 const std::size_t stop = end == std::string::npos ? s_.size() : end;
                 // Text is kept for DataArray only (InformationKey values are not used).
                 if (top.name == "DataArray") {
-                    if (s_.find('&', pos_) < stop) error("an entity reference in the data of a DataArray");
-                    top.text.append(s_, pos_, stop - pos_);
+                    const std::string_view segment = s_.substr(pos_, stop - pos_);
+                    if (segment.find('&') != std::string_view::npos)
+                        error("an entity reference in the data of a DataArray");
+                    if (!top.text.empty()) top.text += ' '; // text on both sides of a child
+                    top.text.append(segment);
                 }
                 pos_ = stop;
                 continue;
@@ -883,7 +887,7 @@ private:
     std::size_t appendedBegin_ = 0, appendedEnd_ = 0;
     std::uint64_t numberOfPoints_ = 0;
     vtkSmartPointer<vtkZLibDataCompressor> inflater_;
-    std::optional<VtkMessageCapture> capture_; // VTK's zlib messages about a corrupt block
+    vtkSmartPointer<vtkCallbackCommand> quiet_;
 };
 
 const XmlElement* VtuReader::array(const XmlElement* parent, const char* name, const std::string& kind) const
@@ -1129,8 +1133,14 @@ ParticleSet VtuReader::read()
         if (*c != "vtkZLibDataCompressor")
             error("compressor=\"" + shown(*c) + "\" is not supported (expected vtkZLibDataCompressor or none)");
         zlib_ = true;
-        capture_.emplace();
         inflater_ = vtkSmartPointer<vtkZLibDataCompressor>::New();
+        // A corrupt block is our InputError: VTK's message about it goes to an observer that
+        // drops it, not to the terminal (and not through the process-wide output window, so
+        // that reads on several threads need no lock).
+        quiet_ = vtkSmartPointer<vtkCallbackCommand>::New();
+        quiet_->SetCallback([](vtkObject*, unsigned long, void*, void*) {});
+        inflater_->AddObserver(vtkCommand::ErrorEvent, quiet_);
+        inflater_->AddObserver(vtkCommand::WarningEvent, quiet_);
     }
     if (xml.appended) {
         const std::string* enc = xml.appended->attribute("encoding");

@@ -20,9 +20,13 @@ namespace pcisph {
 void writeParticles(const std::filesystem::path& file, const ParticleSet& particles);
 
 /// Reads a particles.vtu; arrays U, p, rho, type, id and field data TimeValue, dp, h,
-/// dimension. A missing, truncated or malformed file, a missing array or one of the wrong
-/// type, components or length, is an InputError naming the file and what was expected;
-/// VTK's own messages are kept off the terminal. Safe to call from several threads.
+/// dimension. Our own reader, not VTK's: the whole file is validated before a value is kept,
+/// and a missing, truncated, corrupted or malformed file, a missing array or one of the wrong
+/// type, components or length, is an InputError naming the file, the array and what was
+/// expected (never a crash, nor memory far beyond what the file's data can inflate to).
+/// Accepts what VTK, ParaView and meshio write in this layout: ascii, inline base64 or
+/// appended (raw or base64) arrays, UInt32/UInt64 block headers, no compression or zlib,
+/// little-endian. Safe to call from several threads.
 ParticleSet readParticles(const std::filesystem::path& file);
 
 /// The case's particles.vtu.series: every written time, oldest first.

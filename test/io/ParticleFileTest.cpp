@@ -615,6 +615,146 @@ BOOST_AUTO_TEST_CASE(inlineAndAsciiArraysOfTheWrongShapeAreInputErrors)
     }
 }
 
+BOOST_AUTO_TEST_CASE(meshioWrittenFilesRead)
+{
+    // Written by meshio 5.0.0 (inline base64, UInt32 headers, Int64 cells, the header and data
+    // of an uncompressed array encoded together), with the FieldData that meshio does not
+    // write added by hand.
+    const fs::path dir = scratch("meshio");
+    const std::pair<const char*, std::string> files[] = {{"zlib.vtu", R"vtu(<?xml version="1.0"?>
+<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian" compressor="vtkZLibDataCompressor">
+<!--This file was created by meshio v5.0.0 (FieldData added)-->
+<UnstructuredGrid>
+<FieldData>
+<DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="ascii">0.25</DataArray>
+<DataArray type="Float64" Name="dp" NumberOfTuples="1" format="ascii">0.01</DataArray>
+<DataArray type="Float64" Name="h" NumberOfTuples="1" format="ascii">0.0115</DataArray>
+<DataArray type="Int32" Name="dimension" NumberOfTuples="1" format="ascii">3</DataArray>
+</FieldData>
+<Piece NumberOfPoints="7" NumberOfCells="7">
+<Points>
+<DataArray type="Float32" Name="Points" NumberOfComponents="3" format="binary">
+AQAAAACAAABUAAAANQAAAA==eJxjYEABdgwMDUDMsA9K2wNpIPsAkO0AZB/YBxUDYob9DAwKQHoBECvsh8oDscN+AL2uDUg=
+</DataArray>
+</Points>
+<Cells>
+<DataArray type="Int64" Name="connectivity" format="binary">
+AQAAAACAAAA4AAAAGwAAAA==eJxjYIAARijNBKWZoTQLlGaF0mxQGgAB+AAW
+</DataArray>
+<DataArray type="Int64" Name="offsets" format="binary">
+AQAAAACAAAA4AAAAGwAAAA==eJxjZIAAJijNDKVZoDQrlGaD0uxQGgAC2AAd
+</DataArray>
+<DataArray type="Int64" Name="types" format="binary">
+AQAAAACAAAA4AAAADgAAAA==eJxjZIAARhJpAAEYAAg=
+</DataArray>
+</Cells>
+<PointData>
+<DataArray type="Float32" Name="U" NumberOfComponents="3" format="binary">
+AQAAAACAAABUAAAAJAAAAA==eJxjYACBhn1AbA9k2CPYDUjsA0hsBgcEWwGJ7QBnAwCrxhEJ
+</DataArray>
+<DataArray type="Float32" Name="p" format="binary">
+AQAAAACAAAAcAAAAHQAAAA==eJxjYACBE04MDB7ODAzTgPgEEP8CYjEXAD2aBRE=
+</DataArray>
+<DataArray type="Float32" Name="rho" format="binary">
+AQAAAACAAAAcAAAAHQAAAA==eJxjYKhyYXAA4gYgPgDEDNVAPhA3VLsAAGTOB3Y=
+</DataArray>
+<DataArray type="Int32" Name="type" format="binary">
+AQAAAACAAAAcAAAAEQAAAA==eJxjYGBgYGSAAHQaAABMAAQ=
+</DataArray>
+<DataArray type="Int64" Name="id" format="binary">
+AQAAAACAAAA4AAAAIAAAAA==eJxjeMIdwsTAwMAIpZmgNDOUZoHSrFCaDUoDABB1CPk=
+</DataArray>
+</PointData>
+</Piece>
+</UnstructuredGrid>
+</VTKFile>
+)vtu"}, {"none.vtu", R"vtu(<?xml version="1.0"?>
+<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
+<!--This file was created by meshio v5.0.0 (FieldData added)-->
+<UnstructuredGrid>
+<FieldData>
+<DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="ascii">0.25</DataArray>
+<DataArray type="Float64" Name="dp" NumberOfTuples="1" format="ascii">0.01</DataArray>
+<DataArray type="Float64" Name="h" NumberOfTuples="1" format="ascii">0.0115</DataArray>
+<DataArray type="Int32" Name="dimension" NumberOfTuples="1" format="ascii">3</DataArray>
+</FieldData>
+<Piece NumberOfPoints="7" NumberOfCells="7">
+<Points>
+<DataArray type="Float32" Name="Points" NumberOfComponents="3" format="binary">
+VAAAAAAAAAAAAAAAAAAAAAAAAD4AAIA+AAAAvgAAgD4AAAA/AACAvgAAwD4AAEA/AADAvgAAAD8AAIA/AAAAvwAAID8AAKA/AAAgvwAAQD8AAMA/AABAvw==
+</DataArray>
+</Points>
+<Cells>
+<DataArray type="Int64" Name="connectivity" format="binary">
+OAAAAAAAAAAAAAAAAQAAAAAAAAACAAAAAAAAAAMAAAAAAAAABAAAAAAAAAAFAAAAAAAAAAYAAAAAAAAA
+</DataArray>
+<DataArray type="Int64" Name="offsets" format="binary">
+OAAAAAEAAAAAAAAAAgAAAAAAAAADAAAAAAAAAAQAAAAAAAAABQAAAAAAAAAGAAAAAAAAAAcAAAAAAAAA
+</DataArray>
+<DataArray type="Int64" Name="types" format="binary">
+OAAAAAEAAAAAAAAAAQAAAAAAAAABAAAAAAAAAAEAAAAAAAAAAQAAAAAAAAABAAAAAAAAAAEAAAAAAAAA
+</DataArray>
+</Cells>
+<PointData>
+<DataArray type="Float32" Name="U" NumberOfComponents="3" format="binary">
+VAAAAAAAAAAAAIC+AACAPwAAAD8AAIC+AACAPwAAgD8AAIC+AACAPwAAwD8AAIC+AACAPwAAAEAAAIC+AACAPwAAIEAAAIC+AACAPwAAQEAAAIC+AACAPw==
+</DataArray>
+<DataArray type="Float32" Name="p" format="binary">
+HAAAAAAAAAAAAMhCAABIQwAAlkMAAMhDAAD6QwAAFkQ=
+</DataArray>
+<DataArray type="Float32" Name="rho" format="binary">
+HAAAAAAAekQAQHpEAIB6RADAekQAAHtEAEB7RACAe0Q=
+</DataArray>
+<DataArray type="Int32" Name="type" format="binary">
+HAAAAAAAAAABAAAAAAAAAAEAAAAAAAAAAQAAAAAAAAA=
+</DataArray>
+<DataArray type="Int64" Name="id" format="binary">
+OAAAAADkC1QCAAAAAeQLVAIAAAAC5AtUAgAAAAPkC1QCAAAABOQLVAIAAAAF5AtUAgAAAAbkC1QCAAAA
+</DataArray>
+</PointData>
+</Piece>
+</UnstructuredGrid>
+</VTKFile>
+)vtu"}};
+    for (const auto& [name, text] : files) {
+        BOOST_TEST_CONTEXT(name)
+        {
+            spit(dir / name, text);
+            const ParticleSet s = readParticles(dir / name);
+            BOOST_REQUIRE(s.size() == 7u);
+            for (std::size_t i = 0; i < 7; ++i) {
+                BOOST_TEST(s.x[i] == float(double(i) / 8.0));
+                BOOST_TEST(s.y[i] == float(2.0 * double(i) / 8.0));
+                BOOST_TEST(s.z[i] == float(-double(i) / 8.0));
+                BOOST_TEST(s.ux[i] == 0.5f * float(i));
+                BOOST_TEST(s.uy[i] == -0.25f);
+                BOOST_TEST(s.uz[i] == 1.0f);
+                BOOST_TEST(s.p[i] == 100.0f * float(i));
+                BOOST_TEST(s.rho[i] == 1000.0f + float(i));
+                BOOST_TEST(s.type[i] == std::int32_t(i % 2));
+                BOOST_TEST(s.id[i] == 10000000000LL + std::int64_t(i));
+            }
+            BOOST_TEST(s.time == 0.25);
+            BOOST_TEST(s.dimension == 3);
+        }
+    }
+}
+
+BOOST_AUTO_TEST_CASE(unprintableBytesInAMessageDoNotHideTheFileName)
+{
+    // A NUL inside a value quoted in the message would end what() before the file's name.
+    const fs::path dir = scratch("nul");
+    writeParticles(dir / "ours.vtu", sample(4));
+    rewriteWithVtk(dir / "ours.vtu", dir / "ascii.vtu", {"ascii", vtkXMLWriter::Ascii, false, false, true, 32768});
+    std::string text = slurp(dir / "ascii.vtu");
+    const std::size_t at = text.find('>', text.find("Name=\"rho\"")) + 1;
+    text.insert(text.find_first_of("0123456789", at) + 1, std::string("\0\x01", 2));
+    spit(dir / "bad.vtu", text);
+    requireInputError([&] { readParticles(dir / "bad.vtu"); }, {"point-data array 'rho'", "??", (dir / "bad.vtu").string()});
+    spit(dir / "particles.vtu.series", std::string("{\"files\": []\0}", 14));
+    requireInputError([&] { ParticleSeries::read(dir); }, {"found '?'", (dir / "particles.vtu.series").string()});
+}
+
 BOOST_AUTO_TEST_CASE(concurrentReadsAndFailuresDoNotInterfere)
 {
     // VTK's message window is one per process: good and bad reads on several threads at
