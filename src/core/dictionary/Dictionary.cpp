@@ -36,6 +36,18 @@ bool DictionaryEntry::patternMatches(const std::string& name) const
     if (keyword.size() > 1000 || name.size() > 10000) return false;
     if (!regexTried_) {
         regexTried_ = true;
+        // A repeat count {n} or {n,m} over 100 overflows or explodes libstdc++'s regex
+        // compiler; no dictionary key needs one, so such a key matches only itself.
+        for (std::size_t i = 0; i < keyword.size(); ++i) {
+            if (keyword[i] != '{' && keyword[i] != ',') continue;
+            std::size_t j = i + 1, digits = 0;
+            unsigned long value = 0;
+            while (j < keyword.size() && std::isdigit(static_cast<unsigned char>(keyword[j]))) {
+                if (++digits <= 6) value = value * 10 + unsigned(keyword[j] - '0');
+                ++j;
+            }
+            if (digits > 3 || value > 100) return false;
+        }
         try {
             regex_ = std::make_shared<std::regex>(keyword, std::regex::ECMAScript);
         } catch (const std::regex_error&) {
