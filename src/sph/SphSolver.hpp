@@ -23,6 +23,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <new>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -474,16 +476,30 @@ private:
                                         StepStats{}, CombineStepStats{});
     }
 
+    /// Runs one phase of a step, timed when phase timing is on; an error of the backend
+    /// (a CUDA fault, an allocation that fails) is reported with the phase's name.
     template <class F> void timed(int phase, F&& f)
     {
-        if (!timing_)
+        static const char* names[] = {"hash+sort",           "neighbour list", "density",
+                                      "non-pressure forces", "pressure iterations", "integration"};
+        try
         {
+            if (timing_) timer_.start();
             f();
-            return;
+            Backend::checkPhase(names[phase]);
+            if (timing_) phaseMs_[phase] += timer_.stopMs();
         }
-        timer_.start();
-        f();
-        phaseMs_[phase] += timer_.stopMs();
+        catch (const std::bad_alloc&)
+        {
+            throw std::runtime_error(std::string("out of memory in the '") + names[phase] +
+                                     "' phase with " + std::to_string(n_) + " particles");
+        }
+        catch (const std::runtime_error& e)
+        {
+            const std::string what = e.what();
+            if (what.find("' kernels: ") != std::string::npos) throw; // named already
+            throw std::runtime_error(std::string("in the '") + names[phase] + "' phase: " + what);
+        }
     }
 
     SphSettings s_;

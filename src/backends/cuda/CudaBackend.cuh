@@ -3,6 +3,9 @@
 // allocates nothing; CUDA events for phase timers.
 #pragma once
 
+#include <cstdlib>
+#include <stdexcept>
+
 #include <cstddef>
 #include <map>
 #include <stdexcept>
@@ -72,6 +75,25 @@ struct CudaBackend
     }
     static auto policy() { return thrust::cuda::par_nosync(allocator()); }
     static void synchronize() { cudaCheck(cudaDeviceSynchronize(), "cudaDeviceSynchronize"); }
+
+    /// After each phase of a step: a failed launch is named by its phase at once. A fault
+    /// inside a kernel surfaces at the next synchronisation; with PCISPH_CUDA_CHECK=1 in the
+    /// environment every phase synchronises, so the fault is named by the phase that ran it
+    /// (slower: for finding where a fault happens).
+    static void checkPhase(const char* phase)
+    {
+        static const bool syncEachPhase = [] {
+            const char* v = std::getenv("PCISPH_CUDA_CHECK");
+            return v && *v && std::string(v) != "0";
+        }();
+        cudaError_t e = syncEachPhase ? cudaDeviceSynchronize() : cudaPeekAtLastError();
+        if (e == cudaSuccess && syncEachPhase) e = cudaGetLastError();
+        if (e != cudaSuccess)
+            throw std::runtime_error(std::string("CUDA error in the '") + phase + "' kernels: " +
+                                     cudaGetErrorString(e) +
+                                     (syncEachPhase ? "" : " (PCISPH_CUDA_CHECK=1 pins it to its phase)"));
+    }
+
     static std::string description()
     {
         int device = 0;

@@ -17,6 +17,8 @@ struct OmpBackend
 
     static auto policy() { return thrust::omp::par; }
     static void synchronize() {}
+    /// Errors on the CPU are exceptions already: nothing to check after a phase.
+    static void checkPhase(const char*) {}
     static std::string description()
     {
         const int n = omp_get_max_threads();
