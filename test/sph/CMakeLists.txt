@@ -26,3 +26,6 @@ sph_backend_test(sphPoiseuilleTests poiseuilleTests.cpp)
 sph_backend_test(sphDamBreakTests damBreakTests.cpp)
 
 pcisph_add_test(NAME sphSettingsTests SOURCES settingsTests.cpp LIBS pcisphSph LABELS unit cpu)
+
+# The adaptive time step of pcisphFoam (host only).
+pcisph_add_test(NAME sphTimeStepControlTests SOURCES timeStepControlTests.cpp LIBS pcisphCore LABELS unit cpu)
