@@ -227,6 +227,11 @@ int main(int argc, char** argv)
 
         guardedStep.checkStart(particles);
 
+        // Host copies for the function objects, reused from step to step.
+        std::vector<Box> gaugeBoxes;
+        std::vector<std::pair<Vec3, Vec3>> gaugeRegion;
+        ParticleSet nearGauges;
+
         // ---- the time loop
         std::cout << "Starting time loop\n\n";
         while (runTime.running()) {
@@ -239,12 +244,25 @@ int main(int argc, char** argv)
             runTime.advance(step.dt);
             logStep(runTime, settings, *solver, step.report, step.notes);
 
-            // ---- function objects and writing, with one copy from the device when due
-            const bool sample = functions.due(runTime.timeIndex(), runTime.value(), runTime.writeTime());
+            // ---- function objects and writing, with one copy from the device when due:
+            // all particles to write, else only those around the gauges that are due.
+            const long index = runTime.timeIndex();
+            const bool write = runTime.writeTime();
+            const bool sample = functions.due(index, runTime.value(), write);
             const bool stopNow = StopSignals::requested();
-            if (sample || runTime.writeTime() || stopNow) solver->download(particles);
-            if (sample) functions.execute(particles, runTime.timeIndex(), runTime.value(), runTime.writeTime());
-            if (runTime.writeTime() || stopNow) writeState(particles);
+            if (write || stopNow) solver->download(particles);
+            if (sample) {
+                if (!write && !stopNow && functions.dueRegion(index, runTime.value(), write, gaugeBoxes)) {
+                    gaugeRegion.clear();
+                    for (const Box& b : gaugeBoxes) gaugeRegion.emplace_back(b.lo, b.hi);
+                    solver->downloadWithin(gaugeRegion, nearGauges);
+                    functions.execute(nearGauges, index, runTime.value(), write);
+                } else {
+                    if (!write && !stopNow) solver->download(particles);
+                    functions.execute(particles, index, runTime.value(), write);
+                }
+            }
+            if (write || stopNow) writeState(particles);
             if (stopNow) {
                 std::cout << StopSignals::signalName() << ": wrote " << runTime.timeName()
                           << "/particles.vtu and stopped; startFrom latestTime goes on from there\n";

@@ -11,6 +11,7 @@
 
 #include "core/dictionary/Dictionary.hpp"
 #include "core/particles/ParticleSet.hpp"
+#include "sampling/ParticleGrid.hpp"
 #include "sampling/SampleContext.hpp"
 
 namespace pcisph {
@@ -46,6 +47,10 @@ public:
     /// start, at `time` s; writeTime when the solver writes the particles this step).
     /// Costs a few comparisons: the solver copies particles from the device only when true.
     bool due(long timeIndex, double time, bool writeTime) const;
+    /// The boxes around the gauges of the function objects due at this step (points and
+    /// lines plus the kernel support): execute() reads only the particles inside them, so a
+    /// solver may copy just those. False when one of them needs every particle (surgeFront).
+    bool dueRegion(long timeIndex, double time, bool writeTime, std::vector<Box>& boxes) const;
     /// Evaluates the function objects that are due on `particles` (the state at `time`).
     void execute(const ParticleSet& particles, long timeIndex, double time, bool writeTime);
     /// Evaluates every function object whatever its writeControl (sampleGauges on written

@@ -333,6 +333,16 @@ std::vector<Box> regionOf(const std::vector<FunctionObject*>& objects)
 }
 } // namespace
 
+bool FunctionObjectList::dueRegion(long timeIndex, double time, bool writeTime,
+                                   std::vector<Box>& boxes) const
+{
+    std::vector<FunctionObject*> due;
+    for (const auto& o : objects_)
+        if (o->control().due(timeIndex, time, writeTime)) due.push_back(o.get());
+    boxes = regionOf(due);
+    return !due.empty() && !boxes.empty();
+}
+
 void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, double time,
                                  bool writeTime)
 {

@@ -99,6 +99,12 @@ public:
     /// Copies the current state to the host (positions, velocities, p, rho, type, id).
     virtual void download(ParticleSet& out) const = 0;
 
+    /// Copies to the host only the particles inside the boxes (lo, hi), m, in any order:
+    /// what function objects need every step without moving the whole set. No boxes (or
+    /// too many) copies everything, as download().
+    virtual void downloadWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes,
+                                ParticleSet& out) const = 0;
+
     /// Particle mass, kg (the same for every particle).
     virtual double particleMass() const = 0;
     virtual std::size_t fluidCount() const = 0;

@@ -50,6 +50,28 @@
 
 namespace pcisph {
 
+/// Up to `capacity` axis-aligned boxes (lo, hi), passed by value to the device.
+struct RegionBoxes
+{
+    static constexpr std::size_t capacity = 32;
+    int count = 0;
+    Real4 lo[capacity], hi[capacity];
+};
+
+/// Whether a position lies in one of the boxes.
+struct InsideRegion
+{
+    RegionBoxes region;
+    PCISPH_HD bool operator()(const Real4& x) const
+    {
+        for (int b = 0; b < region.count; ++b)
+            if (x.x >= region.lo[b].x && x.x <= region.hi[b].x && x.y >= region.lo[b].y &&
+                x.y <= region.hi[b].y && x.z >= region.lo[b].z && x.z <= region.hi[b].z)
+                return true;
+        return false;
+    }
+};
+
 template <class Backend>
 class SphSolver final : public ParticleSolver, public SolverInspection
 {
@@ -147,6 +169,63 @@ public:
         out.dp = s_.dp;
         out.h = s_.h();
         for (int i = 0; i < n_; ++i)
+        {
+            out.x[i] = x[i].x;
+            out.y[i] = x[i].y;
+            out.z[i] = s_.dimension == 3 ? x[i].z : 0.f;
+            out.ux[i] = v[i].x;
+            out.uy[i] = v[i].y;
+            out.uz[i] = s_.dimension == 3 ? v[i].z : 0.f;
+            out.p[i] = p[i];
+            out.rho[i] = rho[i];
+            out.type[i] = type[i];
+            out.id[i] = id[i];
+        }
+    }
+
+    void downloadWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes, ParticleSet& out) const override
+    {
+        if (boxes.empty() || boxes.size() > RegionBoxes::capacity)
+        {
+            download(out);
+            return;
+        }
+        RegionBoxes region;
+        region.count = int(boxes.size());
+        for (int b = 0; b < region.count; ++b)
+        {
+            const auto& [lo, hi] = boxes[std::size_t(b)];
+            region.lo[b] = makeReal4(float(lo.x), float(lo.y), s_.dimension == 3 ? float(lo.z) : -1.f);
+            region.hi[b] = makeReal4(float(hi.x), float(hi.y), s_.dimension == 3 ? float(hi.z) : 1.f);
+        }
+        // Select on the device, then copy only the selected particles.
+        if (regionIndex_.size() < std::size_t(n_)) regionIndex_.resize(std::size_t(n_));
+        const auto end = thrust::copy_if(Backend::policy(), thrust::counting_iterator<int>(0),
+                                         thrust::counting_iterator<int>(n_), x_.begin(),
+                                         regionIndex_.begin(), InsideRegion{region});
+        const std::size_t m = std::size_t(end - regionIndex_.begin());
+        const auto sel = regionIndex_.begin(), selEnd = regionIndex_.begin() + std::ptrdiff_t(m);
+        auto gatherToHost = [&](const auto& from, auto& scratch, auto& host) {
+            if (scratch.size() < m) scratch.resize(m);
+            thrust::gather(Backend::policy(), sel, selEnd, from.begin(), scratch.begin());
+            host.resize(m);
+            thrust::copy(scratch.begin(), scratch.begin() + std::ptrdiff_t(m), host.begin());
+        };
+        std::vector<Real4> x, v;
+        std::vector<float> p, rho;
+        std::vector<int> type;
+        std::vector<long long> id;
+        gatherToHost(x_, regionX_, x);
+        gatherToHost(v_, regionV_, v);
+        gatherToHost(p_, regionF_, p);
+        gatherToHost(rhoPred_, regionF_, rho);
+        gatherToHost(type_, regionI_, type);
+        gatherToHost(id_, regionId_, id);
+        out.resize(m);
+        out.dimension = s_.dimension;
+        out.dp = s_.dp;
+        out.h = s_.h();
+        for (std::size_t i = 0; i < m; ++i)
         {
             out.x[i] = x[i].x;
             out.y[i] = x[i].y;
@@ -523,6 +602,11 @@ private:
     Vec<unsigned> key_;
 
     State saved_;
+    // Scratch of downloadWithin (function objects every step): grown once, reused.
+    mutable Vec<int> regionIndex_, regionI_;
+    mutable Vec<Real4> regionX_, regionV_;
+    mutable Vec<float> regionF_;
+    mutable Vec<long long> regionId_;
     int savedN_ = 0;
     std::size_t savedBoundary_ = 0;
     std::array<double, 2> savedMax_{0, 0};

@@ -284,6 +284,50 @@ BOOST_AUTO_TEST_CASE(restoreStateUndoesSteps)
     BOOST_TEST(before.p == after.p);
 }
 
+BOOST_AUTO_TEST_CASE(downloadWithinCopiesExactlyTheParticlesInTheBoxes)
+{
+    // What function objects sample every step: the particles in the gauges' boxes, with the
+    // same state as a full download.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    auto solver = makeParticleSolver(backendUnderTest(), s, tank2D(dp, 12, 10));
+    for (int i = 0; i < 3; ++i) solver->step(1e-3);
+    ParticleSet all, near;
+    solver->download(all);
+    const std::vector<std::pair<Vec3, Vec3>> boxes{{{0.02, 0.0, -1}, {0.045, 0.2, 1}},
+                                                   {{0.09, 0.03, -1}, {0.2, 0.055, 1}}};
+    solver->downloadWithin(boxes, near);
+    auto inside = [&](const ParticleSet& ps, std::size_t i) {
+        for (const auto& [lo, hi] : boxes)
+            if (ps.x[i] >= float(lo.x) && ps.x[i] <= float(hi.x) && ps.y[i] >= float(lo.y) &&
+                ps.y[i] <= float(hi.y))
+                return true;
+        return false;
+    };
+    std::map<std::int64_t, std::size_t> expected;
+    for (std::size_t i = 0; i < all.size(); ++i)
+        if (inside(all, i)) expected[all.id[i]] = i;
+    BOOST_TEST(!expected.empty());
+    BOOST_TEST(near.size() == expected.size());
+    BOOST_TEST(near.dimension == 2);
+    BOOST_TEST(near.dp == dp);
+    for (std::size_t k = 0; k < near.size(); ++k) {
+        const auto it = expected.find(near.id[k]);
+        BOOST_REQUIRE(it != expected.end());
+        const std::size_t i = it->second;
+        BOOST_TEST(near.x[k] == all.x[i]);
+        BOOST_TEST(near.y[k] == all.y[i]);
+        BOOST_TEST(near.uy[k] == all.uy[i]);
+        BOOST_TEST(near.p[k] == all.p[i]);
+        BOOST_TEST(near.rho[k] == all.rho[i]);
+        BOOST_TEST(near.type[k] == all.type[i]);
+    }
+    // No boxes: everything, as download().
+    ParticleSet everything;
+    solver->downloadWithin({}, everything);
+    BOOST_TEST(everything.size() == all.size());
+}
+
 BOOST_AUTO_TEST_CASE(stableDeltaTFollowsTheCriteria)
 {
     const double dp = 0.01;
