@@ -154,33 +154,21 @@ public:
     void download(ParticleSet& out) const override
     {
         Backend::synchronize();
-        std::vector<Real4> x(n_), v(n_);
-        std::vector<float> p(n_), rho(n_);
-        std::vector<int> type(n_);
-        std::vector<long long> id(n_);
-        thrust::copy(x_.begin(), x_.begin() + n_, x.begin());
-        thrust::copy(v_.begin(), v_.begin() + n_, v.begin());
-        thrust::copy(p_.begin(), p_.begin() + n_, p.begin());
-        thrust::copy(rhoPred_.begin(), rhoPred_.begin() + n_, rho.begin());
-        thrust::copy(type_.begin(), type_.begin() + n_, type.begin());
-        thrust::copy(id_.begin(), id_.begin() + n_, id.begin());
-        out.resize(std::size_t(n_));
-        out.dimension = s_.dimension;
-        out.dp = s_.dp;
-        out.h = s_.h();
-        for (int i = 0; i < n_; ++i)
-        {
-            out.x[i] = x[i].x;
-            out.y[i] = x[i].y;
-            out.z[i] = s_.dimension == 3 ? x[i].z : 0.f;
-            out.ux[i] = v[i].x;
-            out.uy[i] = v[i].y;
-            out.uz[i] = s_.dimension == 3 ? v[i].z : 0.f;
-            out.p[i] = p[i];
-            out.rho[i] = rho[i];
-            out.type[i] = type[i];
-            out.id[i] = id[i];
-        }
+        HostCopy h;
+        const std::size_t n = std::size_t(n_);
+        h.x.resize(n);
+        h.v.resize(n);
+        h.p.resize(n);
+        h.rho.resize(n);
+        h.type.resize(n);
+        h.id.resize(n);
+        thrust::copy(x_.begin(), x_.begin() + n_, h.x.begin());
+        thrust::copy(v_.begin(), v_.begin() + n_, h.v.begin());
+        thrust::copy(p_.begin(), p_.begin() + n_, h.p.begin());
+        thrust::copy(rhoPred_.begin(), rhoPred_.begin() + n_, h.rho.begin());
+        thrust::copy(type_.begin(), type_.begin() + n_, h.type.begin());
+        thrust::copy(id_.begin(), id_.begin() + n_, h.id.begin());
+        toParticleSet(h, out);
     }
 
     void downloadWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes, ParticleSet& out) const override
@@ -211,33 +199,14 @@ public:
             host.resize(m);
             thrust::copy(scratch.begin(), scratch.begin() + std::ptrdiff_t(m), host.begin());
         };
-        std::vector<Real4> x, v;
-        std::vector<float> p, rho;
-        std::vector<int> type;
-        std::vector<long long> id;
-        gatherToHost(x_, regionX_, x);
-        gatherToHost(v_, regionV_, v);
-        gatherToHost(p_, regionF_, p);
-        gatherToHost(rhoPred_, regionF_, rho);
-        gatherToHost(type_, regionI_, type);
-        gatherToHost(id_, regionId_, id);
-        out.resize(m);
-        out.dimension = s_.dimension;
-        out.dp = s_.dp;
-        out.h = s_.h();
-        for (std::size_t i = 0; i < m; ++i)
-        {
-            out.x[i] = x[i].x;
-            out.y[i] = x[i].y;
-            out.z[i] = s_.dimension == 3 ? x[i].z : 0.f;
-            out.ux[i] = v[i].x;
-            out.uy[i] = v[i].y;
-            out.uz[i] = s_.dimension == 3 ? v[i].z : 0.f;
-            out.p[i] = p[i];
-            out.rho[i] = rho[i];
-            out.type[i] = type[i];
-            out.id[i] = id[i];
-        }
+        HostCopy h;
+        gatherToHost(x_, regionX_, h.x);
+        gatherToHost(v_, regionV_, h.v);
+        gatherToHost(p_, regionF_, h.p);
+        gatherToHost(rhoPred_, regionF_, h.rho);
+        gatherToHost(type_, regionI_, h.type);
+        gatherToHost(id_, regionId_, h.id);
+        toParticleSet(h, out);
     }
 
     double particleMass() const override { return m_; }
@@ -553,6 +522,36 @@ private:
     {
         return thrust::transform_reduce(Backend::policy(), first(), last(), StepStatsOf{view(), grid_},
                                         StepStats{}, CombineStepStats{});
+    }
+
+    /// The particle arrays as copied from the backend, before conversion to a ParticleSet.
+    struct HostCopy
+    {
+        std::vector<Real4> x, v;
+        std::vector<float> p, rho;
+        std::vector<int> type;
+        std::vector<long long> id;
+    };
+    void toParticleSet(const HostCopy& h, ParticleSet& out) const
+    {
+        const std::size_t n = h.x.size();
+        out.resize(n);
+        out.dimension = s_.dimension;
+        out.dp = s_.dp;
+        out.h = s_.h();
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            out.x[i] = h.x[i].x;
+            out.y[i] = h.x[i].y;
+            out.z[i] = s_.dimension == 3 ? h.x[i].z : 0.f;
+            out.ux[i] = h.v[i].x;
+            out.uy[i] = h.v[i].y;
+            out.uz[i] = s_.dimension == 3 ? h.v[i].z : 0.f;
+            out.p[i] = h.p[i];
+            out.rho[i] = h.rho[i];
+            out.type[i] = h.type[i];
+            out.id[i] = h.id[i];
+        }
     }
 
     /// Runs one phase of a step, timed when phase timing is on; an error of the backend
