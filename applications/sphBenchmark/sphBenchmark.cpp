@@ -108,8 +108,11 @@ int main(int argc, char** argv)
         args.addBoolOption("adaptive", "adaptive time step as pcisphFoam takes it");
         args.addOption("json", "FILE", "write the report as JSON");
         if (!args.parse(argc, argv)) return 0;
-        // Before the OpenMP runtime starts: it reads the variable once.
-        if (args.found("threads")) setenv("OMP_NUM_THREADS", args.get("threads").c_str(), 1);
+        if (args.found("threads")) {
+            const long threads = args.getLong("threads");
+            if (threads < 1) throw InputError("-threads " + args.get("threads") + ": expected 1 or more");
+            setCpuThreads(int(threads));
+        }
 
         // ---- the particles and physics
         fs::path caseDir = args.caseDir();

@@ -12,6 +12,9 @@ namespace pcisph {
 /// The OpenMP (Thrust OMP system) solver; src/backends/omp/instantiate.cpp.
 std::unique_ptr<ParticleSolver> makeOmpParticleSolver(const SphSettings&, const ParticleSet&);
 
+/// Sets the OpenMP threads of the CPU backend; src/backends/omp/instantiate.cpp.
+void setOmpThreads(int threads);
+
 /// The CUDA solver; src/backends/cuda/instantiate.cu (only when built with CUDA).
 std::unique_ptr<ParticleSolver> makeCudaParticleSolver(const SphSettings&, const ParticleSet&);
 

@@ -156,6 +156,10 @@ bool cudaBackendAvailable(std::string* whyNot = nullptr);
 /// from the particle file. Bad or missing input throws InputError naming file and line.
 SphSettings readSphSettings(const std::filesystem::path& caseDir, int dimension, double dp);
 
+/// The number of threads of the CPU backend from now on (OMP_NUM_THREADS is read only when
+/// the program starts).
+void setCpuThreads(int threads);
+
 /// Makes a solver on the given backend for the initial particle set.
 /// Throws InputError for settings that do not fit the particles, std::runtime_error for
 /// backend failures (no device, out of memory with the number of particles that fit).

@@ -17,6 +17,12 @@ bool cudaBackendAvailable(std::string* whyNot)
 #endif
 }
 
+void setCpuThreads(int threads)
+{
+    if (threads < 1) throw std::invalid_argument("the CPU backend needs at least one thread");
+    setOmpThreads(threads);
+}
+
 std::unique_ptr<ParticleSolver> makeParticleSolver(Backend backend, const SphSettings& settings,
                                                    const ParticleSet& initial)
 {

@@ -13,4 +13,6 @@ std::unique_ptr<ParticleSolver> makeOmpParticleSolver(const SphSettings& setting
     return std::make_unique<SphSolver<OmpBackend>>(settings, initial);
 }
 
+void setOmpThreads(int threads) { omp_set_num_threads(threads); }
+
 } // namespace pcisph
