@@ -60,20 +60,6 @@ Reliability:
 
 namespace {
 
-/// The backend named by -backend, or CUDA when this binary has it and a device is present.
-Backend selectBackend(const ArgList& args, std::string& whyNot)
-{
-    const bool cudaHere = cudaBackendAvailable(&whyNot);
-    if (!args.found("backend")) return cudaHere ? Backend::cuda : Backend::cpu;
-    const std::string name = args.get("backend");
-    if (name == "cpu") return Backend::cpu;
-    if (name == "cuda") {
-        if (!cudaHere) throw InputError("-backend cuda: " + whyNot + "; use -backend cpu");
-        return Backend::cuda;
-    }
-    throw InputError("-backend '" + name + "': expected cpu or cuda");
-}
-
 /// The start time's particles, checked against the case before the first step.
 ParticleSet readStartParticles(const TimeControl& runTime)
 {
@@ -172,7 +158,7 @@ int main(int argc, char** argv)
         // ---- set up: the case's clock, particles and physics, all checked before any step
         TimeControl runTime(caseDir);
         std::string noCuda;
-        const Backend backend = selectBackend(args, noCuda);
+        const Backend backend = selectBackend(args.getOrDefault("backend", ""), &noCuda);
         ParticleSet particles = readStartParticles(runTime);
         SphSettings settings = readSphSettings(caseDir, particles.dimension, particles.dp);
         const std::string restart = keepFirstTimeSetup(settings, caseDir, runTime.startTimeName());

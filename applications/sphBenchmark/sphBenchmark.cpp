@@ -144,16 +144,7 @@ int main(int argc, char** argv)
         dtSettings.maxDensityError = settings.maxDensityError;
         TimeStepControl dtControl(dtSettings);
 
-        Backend backend = cudaBackendAvailable() ? Backend::cuda : Backend::cpu;
-        if (args.found("backend")) {
-            const std::string b = args.get("backend");
-            if (b == "cpu") backend = Backend::cpu;
-            else if (b == "cuda") {
-                std::string why;
-                if (!cudaBackendAvailable(&why)) throw InputError("-backend cuda: " + why);
-                backend = Backend::cuda;
-            } else throw InputError("-backend '" + b + "': expected cpu or cuda");
-        }
+        const Backend backend = selectBackend(args.getOrDefault("backend", ""));
         const long steps = args.getLong("steps"), warmup = args.getLong("warmup");
         if (steps < 1 || warmup < 0) throw InputError("-steps must be >= 1 and -warmup >= 0");
 

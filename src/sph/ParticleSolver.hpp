@@ -156,6 +156,12 @@ bool cudaBackendAvailable(std::string* whyNot = nullptr);
 /// from the particle file. Bad or missing input throws InputError naming file and line.
 SphSettings readSphSettings(const std::filesystem::path& caseDir, int dimension, double dp);
 
+/// The backend a command line names (-backend cpu|cuda), or with an empty name CUDA when
+/// this binary has it and a device is present, else the CPU. whyNot gets the reason CUDA is
+/// not available (empty when it is). An unknown name, or cuda where it is not available,
+/// throws InputError saying so and suggesting -backend cpu.
+Backend selectBackend(const std::string& name, std::string* whyNot = nullptr);
+
 /// The number of threads of the CPU backend from now on (OMP_NUM_THREADS is read only when
 /// the program starts).
 void setCpuThreads(int threads);

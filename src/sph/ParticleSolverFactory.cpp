@@ -2,6 +2,7 @@
 // binary built without CUDA answers Backend::cuda with a clear error.
 #include <stdexcept>
 
+#include "core/error/InputError.hpp"
 #include "sph/BackendEntry.hpp"
 #include "sph/ParticleSolver.hpp"
 
@@ -15,6 +16,20 @@ bool cudaBackendAvailable(std::string* whyNot)
     if (whyNot) *whyNot = "this pcisphFoam was built without the CUDA backend";
     return false;
 #endif
+}
+
+Backend selectBackend(const std::string& name, std::string* whyNot)
+{
+    std::string why;
+    const bool cudaHere = cudaBackendAvailable(&why);
+    if (whyNot) *whyNot = cudaHere ? std::string() : why;
+    if (name.empty()) return cudaHere ? Backend::cuda : Backend::cpu;
+    if (name == "cpu") return Backend::cpu;
+    if (name == "cuda") {
+        if (!cudaHere) throw InputError("-backend cuda: " + why + "; use -backend cpu");
+        return Backend::cuda;
+    }
+    throw InputError("-backend '" + name + "': expected cpu or cuda");
 }
 
 void setCpuThreads(int threads)
