@@ -86,7 +86,7 @@ GuardedStep::Result GuardedStep::take(const TimeControl& runTime)
 
         if (r.finite && !(r.maxDensityError > options_.divergedDensityError) && !lostFluid) {
             if (dtControl_.accept(dt, r.iterations, r.converged, r.maxDensityError) || lastTry) {
-                if (r.removedParticles > 0) nameEscapes(dt, r);
+                if (r.removedParticles > 0) nameEscapes();
                 if (r.neighbourListGrew) nameCrowding(r);
                 return {dt, r, notes_.str()};
             }
@@ -149,22 +149,18 @@ void GuardedStep::stop(const TimeControl& runTime, const std::string& what)
     throw std::runtime_error("the step from t = " + runTime.timeName() + " " + what + "\n    Stopped: " + saved);
 }
 
-void GuardedStep::nameEscapes(double dt, StepReport& r)
+void GuardedStep::nameEscapes()
 {
     if (escapesNamed_ >= options_.namedEscapes) return;
     ++escapesNamed_;
-    // The step removed them; their ids are what the state before it has and the state after
-    // it lacks. The step is taken once more from the saved state: the same step.
-    ParticleSet after, before;
-    solver_.download(after);
-    solver_.restoreState();
-    solver_.download(before);
-    const bool grew = r.neighbourListGrew;
-    r = solver_.step(dt);
-    r.neighbourListGrew = r.neighbourListGrew || grew;
-    const std::vector<ParticleNote> gone = missingParticles(before, after);
+    // The solver keeps the particles it removed, as they left: only those are copied.
+    ParticleSet removed;
+    solver_.removedInLastStep(removed);
+    std::vector<ParticleNote> gone;
+    for (std::size_t i = 0; i < removed.size(); ++i)
+        gone.push_back(ParticleNote{removed.id[i], removed.position(i), removed.velocity(i), ""});
     notes_ << "    " << plural(gone.size(), "particle") << " left the domain and "
-           << (gone.size() == 1 ? "was" : "were") << " removed (state before the step):"
+           << (gone.size() == 1 ? "was" : "were") << " removed (as they left):"
            << describe(gone, options_.named) << '\n';
     if (escapesNamed_ == options_.namedEscapes)
         notes_ << "    (later removals are counted in the step log only)\n";

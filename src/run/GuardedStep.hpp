@@ -60,7 +60,8 @@ public:
 
 private:
     [[noreturn]] void stop(const TimeControl& runTime, const std::string& what);
-    void nameEscapes(double dt, StepReport& report);
+    /// The particles the step removed (they left the domain), named in the step notes.
+    void nameEscapes();
     void nameCrowding(const StepReport& report);
 
     ParticleSolver& solver_;

@@ -105,6 +105,10 @@ public:
     virtual void downloadWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes,
                                 ParticleSet& out) const = 0;
 
+    /// The particles the last step removed because they left the domain, as they were when
+    /// they left (empty when none did). Only these are copied: cheap, for the step log.
+    virtual void removedInLastStep(ParticleSet& out) const = 0;
+
     /// Particle mass, kg (the same for every particle).
     virtual double particleMass() const = 0;
     virtual std::size_t fluidCount() const = 0;

@@ -39,7 +39,9 @@
 #include <thrust/gather.h>
 #include <thrust/iterator/counting_iterator.h>
 #include <thrust/reduce.h>
+#include <thrust/scan.h>
 #include <thrust/sort.h>
+#include <thrust/transform.h>
 #include <thrust/transform_reduce.h>
 
 #include "sph/ParticleSolver.hpp"
@@ -69,6 +71,25 @@ struct InsideRegion
                 x.y <= region.hi[b].y && x.z >= region.lo[b].z && x.z <= region.hi[b].z)
                 return true;
         return false;
+    }
+};
+
+/// One particle as the function objects get it (downloadWithin), packed for one copy.
+struct SampledParticle
+{
+    Real4 x, v;
+    float p, rho;
+    int type;
+    long long id;
+};
+
+struct PackSampledParticle
+{
+    ParticleView pv;
+    const long long* id;
+    PCISPH_HD SampledParticle operator()(int i) const
+    {
+        return SampledParticle{pv.x[i], pv.v[i], pv.p[i], pv.rhoPred[i], pv.type[i], id[i]};
     }
 };
 
@@ -116,14 +137,17 @@ public:
     StepReport step(double dt) override
     {
         StepReport r;
-        timed(0, [&] { reorder(); });
+        removed_.resize(0);
+        timed(0, [&] { reorder(false); }); // p and rho* are recomputed by this step
         timed(1, [&] { r.neighbourListGrew = buildNeighbourList(false); });
         timed(2, [&] {
             thrust::for_each(Backend::policy(), first(), last(),
                              ComputeDensity{view(), neighbours(), grid_, k_});
-            r.startDensityError = thrust::transform_reduce(
-                Backend::policy(), first(), last(), FluidCompressionOf{raw(rho_), raw(type_), k_.rho0},
-                0.f, thrust::maximum<float>());
+            // The compression at the start of the step, read at its end (no wait here; the
+            // passes that write err_ again are queued after this reduction).
+            thrust::transform(Backend::policy(), first(), last(), err_.begin(),
+                              FluidCompressionOf{raw(rho_), raw(type_), k_.rho0});
+            startErrMax_.start(raw(err_), n_);
         });
         timed(3, [&] {
             thrust::for_each(Backend::policy(), first(), last(),
@@ -145,6 +169,7 @@ public:
                 r.removedParticles = reorder();
             }
         });
+        r.startDensityError = startErrMax_.value();
         r.neighbourListWidth = width_;
         r.meanNeighbours = lastMeanNeighbours_;
         r.maxNeighbours = lastMaxNeighbours_;
@@ -186,28 +211,23 @@ public:
             region.lo[b] = makeReal4(float(lo.x), float(lo.y), s_.dimension == 3 ? float(lo.z) : -1.f);
             region.hi[b] = makeReal4(float(hi.x), float(hi.y), s_.dimension == 3 ? float(hi.z) : 1.f);
         }
-        // Select on the device, then copy only the selected particles.
+        // Select on the device, pack the selected particles into one array, copy that:
+        // two synchronisations whatever the number of arrays.
         if (regionIndex_.size() < std::size_t(n_)) regionIndex_.resize(std::size_t(n_));
         const auto end = thrust::copy_if(Backend::policy(), thrust::counting_iterator<int>(0),
                                          thrust::counting_iterator<int>(n_), x_.begin(),
                                          regionIndex_.begin(), InsideRegion{region});
         const std::size_t m = std::size_t(end - regionIndex_.begin());
-        const auto sel = regionIndex_.begin(), selEnd = regionIndex_.begin() + std::ptrdiff_t(m);
-        auto gatherToHost = [&](const auto& from, auto& scratch, auto& host) {
-            if (scratch.size() < m) scratch.resize(m);
-            thrust::gather(Backend::policy(), sel, selEnd, from.begin(), scratch.begin());
-            host.resize(m);
-            thrust::copy(scratch.begin(), scratch.begin() + std::ptrdiff_t(m), host.begin());
-        };
-        HostCopy h;
-        gatherToHost(x_, regionX_, h.x);
-        gatherToHost(v_, regionV_, h.v);
-        gatherToHost(p_, regionF_, h.p);
-        gatherToHost(rhoPred_, regionF_, h.rho);
-        gatherToHost(type_, regionI_, h.type);
-        gatherToHost(id_, regionId_, h.id);
-        toParticleSet(h, out);
+        if (regionPacked_.size() < m) regionPacked_.resize(m);
+        auto* self = const_cast<SphSolver*>(this); // view() hands out the arrays read here
+        thrust::transform(Backend::policy(), regionIndex_.begin(), regionIndex_.begin() + std::ptrdiff_t(m),
+                          regionPacked_.begin(), PackSampledParticle{self->view(), raw(self->id_)});
+        std::vector<SampledParticle> packed(m);
+        thrust::copy(regionPacked_.begin(), regionPacked_.begin() + std::ptrdiff_t(m), packed.begin());
+        toParticleSet(packed, out);
     }
+
+    void removedInLastStep(ParticleSet& out) const override { out = removed_; }
 
     double particleMass() const override { return m_; }
     std::size_t fluidCount() const override { return std::size_t(n_) - nBoundary_; }
@@ -289,7 +309,8 @@ public:
         reorder();
         buildNeighbourList(false);
         Backend::synchronize();
-        std::vector<int> list(std::size_t(width_) * n_);
+        const NeighbourView nb = neighbours();
+        std::vector<int> list(NeighbourView::words(std::size_t(n_), width_));
         std::vector<long long> id(n_);
         thrust::copy(list_.begin(), list_.begin() + list.size(), list.begin());
         thrust::copy(id_.begin(), id_.begin() + n_, id.begin());
@@ -297,7 +318,8 @@ public:
         for (int i = 0; i < n_; ++i)
         {
             out[i].first = id[i];
-            for (int s = 1; s <= list[i]; ++s) out[i].second.push_back(id[list[std::size_t(s) * n_ + i]]);
+            const std::size_t b = nb.base(i);
+            for (int s = 1; s <= list[b]; ++s) out[i].second.push_back(id[list[b + std::size_t(s) * NeighbourView::tile]]);
         }
         return out;
     }
@@ -305,7 +327,7 @@ public:
     void setNeighbourListWidth(int width) override
     {
         width_ = std::max(2, width);
-        list_ = Vec<int>(std::size_t(width_) * capacity_);
+        list_ = Vec<int>(NeighbourView::words(std::size_t(capacity_), width_));
     }
     bool neighbourListGrew() const override { return lastGrew_; }
 
@@ -374,12 +396,12 @@ private:
         for (auto* a : {&x_, &v_, &xPred_, &aOther_, &aPressure_, &scratch4_}) a->resize(n);
         for (auto* a : {&rho_, &rhoPred_, &p_, &rhoBase_, &err_, &scratchF_}) a->resize(n);
         for (auto* a : {&type_, &scratchI_, &index_}) a->resize(n);
+        pressureTerm_.resize(n);
         id_.resize(n);
         scratchL_.resize(n);
         key_.resize(n);
-        list_.resize(std::size_t(width_) * n);
-        cellStart_.resize(std::size_t(grid_.totalCells()));
-        cellEnd_.resize(std::size_t(grid_.totalCells()));
+        list_.resize(NeighbourView::words(n, width_));
+        keyBegin_.resize(std::size_t(2 * grid_.totalCells() + 1));
     }
 
     thrust::counting_iterator<int> first() const { return thrust::counting_iterator<int>(0); }
@@ -401,19 +423,22 @@ private:
         pv.p = raw(p_);
         pv.rhoBase = raw(rhoBase_);
         pv.err = raw(err_);
+        pv.pressureTerm = raw(pressureTerm_);
         pv.type = raw(type_);
         return pv;
     }
 
     NeighbourView neighbours() { return NeighbourView{n_, width_, raw(list_)}; }
 
-    /// Hash, radix sort by cell, reorder the particle arrays by cell (gather into scratch
-    /// and swap: no allocation), drop particles outside the domain, cell start/end.
-    /// Returns the number of particles removed.
-    int reorder()
+    /// Hash, radix sort by cell key (fluid before boundary within a cell), reorder the
+    /// particle arrays (gather into scratch and swap: no allocation), drop particles outside
+    /// the domain, and the table of where each cell key starts. Returns the number removed.
+    /// keepOutputs: also carry p and rho* along (when they are read before the next step
+    /// recomputes them: downloads, the state at the start).
+    int reorder(bool keepOutputs = true)
     {
         auto pol = Backend::policy();
-        thrust::for_each(pol, first(), last(), ComputeCellKey{grid_, raw(x_), raw(key_), raw(index_)});
+        thrust::for_each(pol, first(), last(), ComputeCellKey{grid_, raw(x_), raw(type_), raw(key_), raw(index_)});
         thrust::sort_by_key(pol, key_.begin(), key_.begin() + n_, index_.begin());
         int nValid = n_;
         if (pendingRemoval_)
@@ -423,14 +448,18 @@ private:
                          key_.begin());
             pendingRemoval_ = false;
         }
+        if (nValid < n_) keepRemoved(nValid);
         auto gather = [&](auto& data, auto& scratch) {
             thrust::gather(pol, index_.begin(), index_.begin() + nValid, data.begin(), scratch.begin());
             data.swap(scratch);
         };
         gather(x_, scratch4_);
         gather(v_, scratch4_);
-        gather(p_, scratchF_); // p and rho* only for downloads: both are recomputed each step
-        gather(rhoPred_, scratchF_);
+        if (keepOutputs)
+        {
+            gather(p_, scratchF_);
+            gather(rhoPred_, scratchF_);
+        }
         gather(rhoBase_, scratchF_);
         gather(type_, scratchI_);
         gather(id_, scratchL_);
@@ -440,9 +469,26 @@ private:
             nBoundary_ = std::size_t(thrust::count(pol, type_.begin(), type_.begin() + nValid, boundaryType));
         }
         n_ = nValid;
-        thrust::fill(pol, cellStart_.begin(), cellStart_.end(), -1);
-        thrust::for_each(pol, first(), last(), FindCellRanges{raw(key_), raw(cellStart_), raw(cellEnd_), n_});
+        // keyBegin[k]: the first particle with a key >= k (n past the last), so that key k
+        // holds [keyBegin[k], keyBegin[k + 1]).
+        thrust::fill(pol, keyBegin_.begin(), keyBegin_.end(), n_);
+        thrust::for_each(pol, first(), last(), MarkKeyBegins{raw(key_), raw(keyBegin_)});
+        thrust::inclusive_scan(pol, keyBegin_.rbegin(), keyBegin_.rend(), keyBegin_.rbegin(),
+                               thrust::minimum<int>());
         return removed;
+    }
+
+    /// The particles that sort behind nValid (outside the domain), copied to removed_
+    /// before the arrays are compacted.
+    void keepRemoved(int nValid)
+    {
+        const std::size_t m = std::size_t(n_ - nValid);
+        if (regionPacked_.size() < m) regionPacked_.resize(m);
+        thrust::transform(Backend::policy(), index_.begin() + nValid, index_.begin() + n_,
+                          regionPacked_.begin(), PackSampledParticle{view(), raw(id_)});
+        std::vector<SampledParticle> packed(m);
+        thrust::copy(regionPacked_.begin(), regionPacked_.begin() + std::ptrdiff_t(m), packed.begin());
+        toParticleSet(packed, removed_);
     }
 
     /// Builds the list; an overflow (detected on the device: a count above max_n - 1) grows
@@ -453,11 +499,10 @@ private:
         for (;;)
         {
             thrust::for_each(Backend::policy(), first(), last(),
-                             BuildNeighbourList{grid_, raw(x_), raw(type_), raw(cellStart_),
-                                                raw(cellEnd_), neighbours(), k_.support2,
-                                                allBoundaryNeighbours});
+                             BuildNeighbourList{grid_, raw(x_), raw(type_), raw(keyBegin_),
+                                                neighbours(), k_.support2, allBoundaryNeighbours});
             const NeighbourStats st = thrust::transform_reduce(
-                Backend::policy(), first(), last(), NeighbourStatsOf{raw(list_), raw(type_)},
+                Backend::policy(), first(), last(), NeighbourStatsOf{neighbours(), raw(type_)},
                 NeighbourStats{}, CombineNeighbourStats{});
             if (st.maxAll <= width_ - 1)
             {
@@ -467,7 +512,7 @@ private:
                 break;
             }
             width_ = int(std::ceil(1.25 * st.maxAll)) + 1;
-            list_ = Vec<int>(std::size_t(width_) * capacity_);
+            list_ = Vec<int>(NeighbourView::words(std::size_t(capacity_), width_));
             grew = true;
         }
         lastGrew_ = grew;
@@ -489,19 +534,21 @@ private:
         float maxErr = 0;
         // x*, v* with F^p = 0; later predictions are fused into the pressure-force pass.
         thrust::for_each(pol, first(), last(), PredictPosition{view(), grid_, float(dt)});
-        do
+        bool more = true;
+        while (more)
         {
             thrust::for_each(pol, first(), last(),
                              PredictDensityAndUpdatePressure{view(), neighbours(), grid_, k_, float(delta_)});
-            // The one device-to-host copy of an iteration: the maximum error.
-            maxErr = thrust::reduce(pol, err_.begin(), err_.begin() + n_, 0.f, thrust::maximum<float>());
-            ++iter;
-            const bool more = (maxErr > eta || iter < s_.minIterations) && iter < s_.maxIterations;
+            // The one device-to-host copy of an iteration, the largest density error, is
+            // queued before the pressure-force pass and read while that pass runs. The pass
+            // predicts x* for a next iteration in any case (unused after the last one).
+            errMax_.start(raw(err_), n_);
             thrust::for_each(pol, first(), last(),
-                             ComputePressureAcceleration{view(), neighbours(), grid_, k_,
-                                                         more ? float(dt) : 0.f});
-            if (!more) break;
-        } while (true);
+                             ComputePressureAcceleration{view(), neighbours(), grid_, k_, float(dt)});
+            maxErr = errMax_.value();
+            ++iter;
+            more = (maxErr > eta || iter < s_.minIterations) && iter < s_.maxIterations;
+        }
         r.iterations = iter;
         r.maxDensityError = maxErr;
         r.converged = maxErr <= eta;
@@ -532,6 +579,27 @@ private:
         std::vector<int> type;
         std::vector<long long> id;
     };
+    void toParticleSet(const std::vector<SampledParticle>& packed, ParticleSet& out) const
+    {
+        HostCopy h;
+        const std::size_t m = packed.size();
+        h.x.resize(m);
+        h.v.resize(m);
+        h.p.resize(m);
+        h.rho.resize(m);
+        h.type.resize(m);
+        h.id.resize(m);
+        for (std::size_t k = 0; k < m; ++k)
+        {
+            h.x[k] = packed[k].x;
+            h.v[k] = packed[k].v;
+            h.p[k] = packed[k].p;
+            h.rho[k] = packed[k].rho;
+            h.type[k] = packed[k].type;
+            h.id[k] = packed[k].id;
+        }
+        toParticleSet(h, out);
+    }
     void toParticleSet(const HostCopy& h, ParticleSet& out) const
     {
         const std::size_t n = h.x.size();
@@ -596,20 +664,22 @@ private:
 
     Vec<Real4> x_, v_, xPred_, aOther_, aPressure_, scratch4_;
     Vec<float> rho_, rhoPred_, p_, rhoBase_, err_, scratchF_;
-    Vec<int> type_, scratchI_, index_, list_, cellStart_, cellEnd_;
+    Vec<PressureTerm> pressureTerm_;
+    Vec<int> type_, scratchI_, index_, list_, keyBegin_;
     Vec<long long> id_, scratchL_;
     Vec<unsigned> key_;
 
     State saved_;
     // Scratch of downloadWithin (function objects every step): grown once, reused.
-    mutable Vec<int> regionIndex_, regionI_;
-    mutable Vec<Real4> regionX_, regionV_;
-    mutable Vec<float> regionF_;
-    mutable Vec<long long> regionId_;
+    mutable Vec<int> regionIndex_;
+    mutable Vec<SampledParticle> regionPacked_;
+    ParticleSet removed_; // removedInLastStep
     int savedN_ = 0;
     std::size_t savedBoundary_ = 0;
     std::array<double, 2> savedMax_{0, 0};
     bool hasSaved_ = false;
+
+    typename Backend::AsyncMax errMax_, startErrMax_;
 
     bool timing_ = false;
     std::array<double, 6> phaseMs_{0, 0, 0, 0, 0, 0};

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <cub/device/device_reduce.cuh>
 #include <cuda_runtime.h>
 #include <thrust/system/cuda/execution_policy.h>
 #include <thrust/system/cuda/vector.h>
@@ -102,6 +103,66 @@ struct CudaBackend
             return "cuda";
         return std::string("cuda (") + prop.name + ")";
     }
+
+    /// The largest of n floats >= 0, reduced on the device and copied to pinned host memory
+    /// behind the work queued so far; value() waits for that copy only, so kernels queued
+    /// after start() keep the GPU busy while the host waits (the PCISPH convergence test).
+    class AsyncMax
+    {
+    public:
+        AsyncMax()
+        {
+            cudaCheck(cudaMalloc(&deviceResult_, sizeof(float)), "cudaMalloc of a reduction result");
+            cudaCheck(cudaMallocHost(&hostResult_, sizeof(float)), "cudaMallocHost of a reduction result");
+            cudaCheck(cudaEventCreateWithFlags(&done_, cudaEventDisableTiming), "cudaEventCreate");
+        }
+        ~AsyncMax()
+        {
+            cudaFree(temp_);
+            cudaFree(deviceResult_);
+            cudaFreeHost(hostResult_);
+            cudaEventDestroy(done_);
+        }
+        AsyncMax(const AsyncMax&) = delete;
+        AsyncMax& operator=(const AsyncMax&) = delete;
+
+        void start(const float* data, int n)
+        {
+            if (n <= 0)
+            {
+                empty_ = true;
+                return;
+            }
+            empty_ = false;
+            std::size_t bytes = 0;
+            cudaCheck(cub::DeviceReduce::Max(nullptr, bytes, data, deviceResult_, n), "cub::DeviceReduce::Max");
+            if (bytes > tempBytes_)
+            {
+                cudaFree(temp_);
+                temp_ = nullptr;
+                cudaCheck(cudaMalloc(&temp_, bytes), "cudaMalloc of reduction storage");
+                tempBytes_ = bytes;
+            }
+            cudaCheck(cub::DeviceReduce::Max(temp_, tempBytes_, data, deviceResult_, n), "cub::DeviceReduce::Max");
+            cudaCheck(cudaMemcpyAsync(hostResult_, deviceResult_, sizeof(float), cudaMemcpyDeviceToHost),
+                      "cudaMemcpyAsync of a reduction result");
+            cudaCheck(cudaEventRecord(done_), "cudaEventRecord");
+        }
+        float value()
+        {
+            if (empty_) return 0.f;
+            cudaCheck(cudaEventSynchronize(done_), "the convergence test's reduction");
+            return *hostResult_;
+        }
+
+    private:
+        float* deviceResult_ = nullptr;
+        float* hostResult_ = nullptr;
+        void* temp_ = nullptr;
+        std::size_t tempBytes_ = 0;
+        cudaEvent_t done_{};
+        bool empty_ = true;
+    };
 
     class Timer
     {

@@ -6,6 +6,8 @@
 #include <string>
 
 #include <omp.h>
+#include <thrust/functional.h>
+#include <thrust/reduce.h>
 #include <thrust/system/omp/execution_policy.h>
 #include <thrust/system/omp/vector.h>
 
@@ -24,6 +26,21 @@ struct OmpBackend
         const int n = omp_get_max_threads();
         return "cpu (OpenMP, " + std::to_string(n) + (n == 1 ? " thread)" : " threads)");
     }
+
+    /// The largest of n floats >= 0 (the CUDA backend overlaps it with later work; here
+    /// it is computed at once).
+    class AsyncMax
+    {
+    public:
+        void start(const float* data, int n)
+        {
+            value_ = n > 0 ? thrust::reduce(thrust::omp::par, data, data + n, 0.f, thrust::maximum<float>()) : 0.f;
+        }
+        float value() const { return value_; }
+
+    private:
+        float value_ = 0.f;
+    };
 
     class Timer
     {

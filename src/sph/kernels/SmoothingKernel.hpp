@@ -49,6 +49,8 @@ struct SmoothingKernel
     int dimension = 3; ///< 2 or 3
     float h = 1;       ///< smoothing length, m
     float sigma = 0;   ///< normalisation a_D (1/m^D), set by the constructor
+    float invH = 1;    ///< 1 / h, 1/m: multiplications, not divisions, per neighbour
+    float gradSigma = 0; ///< sigma / h, 1/m^(D+1)
 
     SmoothingKernel() = default;
 
@@ -57,6 +59,7 @@ struct SmoothingKernel
     {
         const float pi = 3.14159265358979f;
         const float hD = dim == 2 ? h * h : h * h * h;
+        invH = 1.f / h;
         switch (t)
         {
         case KernelType::LiuQuartic:
@@ -72,6 +75,7 @@ struct SmoothingKernel
             sigma = (dim == 2 ? 7.f / (4.f * pi) : 21.f / (16.f * pi)) / hD;
             break;
         }
+        gradSigma = sigma / h;
     }
 
     /// The support radius 2h, m.
@@ -80,7 +84,7 @@ struct SmoothingKernel
     /// W(r), 1/m^D; zero for r >= 2h.
     PCISPH_HD float W(float r) const
     {
-        const float q = r / h;
+        const float q = r * invH;
         if (q >= 2.f) return 0.f;
         switch (type)
         {
@@ -104,9 +108,9 @@ struct SmoothingKernel
     /// dW/dr, 1/m^(D+1); zero for r >= 2h and at r = 0. grad_i W_ij = dWdr(r) r_ij / r.
     PCISPH_HD float dWdr(float r) const
     {
-        const float q = r / h;
+        const float q = r * invH;
         if (q >= 2.f) return 0.f;
-        const float s = sigma / h;
+        const float s = gradSigma;
         switch (type)
         {
         case KernelType::LiuQuartic:

@@ -1,16 +1,26 @@
-// Functors of the neighbour search (paper §5.1-5.2): cell hash of each particle, cell
-// ranges over the sorted keys, and the neighbour list in the paper's layout.
+// Functors of the neighbour search (paper §5.1-5.2): cell key of each particle, the table
+// of where each cell starts in the sorted particles, and the neighbour list in the paper's
+// layout.
 #pragma once
 
 #include "sph/physics/ParticleView.hpp"
 
 namespace pcisph {
 
-/// key_i = cell hash of x_i (removedCell for a particle outside the domain), index_i = i.
+/// Sort key of a particle: 2 x cell hash, plus 1 for a boundary particle, so that within
+/// each cell the fluid particles come first. A boundary particle, which only looks for fluid
+/// neighbours, then scans just the fluid part of each cell.
+PCISPH_HD inline unsigned cellKeyOf(unsigned cellHash, bool boundary)
+{
+    return 2u * cellHash + (boundary ? 1u : 0u);
+}
+
+/// key_i = the cell key of x_i (removedCell for a particle outside the domain), index_i = i.
 struct ComputeCellKey
 {
     CellGrid grid;
     const Real4* x;
+    const int* type;
     unsigned* key;
     int* index;
 
@@ -23,40 +33,40 @@ struct ComputeCellKey
             key[i] = removedCell;
             return;
         }
-        key[i] = grid.hash(grid.coord(xi.x, 0), grid.coord(xi.y, 1), grid.coord(xi.z, 2));
+        key[i] = cellKeyOf(grid.hash(grid.coord(xi.x, 0), grid.coord(xi.y, 1), grid.coord(xi.z, 2)),
+                           type[i] != fluidType);
     }
 };
 
-/// cellStart[c] / cellEnd[c] of each occupied cell from the sorted keys (cellStart must be
-/// -1 beforehand).
-struct FindCellRanges
+/// First step of the cell table: keyBegin[k] = i for the first particle i of each key k
+/// present in the sorted keys (keyBegin holds n everywhere beforehand). A suffix minimum
+/// then gives every key its first particle at or after it, so key k occupies
+/// [keyBegin[k], keyBegin[k + 1]) and an empty key an empty range.
+struct MarkKeyBegins
 {
     const unsigned* key;
-    int* cellStart;
-    int* cellEnd;
-    int n;
+    int* keyBegin;
 
     PCISPH_HD void operator()(int i) const
     {
         const unsigned k = key[i];
         if (k == removedCell) return;
-        if (i == 0 || key[i - 1] != k) cellStart[k] = i;
-        if (i == n - 1 || key[i + 1] != k) cellEnd[k] = i + 1;
+        if (i == 0 || key[i - 1] != k) keyBegin[k] = i;
     }
 };
 
 /// The neighbours j != i with |x_ij| < 2h, in the 3^D cells around particle i. Boundary
 /// particles skip boundary neighbours (their base density covers them) unless
-/// allBoundaryNeighbours is set (for the base density itself). A list that would overflow
-/// keeps counting: slot 0 then holds the true count, larger than width - 1, and the caller
-/// regrows the list.
+/// allBoundaryNeighbours is set (for the base density itself). The cells of a row along x
+/// are consecutive hashes, so a fluid particle scans each row of three cells as one range
+/// of the sorted particles. A list that would overflow keeps counting: slot 0 then holds
+/// the true count, larger than width - 1, and the caller regrows the list.
 struct BuildNeighbourList
 {
     CellGrid grid;
     const Real4* x;
     const int* type;
-    const int* cellStart;
-    const int* cellEnd;
+    const int* keyBegin; ///< 2 x totalCells + 1 entries (MarkKeyBegins, then suffix minimum)
     NeighbourView nb;
     float support2;
     bool allBoundaryNeighbours;
@@ -64,14 +74,30 @@ struct BuildNeighbourList
     PCISPH_HD void operator()(int i) const
     {
         const Real4* __restrict__ xs = x;
-        const int* __restrict__ ts = type;
-        int* __restrict__ list = nb.list;
+        const int* __restrict__ begin = keyBegin;
+        int* __restrict__ list = nb.list + nb.base(i);
         const Real4 xi = xs[i];
-        const bool skipBoundary = ts[i] != fluidType && !allBoundaryNeighbours;
+        const bool fluidOnly = type[i] != fluidType && !allBoundaryNeighbours;
         const int c[3] = {grid.coord(xi.x, 0), grid.coord(xi.y, 1), grid.coord(xi.z, 2)};
         const int zRange = grid.dimension == 3 ? 1 : 0;
         const int capacity = nb.width - 1;
+        // A row x-1..x+1 is one hash range unless it wraps around a periodic x axis.
+        const bool rowWraps = grid.periodic[0] && (c[0] == 0 || c[0] == grid.cells[0] - 1);
+        const int xLo = c[0] > 0 ? c[0] - 1 : 0;
+        const int xHi = c[0] < grid.cells[0] - 1 ? c[0] + 1 : grid.cells[0] - 1;
         int count = 0;
+        auto scan = [&](int jBegin, int jEnd) {
+            for (int j = jBegin; j < jEnd; ++j)
+            {
+                if (j == i) continue;
+                const Real4 d = grid.separation(xi, xs[j]);
+                if (dot(d, d) < support2)
+                {
+                    ++count;
+                    if (count <= capacity) list[count * NeighbourView::tile] = j;
+                }
+            }
+        };
         for (int oz = -zRange; oz <= zRange; ++oz)
         {
             const int cz = grid.dimension == 3 ? grid.neighbourCoord(c[2], oz, 2) : 0;
@@ -80,28 +106,25 @@ struct BuildNeighbourList
             {
                 const int cy = grid.neighbourCoord(c[1], oy, 1);
                 if (cy < 0) continue;
-                for (int ox = -1; ox <= 1; ++ox)
+                if (fluidOnly || rowWraps)
                 {
-                    const int cx = grid.neighbourCoord(c[0], ox, 0);
-                    if (cx < 0) continue;
-                    const unsigned cell = grid.hash(cx, cy, cz);
-                    const int start = cellStart[cell];
-                    if (start < 0) continue;
-                    const int end = cellEnd[cell];
-                    for (int j = start; j < end; ++j)
+                    // Cell by cell: the fluid part of each cell, or a wrapping row.
+                    for (int ox = -1; ox <= 1; ++ox)
                     {
-                        if (j == i || (skipBoundary && ts[j] != fluidType)) continue;
-                        const Real4 d = grid.separation(xi, xs[j]);
-                        if (dot(d, d) < support2)
-                        {
-                            ++count;
-                            if (count <= capacity) list[count * nb.n + i] = j;
-                        }
+                        const int cx = grid.neighbourCoord(c[0], ox, 0);
+                        if (cx < 0) continue;
+                        const unsigned k = cellKeyOf(grid.hash(cx, cy, cz), false);
+                        scan(begin[k], begin[k + (fluidOnly ? 1 : 2)]);
                     }
+                }
+                else
+                {
+                    scan(begin[cellKeyOf(grid.hash(xLo, cy, cz), false)],
+                         begin[cellKeyOf(grid.hash(xHi, cy, cz), false) + 2]);
                 }
             }
         }
-        list[i] = count;
+        list[0] = count;
     }
 };
 
@@ -116,12 +139,12 @@ struct NeighbourStats
 
 struct NeighbourStatsOf
 {
-    const int* list;
+    NeighbourView nb;
     const int* type;
 
     PCISPH_HD NeighbourStats operator()(int i) const
     {
-        const int c = list[i];
+        const int c = nb.list[nb.base(i)];
         NeighbourStats s;
         s.maxAll = c;
         if (type[i] == fluidType)

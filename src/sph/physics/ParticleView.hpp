@@ -2,6 +2,7 @@
 // arrays and the constants of a step, captured by value by the per-particle functors.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "sph/Real4.hpp"
@@ -22,6 +23,14 @@ enum class ViscosityModel : int
     artificial = 2 ///< Monaghan (1992)
 };
 
+/// What the pressure force needs of a neighbour besides its position, in one 8-byte load:
+/// p_j / rho_j and 1 / rho_j (rho at the start of the step).
+struct alignas(8) PressureTerm
+{
+    float pOverRho; ///< Pa m3/kg
+    float invRho;   ///< m3/kg
+};
+
 /// Structure-of-arrays particle state (float32), all of length n.
 struct ParticleView
 {
@@ -36,16 +45,33 @@ struct ParticleView
     float* p = nullptr;        ///< pressure, Pa
     float* rhoBase = nullptr;  ///< boundary particles: density of the boundary-only neighbourhood
     float* err = nullptr;      ///< per-particle density error measure, fraction of rho0
+    PressureTerm* pressureTerm = nullptr; ///< p / rho and 1 / rho, written with p
     int* type = nullptr;       ///< fluidType | boundaryType
 };
 
-/// The neighbour list in the paper's layout: entry k (1-based) of particle i at k*n + i,
-/// the count at slot 0 (i). width = max_n, counting slot 0.
+/// The neighbour list: the paper's layout (entry k of particle i next to entry k of particle
+/// i + 1, so that neighbouring threads read neighbouring words) taken in tiles of 32
+/// particles: tile t = i / 32 holds width rows of 32 entries, row k for entry k of its
+/// particles. The count is in row 0, entries are 1-based; width = max_n, counting row 0.
+/// Within a tile the rows are consecutive, so the entries a warp writes while building the
+/// list land in one block of memory (the untiled layout spreads them n words apart).
 struct NeighbourView
 {
+    static constexpr int tile = 32;
     int n = 0;
     int width = 0;
     int* list = nullptr;
+
+    /// Where particle i's row 0 is; entry k is at base(i) + k * tile.
+    PCISPH_HD std::size_t base(int i) const
+    {
+        return std::size_t(i / tile) * std::size_t(width) * tile + std::size_t(i % tile);
+    }
+    /// Words a list of `capacity` particles needs.
+    static std::size_t words(std::size_t capacity, int width)
+    {
+        return (capacity + tile - 1) / tile * tile * std::size_t(width);
+    }
 };
 
 /// Constants of the physics, single precision.

@@ -12,19 +12,22 @@ namespace pcisph {
 PCISPH_HD inline float densitySum(int i, const Real4* __restrict__ P, const NeighbourView& nb,
                                   const CellGrid& grid, const SphConstants& k, float base)
 {
+    const int* __restrict__ list = nb.list + nb.base(i);
     const Real4 Pi = P[i];
-    const int count = nb.list[i];
+    const int count = list[0];
     float sum = 0.f;
+    PCISPH_UNROLL_NEIGHBOURS
     for (int s = 1; s <= count; ++s)
     {
-        const int j = nb.list[s * nb.n + i];
+        const int j = list[s * NeighbourView::tile];
         const Real4 d = grid.separation(Pi, P[j]);
         sum += k.kernel.W(sqrtf(dot(d, d)));
     }
     return base + k.m * sum;
 }
 
-/// Density at the current positions (rho), for every particle.
+/// Density at the current positions (rho), for every particle; 1 / rho also goes into the
+/// spare w of the velocity, where the viscous pass reads it with v_j in one load.
 struct ComputeDensity
 {
     ParticleView pv;
@@ -35,7 +38,9 @@ struct ComputeDensity
     PCISPH_HD void operator()(int i) const
     {
         const float base = pv.type[i] == fluidType ? k.m * k.W0 : pv.rhoBase[i];
-        pv.rho[i] = densitySum(i, pv.x, nb, grid, k, base);
+        const float rho = densitySum(i, pv.x, nb, grid, k, base);
+        pv.rho[i] = rho;
+        pv.v[i].w = 1.f / rho;
     }
 };
 
@@ -58,9 +63,10 @@ struct ComputeBoundaryBaseDensity
         // Only boundary neighbours count: the fluid contribution is added every step.
         const Real4 xi = pv.x[i];
         float sum = k.W0;
-        for (int s = 1; s <= nb.list[i]; ++s)
+        const int* list = nb.list + nb.base(i);
+        for (int s = 1; s <= list[0]; ++s)
         {
-            const int j = nb.list[s * nb.n + i];
+            const int j = list[s * NeighbourView::tile];
             if (pv.type[j] == fluidType) continue;
             const Real4 d = grid.separation(xi, pv.x[j]);
             sum += k.kernel.W(sqrtf(dot(d, d)));
@@ -86,17 +92,18 @@ struct ComputeNonPressureAcceleration
             return;
         }
         const Real4* __restrict__ x = pv.x;
-        const Real4* __restrict__ v = pv.v;
-        const float* __restrict__ rho = pv.rho;
+        const Real4* __restrict__ v = pv.v; // w: 1 / rho (ComputeDensity)
         const Real4 xi = x[i], vi = v[i];
-        const float rhoi = rho[i];
         Real4 a = k.bodyAcc;
         if (k.viscosity != ViscosityModel::none)
         {
+            const int* __restrict__ list = nb.list + nb.base(i);
+            const int count = list[0];
             Real4 visc{0, 0, 0, 0};
-            for (int s = 1; s <= nb.list[i]; ++s)
+            PCISPH_UNROLL_NEIGHBOURS
+            for (int s = 1; s <= count; ++s)
             {
-                const int j = nb.list[s * nb.n + i];
+                const int j = list[s * NeighbourView::tile];
                 const Real4 d = grid.separation(xi, x[j]);
                 const float r2 = dot(d, d);
                 if (r2 <= 0.f) continue;
@@ -104,14 +111,14 @@ struct ComputeNonPressureAcceleration
                 // dW/dr <= 0 keeps every pair dissipative (the Liu quartic's gradient turns
                 // positive for r > 1.8h, where it is tiny).
                 const float dW = fminf(k.kernel.dWdr(r), 0.f);
-                const Real4 vij = vi - v[j];
-                const float rhoj = rho[j];
+                const Real4 vj = v[j];
+                const Real4 vij = vi - vj;
                 if (k.viscosity == ViscosityModel::laminar)
                 {
                     // Morris: m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW)/(r^2 + eta^2) v_ij,
-                    // mu = rho nu; r_ij . gradW = dW/dr r <= 0, so it always dissipates.
-                    const float c = k.m * k.nu * (rhoi + rhoj) / (rhoi * rhoj) * (dW * r) /
-                                    (r2 + k.eta2);
+                    // mu = rho nu, so (mu_i + mu_j)/(rho_i rho_j) = nu (1/rho_i + 1/rho_j);
+                    // r_ij . gradW = dW/dr r <= 0, so it always dissipates.
+                    const float c = k.m * k.nu * (vi.w + vj.w) * (dW * r) / (r2 + k.eta2);
                     visc += c * vij;
                 }
                 else
@@ -122,7 +129,9 @@ struct ComputeNonPressureAcceleration
                     if (vr < 0.f)
                     {
                         const float mu = k.kernel.h * vr / (r2 + k.eta2);
-                        const float Pi = -k.alpha * k.c0 * mu / (0.5f * (rhoi + rhoj));
+                        // rho_ij = (rho_i + rho_j) / 2, from 1/rho_i and 1/rho_j
+                        const float rhoij = 0.5f * (vi.w + vj.w) / (vi.w * vj.w);
+                        const float Pi = -k.alpha * k.c0 * mu / rhoij;
                         visc += (-k.m * Pi * dW / r) * d;
                     }
                 }
@@ -178,6 +187,8 @@ struct PredictDensityAndUpdatePressure
         float p = pv.p[i] + delta * e;
         p = p > 0.f ? p : 0.f;
         pv.p[i] = p;
+        const float invRho = 1.f / pv.rho[i];
+        pv.pressureTerm[i] = PressureTerm{p * invRho, invRho};
         pv.rhoPred[i] = rhoStar;
         const float measure = p > 0.f ? fabsf(e) : (e > 0.f ? e : 0.f);
         pv.err[i] = fluid ? measure / k.rho0 : 0.f;
@@ -196,7 +207,9 @@ struct TaitPressure
     PCISPH_HD void operator()(int i) const
     {
         const float r = pv.rho[i] / rho0;
-        pv.p[i] = r > 1.f ? B * (powf(r, gamma) - 1.f) : 0.f;
+        const float p = r > 1.f ? B * (powf(r, gamma) - 1.f) : 0.f;
+        pv.p[i] = p;
+        pv.pressureTerm[i] = PressureTerm{p / pv.rho[i], 1.f / pv.rho[i]};
         pv.rhoPred[i] = pv.rho[i];
         pv.err[i] = (pv.type[i] == fluidType && r > 1.f) ? r - 1.f : 0.f;
     }
@@ -204,6 +217,7 @@ struct TaitPressure
 
 /// F^p_i / m_i = - sum_j m (p_i + p_j)/(rho_i rho_j) grad_i W_ij at the current positions
 /// (paper eq. 1, symmetric: pairwise antisymmetric, so momentum is conserved). Fluid only.
+/// p and rho come from pressureTerm, written where p is.
 /// With predictDt > 0 it also makes the next PCISPH prediction of particle i in the same
 /// pass (x*_i = x_i + dt (v_i + dt (a^{v,g}_i + F^p_i/m))): nothing reads x* in this pass.
 struct ComputePressureAcceleration
@@ -222,19 +236,24 @@ struct ComputePressureAcceleration
             return;
         }
         const Real4* __restrict__ x = pv.x;
-        const float* __restrict__ p = pv.p;
-        const float* __restrict__ rho = pv.rho;
+        const PressureTerm* __restrict__ pt = pv.pressureTerm;
         const Real4 xi = x[i];
-        const float pi = p[i], rhoi = rho[i];
+        const PressureTerm ti = pt[i];
+        // (p_i + p_j) / (rho_i rho_j) = (p_i / rho_i) (1 / rho_j) + (p_j / rho_j) (1 / rho_i)
+        const int* __restrict__ list = nb.list + nb.base(i);
+        const int count = list[0];
         Real4 a{0, 0, 0, 0};
-        for (int s = 1; s <= nb.list[i]; ++s)
+        PCISPH_UNROLL_NEIGHBOURS
+        for (int s = 1; s <= count; ++s)
         {
-            const int j = nb.list[s * nb.n + i];
+            const int j = list[s * NeighbourView::tile];
             const Real4 d = grid.separation(xi, x[j]);
             const float r2 = dot(d, d);
             if (r2 <= 0.f) continue;
             const float r = sqrtf(r2);
-            const float c = -k.m * (pi + p[j]) / (rhoi * rho[j]) * k.kernel.dWdr(r) / r;
+            const PressureTerm tj = pt[j];
+            const float c = -k.m * (ti.pOverRho * tj.invRho + tj.pOverRho * ti.invRho) *
+                            k.kernel.dWdr(r) / r;
             a += c * d;
         }
         pv.aPressure[i] = a;
