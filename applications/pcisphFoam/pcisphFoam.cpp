@@ -2,6 +2,7 @@
 // free-surface flow. Reads a case, advances the particles in time, writes time directories
 // of particles.vtu and runs the function objects of system/controlDict.
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -192,23 +193,33 @@ int main(int argc, char** argv)
         StopSignals::install();
 
         long writtenIndex = 0; // the start time is on disk already
-        auto writeState = [&](ParticleSet& state) {
+        auto stoppedAfterFailedWrite = [&](const std::string& name) {
+            const auto& listed = writer.series().entries();
+            return "The run stopped at t = " + name + "; the times written before are complete (the newest: " +
+                   (listed.empty() ? runTime.startTimeName() : listed.back().name) +
+                   "). Make room, then run again: startFrom latestTime goes on from there.";
+        };
+        // Writes the state as the time directory of now: on a host thread of its own while the
+        // solver goes on (inBackground), else before returning. A failed write, also one in
+        // the background found at the next write, stops the run with what it wrote intact.
+        auto writeState = [&](ParticleSet& state, bool inBackground) {
             const std::string name = runTime.timeName();
             state.time = runTime.value();
             try {
-                writer.write(name, runTime.value(), state, runTime.purgeList());
+                if (inBackground) {
+                    writer.writeInBackground(name, runTime.value(), std::move(state), runTime.purgeList());
+                } else {
+                    writer.finishWrites();
+                    writer.write(name, runTime.value(), state, runTime.purgeList());
+                }
             } catch (const std::runtime_error& e) {
-                const auto& listed = writer.series().entries();
-                throw std::runtime_error(std::string(e.what()) + "\n    The run stopped at t = " + name +
-                                         "; the times written before are complete (the newest: " +
-                                         (listed.empty() ? runTime.startTimeName() : listed.back().name) +
-                                         "). Make room, then run again: startFrom latestTime goes on from there.");
+                throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(name));
             }
             writtenIndex = runTime.timeIndex();
             std::cout << "Writing " << name << "/particles.vtu\n" << std::flush;
         };
         GuardedStep guardedStep(*solver, dtControl, settings, std::cout, [&](ParticleSet& lastGood) {
-            if (runTime.timeIndex() > writtenIndex) writeState(lastGood);
+            if (runTime.timeIndex() > writtenIndex) writeState(lastGood, false);
         });
 
         guardedStep.checkStart(particles);
@@ -218,6 +229,13 @@ int main(int argc, char** argv)
         std::vector<std::pair<Vec3, Vec3>> gaugeRegion;
         ParticleSet nearGauges;
 
+        // Where the wall time goes, for the summary at the end (s).
+        double stepSeconds = 0, sampleSeconds = 0, writeSeconds = 0;
+        long steps = 0;
+        auto seconds = [](auto since) {
+            return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+        };
+
         // ---- the time loop
         std::cout << "Starting time loop\n\n";
         while (runTime.running()) {
@@ -226,7 +244,10 @@ int main(int argc, char** argv)
                           << runTime.endTime() << ")\n";
 
             // One step: retried with a smaller dt, or the run stopped with its last good state.
+            auto t0 = std::chrono::steady_clock::now();
             const GuardedStep::Result step = guardedStep.take(runTime);
+            stepSeconds += seconds(t0);
+            ++steps;
             runTime.advance(step.dt);
             logStep(runTime, settings, *solver, step.report, step.notes);
 
@@ -236,7 +257,10 @@ int main(int argc, char** argv)
             const bool write = runTime.writeTime();
             const bool sample = functions.due(index, runTime.value(), write);
             const bool stopNow = StopSignals::requested();
+            t0 = std::chrono::steady_clock::now();
             if (write || stopNow) solver->download(particles);
+            writeSeconds += seconds(t0);
+            t0 = std::chrono::steady_clock::now();
             if (sample) {
                 if (!write && !stopNow && functions.dueRegion(index, runTime.value(), write, gaugeBoxes)) {
                     gaugeRegion.clear();
@@ -248,7 +272,10 @@ int main(int argc, char** argv)
                     functions.execute(particles, index, runTime.value(), write);
                 }
             }
-            if (write || stopNow) writeState(particles);
+            sampleSeconds += seconds(t0);
+            t0 = std::chrono::steady_clock::now();
+            if (write || stopNow) writeState(particles, !stopNow);
+            writeSeconds += seconds(t0);
             if (stopNow) {
                 std::cout << StopSignals::signalName() << ": wrote " << runTime.timeName()
                           << "/particles.vtu and stopped; startFrom latestTime goes on from there\n";
@@ -259,6 +286,22 @@ int main(int argc, char** argv)
             std::cout << "stopAt " << runTime.stopAt() << ": stopped at " << runTime.timeName()
                       << (writtenIndex == runTime.timeIndex() ? " (written)" : " (not written)") << '\n';
 
+        {
+            const auto t0 = std::chrono::steady_clock::now();
+            try {
+                writer.finishWrites();
+            } catch (const std::runtime_error& e) {
+                throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(runTime.timeName()));
+            }
+            writeSeconds += seconds(t0);
+        }
+        if (steps > 0) {
+            std::ostringstream summary;
+            summary << std::setprecision(4) << "Wall time: steps " << stepSeconds << " s (" << steps
+                    << " steps, " << 1e3 * stepSeconds / double(steps) << " ms each), function objects "
+                    << sampleSeconds << " s, writing " << writeSeconds << " s\n";
+            std::cout << summary.str();
+        }
         std::cout << "End\n" << std::flush;
         return 0;
     });

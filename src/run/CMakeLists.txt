@@ -4,4 +4,5 @@
 # restart must keep from the run's first time. Host only.
 add_library(pcisphRun TimeWriter.cpp ParticleDiagnostics.cpp GuardedStep.cpp RestartSetup.cpp)
 target_include_directories(pcisphRun PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pcisphRun PUBLIC pcisphSph pcisphIO pcisphCore PRIVATE pcisph_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(pcisphRun PUBLIC pcisphSph pcisphIO pcisphCore Threads::Threads PRIVATE pcisph_warnings)

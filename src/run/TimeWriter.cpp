@@ -195,4 +195,34 @@ void TimeWriter::write(const std::string& timeName, double time, const ParticleS
     }
 }
 
+void TimeWriter::writeInBackground(std::string timeName, double time, ParticleSet particles,
+                                   std::vector<fs::path> purge)
+{
+    finishWrites();
+    background_ = std::thread([this, timeName = std::move(timeName), time, particles = std::move(particles),
+                               purge = std::move(purge)] {
+        try {
+            write(timeName, time, particles, purge);
+        } catch (...) {
+            backgroundError_ = std::current_exception();
+        }
+    });
+}
+
+void TimeWriter::finishWrites()
+{
+    if (background_.joinable()) background_.join();
+    if (backgroundError_) {
+        std::exception_ptr e = backgroundError_;
+        backgroundError_ = nullptr;
+        std::rethrow_exception(e);
+    }
+}
+
+TimeWriter::~TimeWriter()
+{
+    // A run that stops on an error elsewhere still finishes the file it is writing.
+    if (background_.joinable()) background_.join();
+}
+
 } // namespace pcisph

@@ -3,8 +3,10 @@
 // complete time directories and a series that lists only complete files.
 #pragma once
 
+#include <exception>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/particles/ParticleSet.hpp"
@@ -33,8 +35,22 @@ public:
     void write(const std::string& timeName, double time, const ParticleSet& particles,
                const std::vector<std::filesystem::path>& purge = {});
 
+    /// write() on a host thread of its own, so that the solver goes on meanwhile (encoding
+    /// and flushing a million-particle file takes about a second). Waits first for the
+    /// write before, and throws its error if it failed: a failed write stops the run at
+    /// the next write or at finishWrites(), with what it wrote before intact.
+    void writeInBackground(std::string timeName, double time, ParticleSet particles,
+                           std::vector<std::filesystem::path> purge = {});
+    /// Waits for the background write, if any; throws its error.
+    void finishWrites();
+    ~TimeWriter();
+    TimeWriter(const TimeWriter&) = delete;
+    TimeWriter& operator=(const TimeWriter&) = delete;
+
     /// What the constructor removed, one line each, for the log.
     const std::vector<std::string>& tidied() const { return tidied_; }
+    /// The series as written so far (call finishWrites() first while writing in the
+    /// background).
     const ParticleSeries& series() const { return series_; }
 
     /// The hidden folder a new time directory is written in before its rename.
@@ -44,6 +60,8 @@ private:
     std::filesystem::path caseDir_;
     ParticleSeries series_;
     std::vector<std::string> tidied_;
+    std::thread background_;
+    std::exception_ptr backgroundError_;
 };
 
 } // namespace pcisph
