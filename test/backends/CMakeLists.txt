@@ -6,3 +6,21 @@ if(PCISPH_HAVE_CUDA)
     LABELS cuda)
   set_tests_properties(cpuCudaComparisonTests PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# Out of device memory (label cuda; skipped without a device). The test takes the free
+# memory itself with the CUDA runtime.
+if(PCISPH_HAVE_CUDA)
+  pcisph_add_test(NAME cudaMemoryTests SOURCES cudaMemoryTests.cpp LIBS pcisphSph CUDA::cudart_static
+    LABELS cuda)
+  set_tests_properties(cudaMemoryTests PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
+# A planted kernel fault named by its phase (label cuda; skipped without a device).
+if(PCISPH_HAVE_CUDA)
+  # Only the backend's header: not pcisphSph, whose Thrust settings are the OpenMP system's.
+  pcisph_add_test(NAME cudaKernelFaultTests SOURCES cudaKernelFaultTests.cu LIBS CUDA::cudart_static
+    LABELS cuda)
+  target_include_directories(cudaKernelFaultTests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(cudaKernelFaultTests PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
+  set_tests_properties(cudaKernelFaultTests PROPERTIES SKIP_RETURN_CODE 77)
+endif()
