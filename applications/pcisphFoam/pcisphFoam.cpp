@@ -123,7 +123,8 @@ void logStep(const TimeControl& runTime, const SphSettings& settings, const Part
     std::cout << "Time = " << runTime.timeName() << "  deltaT = " << runTime.deltaT() << "  ";
     if (settings.solver == "PCISPH")
         std::cout << "PCISPH: iterations " << r.iterations << ", max density error "
-                  << percent(r.maxDensityError) << (r.converged ? "" : " (not converged)");
+                  << percent(r.maxDensityError)
+                  << (r.converged ? "" : " (not converged; compression at the start " + percent(r.startDensityError) + ")");
     else
         std::cout << "WCSPH: max density error " << percent(r.maxDensityError);
     std::cout << "\n    particles " << solver.fluidCount() << " fluid, " << solver.boundaryCount()

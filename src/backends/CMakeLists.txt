@@ -10,9 +10,6 @@ if(PCISPH_HAVE_CUDA)
   target_include_directories(pcisphBackendCuda PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(pcisphBackendCuda PUBLIC pcisphCore CUDA::cudart_static
     PRIVATE pcisph_warnings)
-  # -prec-div=false: divisions in the neighbour loops to within 2 ulp (a reciprocal and a
-  # multiplication) instead of IEEE-rounded; the physics tests and the CPU-vs-CUDA comparison
-  # hold either way. Square roots stay IEEE-rounded.
   target_compile_options(pcisphBackendCuda PRIVATE
-    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -prec-div=false>)
+    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
 endif()
