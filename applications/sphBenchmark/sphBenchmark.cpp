@@ -157,7 +157,7 @@ int main(int argc, char** argv)
         auto stepOnce = [&](StepReport& r) {
             const double dt = dtControl.next(solver->stableDeltaT(dtSettings.maxCo));
             r = solver->step(dt);
-            dtControl.accept(dt, r.iterations, r.converged, r.maxDensityError);
+            dtControl.accept(dt, r.iterations, r.converged, r.maxDensityError, r.startDensityError);
             if (!r.finite) throw std::runtime_error("the benchmark case blew up (NaN)");
             return dt;
         };

@@ -10,6 +10,10 @@ if(PCISPH_HAVE_CUDA)
   target_include_directories(pcisphBackendCuda PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(pcisphBackendCuda PUBLIC pcisphCore CUDA::cudart_static
     PRIVATE pcisph_warnings)
+  # -prec-div=false: divisions in the neighbour loops to within 2 ulp (a reciprocal and a
+  # multiplication) instead of IEEE-rounded: 7% off a step at dp 0.01 on an H100. The
+  # physics tests and the CPU-vs-CUDA comparison hold either way; square roots stay
+  # IEEE-rounded.
   target_compile_options(pcisphBackendCuda PRIVATE
-    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
+    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -prec-div=false>)
 endif()

@@ -85,7 +85,7 @@ GuardedStep::Result GuardedStep::take(const TimeControl& runTime)
         const bool lostFluid = double(r.removedParticles) > options_.lostFluidFraction * double(fluidBefore);
 
         if (r.finite && !(r.maxDensityError > options_.divergedDensityError) && !lostFluid) {
-            if (dtControl_.accept(dt, r.iterations, r.converged, r.maxDensityError) || lastTry) {
+            if (dtControl_.accept(dt, r.iterations, r.converged, r.maxDensityError, r.startDensityError) || lastTry) {
                 if (r.removedParticles > 0) nameEscapes();
                 if (r.neighbourListGrew) nameCrowding(r);
                 return {dt, r, notes_.str()};

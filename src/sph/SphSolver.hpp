@@ -131,6 +131,7 @@ public:
         const StepStats st = stepStats();
         maxSpeed_ = std::sqrt(double(st.maxSpeed2));
         maxAcc_ = std::sqrt(double(st.maxAcc2));
+        maxOtherAcc_ = std::sqrt(double(st.maxOtherAcc2));
     }
 
     // ---- ParticleSolver ------------------------------------------------------------------
@@ -162,6 +163,7 @@ public:
             const StepStats st = stepStats();
             r.maxSpeed = maxSpeed_ = std::sqrt(double(st.maxSpeed2));
             r.maxAcceleration = maxAcc_ = std::sqrt(double(st.maxAcc2));
+            maxOtherAcc_ = std::sqrt(double(st.maxOtherAcc2));
             r.finite = st.nonFinite == 0;
             if (st.outside > 0)
             {
@@ -239,7 +241,14 @@ public:
         const double h = s_.h();
         double dt = std::numeric_limits<double>::infinity();
         if (maxSpeed_ > 0) dt = std::min(dt, maxCo * h / maxSpeed_);
-        if (maxAcc_ > 0) dt = std::min(dt, 0.25 * std::sqrt(h / maxAcc_));
+        // The force criterion on the accelerations an explicit step integrates: all of them
+        // for WCSPH; for PCISPH the non-pressure ones. PCISPH's pressure acceleration is
+        // solved for within the step, for its dt: it grows as the compression to remove
+        // times h / dt^2, so limiting dt by it shortens the step, which raises it, which
+        // shortens the step again (at an impact, down to nothing). The speeds it makes are
+        // limited by the CFL condition.
+        const double acc = s_.solver == "WCSPH" ? maxAcc_ : maxOtherAcc_;
+        if (acc > 0) dt = std::min(dt, 0.25 * std::sqrt(h / acc));
         if (s_.solver == "WCSPH") dt = std::min(dt, maxCo * h / (c0_ + maxSpeed_));
         // Explicit viscous diffusion (Morris et al. 1997): dt <= 0.125 h^2 / nu.
         if (s_.viscosity == "laminar" && s_.nu > 0) dt = std::min(dt, 0.125 * h * h / s_.nu);
@@ -254,7 +263,7 @@ public:
         });
         savedN_ = n_;
         savedBoundary_ = nBoundary_;
-        savedMax_ = {maxSpeed_, maxAcc_};
+        savedMax_ = {maxSpeed_, maxAcc_, maxOtherAcc_};
         hasSaved_ = true;
     }
 
@@ -268,6 +277,7 @@ public:
         });
         maxSpeed_ = savedMax_[0];
         maxAcc_ = savedMax_[1];
+        maxOtherAcc_ = savedMax_[2];
     }
 
     std::vector<BadParticle> badParticles(std::size_t maxCount) const override
@@ -660,7 +670,7 @@ private:
     bool lastGrew_ = false;
     double lastMeanNeighbours_ = 0;
     int lastMaxNeighbours_ = 0;
-    double maxSpeed_ = 0, maxAcc_ = 0;
+    double maxSpeed_ = 0, maxAcc_ = 0, maxOtherAcc_ = 0;
 
     Vec<Real4> x_, v_, xPred_, aOther_, aPressure_, scratch4_;
     Vec<float> rho_, rhoPred_, p_, rhoBase_, err_, scratchF_;
@@ -676,7 +686,7 @@ private:
     ParticleSet removed_; // removedInLastStep
     int savedN_ = 0;
     std::size_t savedBoundary_ = 0;
-    std::array<double, 2> savedMax_{0, 0};
+    std::array<double, 3> savedMax_{0, 0, 0};
     bool hasSaved_ = false;
 
     typename Backend::AsyncMax errMax_, startErrMax_;

@@ -41,18 +41,26 @@ public:
     }
 
     /// After a step of dt that took `iterations`, converged (or not) and ended with
-    /// `maxDensityError` (fraction of rho0; 0 when unknown): adapts the step for the next
+    /// `maxDensityError` (fraction of rho0; 0 when unknown), having started from a
+    /// compression of `startDensityError` (the same units): adapts the step for the next
     /// one. Returns true: the step is taken. A non-converged step is not retried: a retry
     /// starts from the same compressed state and PCISPH removes all of it within the shorter
     /// step, so its pressure grows as 1/dt^2; the step is kept, as the paper's fixed-step
-    /// PCISPH keeps it at maxIterations, and the next one is shorter. Only a blow-up (NaN,
-    /// a diverging error) is retried, through reject().
-    bool accept(double dt, int iterations, bool converged, double maxDensityError = 0)
+    /// PCISPH keeps it at maxIterations. The next one is shorter when the step's own motion
+    /// made the error (little inherited compression); when the step inherited a compression
+    /// of half the limit or more, a shorter one would only push it out faster (speeds of
+    /// startDensityError h / dt), which at an impact feeds more compression and more
+    /// failures: the step length is kept. Only a blow-up (NaN, a diverging error) is
+    /// retried, through reject().
+    bool accept(double dt, int iterations, bool converged, double maxDensityError = 0,
+                double startDensityError = 0)
     {
         if (!s_.adjustTimeStep || !s_.iterationFeedback) return true;
         const int low = s_.minIterations + 1;
         const int high = std::max(low + 1, int(0.75 * s_.maxIterations));
-        if (!converged) feedbackDeltaT_ = std::max(0.7 * dt, convergenceFloor());
+        if (!converged)
+            feedbackDeltaT_ = startDensityError >= 0.5 * s_.maxDensityError ? dt
+                                                                           : std::max(0.7 * dt, convergenceFloor());
         else if (iterations >= high) feedbackDeltaT_ = std::max(0.9 * dt, convergenceFloor());
         // Grow only while the error stays well inside the limit: deep water needs a
         // compression of its own to carry its weight, and a step grown to that point fails.

@@ -345,6 +345,36 @@ BOOST_AUTO_TEST_CASE(stableDeltaTFollowsTheCriteria)
     BOOST_TEST(w->stableDeltaT(0.4) == 0.4 * h / 22, boost::test_tools::tolerance(1e-6));
 }
 
+BOOST_AUTO_TEST_CASE(pcisphStableDeltaTIgnoresThePressureItSolvesFor)
+{
+    // A block compressed to 0.95 dp at rest, no gravity: the first step's pressure
+    // acceleration is large. For PCISPH it is the outcome of that step's dt (it would grow
+    // as 1/dt^2 if dt shrank for it), so only the CFL on the speeds it made limits the next
+    // step; WCSPH integrates it explicitly, so its force criterion applies.
+    const double dp = 0.01;
+    ParticleSet ps;
+    ps.dimension = 2;
+    addLattice(ps, 2, 0.95 * dp, 12, 12, 1, {0, 0, 0}, ParticleType::fluid);
+    for (const std::string solverName : {"PCISPH", "WCSPH"})
+    {
+        SphSettings s = testSettings(2, dp, 0, {0, 0, 0});
+        s.solver = solverName;
+        s.soundSpeed = 20;
+        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+        const StepReport r = solver->step(1e-4);
+        const double h = s.h();
+        const double force = 0.25 * std::sqrt(h / r.maxAcceleration);
+        const double cfl = 0.4 * h / r.maxSpeed;
+        BOOST_TEST_MESSAGE(solverName << ": a " << r.maxAcceleration << " m/s2, |U| " << r.maxSpeed
+                                      << " m/s, force criterion " << force << " s, CFL " << cfl << " s");
+        BOOST_TEST(r.maxAcceleration > 100.0);
+        if (solverName == "PCISPH")
+            BOOST_TEST(solver->stableDeltaT(0.4) == cfl, boost::test_tools::tolerance(1e-6));
+        else
+            BOOST_TEST(solver->stableDeltaT(0.4) <= force * (1 + 1e-6));
+    }
+}
+
 BOOST_AUTO_TEST_CASE(phaseTimesAccumulateOnlyWhenEnabled)
 {
     const double dp = 0.01;

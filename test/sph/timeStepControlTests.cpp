@@ -89,6 +89,21 @@ BOOST_AUTO_TEST_CASE(nonConvergedStepsAreKeptAndTheNextIsShorterDownToAFloor)
     BOOST_TEST(c.convergenceFloor() == 1e-4, boost::test_tools::tolerance(1e-12));
 }
 
+BOOST_AUTO_TEST_CASE(nonConvergedStepsThatInheritedTheirCompressionKeepTheStep)
+{
+    // An impact: the steps start compressed by more than half the limit; shortening them
+    // would only make the pressure push harder (speeds of the compression times h / dt).
+    TimeStepControl c(adaptive());
+    const double dt = c.next(1.0);
+    for (int i = 0; i < 10; ++i) {
+        BOOST_TEST(c.accept(dt, 18, false, 0.013, 0.008));
+        BOOST_TEST(c.next(1.0) == dt, boost::test_tools::tolerance(1e-12));
+    }
+    // The same failure from a step that started nearly uncompressed shortens the next.
+    c.accept(dt, 18, false, 0.013, 0.001);
+    BOOST_TEST(c.next(1.0) == 0.7 * dt, boost::test_tools::tolerance(1e-12));
+}
+
 BOOST_AUTO_TEST_CASE(blowUpsHalveDownToTheMinimum)
 {
     TimeStepControl c(adaptive());

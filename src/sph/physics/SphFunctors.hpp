@@ -296,12 +296,13 @@ struct FluidCompressionOf
     }
 };
 
-/// After a step: largest fluid speed and acceleration, non-finite particles, fluid
-/// particles that left the domain.
+/// After a step: largest fluid speed and acceleration (all forces, and the non-pressure
+/// part alone), non-finite particles, fluid particles that left the domain.
 struct StepStats
 {
     float maxSpeed2 = 0;
     float maxAcc2 = 0;
+    float maxOtherAcc2 = 0;
     int nonFinite = 0;
     int outside = 0;
 };
@@ -322,6 +323,7 @@ struct StepStatsOf
             s.maxSpeed2 = dot(v, v);
             const Real4 a = pv.aOther[i] + pv.aPressure[i];
             s.maxAcc2 = dot(a, a);
+            s.maxOtherAcc2 = dot(pv.aOther[i], pv.aOther[i]);
             s.outside = grid.outside(x) ? 1 : 0;
         }
         return s;
@@ -335,6 +337,7 @@ struct CombineStepStats
         StepStats s;
         s.maxSpeed2 = a.maxSpeed2 > b.maxSpeed2 ? a.maxSpeed2 : b.maxSpeed2;
         s.maxAcc2 = a.maxAcc2 > b.maxAcc2 ? a.maxAcc2 : b.maxAcc2;
+        s.maxOtherAcc2 = a.maxOtherAcc2 > b.maxOtherAcc2 ? a.maxOtherAcc2 : b.maxOtherAcc2;
         s.nonFinite = a.nonFinite + b.nonFinite;
         s.outside = a.outside + b.outside;
         return s;
