@@ -118,9 +118,9 @@ public:
     virtual std::string backendDescription() const = 0;
 
     /// The largest stable time step from the CFL condition (maxCo h / vmax) and the force
-    /// criterion (0.25 sqrt(h / amax); for PCISPH, whose pressure is solved for the step's
-    /// dt, the pressure acceleration shortens the step to a quarter of the CFL step at the
-    /// most), from the current state; with WCSPH also the
+    /// criterion (0.25 sqrt(h / amax); amax of the non-pressure forces for PCISPH, whose
+    /// pressure is solved for the step's dt, of all forces for WCSPH), from the current
+    /// state; with WCSPH also the
     /// acoustic CFL maxCo h / (c0 + vmax), with laminar viscosity 0.125 h^2 / nu. Infinity
     /// when nothing limits it (no motion, no force).
     virtual double stableDeltaT(double maxCo) const = 0;

@@ -240,20 +240,15 @@ public:
     {
         const double h = s_.h();
         double dt = std::numeric_limits<double>::infinity();
-        const double cfl = maxSpeed_ > 0 ? maxCo * h / maxSpeed_ : dt;
-        dt = std::min(dt, cfl);
-        auto forceLimit = [&](double acc) { return acc > 0 ? 0.25 * std::sqrt(h / acc) : dt; };
-        if (s_.solver == "WCSPH") dt = std::min(dt, forceLimit(maxAcc_));
-        else
-        {
-            // PCISPH's pressure acceleration is solved for within the step, for its dt: it
-            // grows as the compression to remove times h / dt^2. Letting it shorten the step
-            // without limit shortens the step, which raises it, which shortens the step
-            // again (at an impact, down to nothing). It shortens the step to a quarter of the
-            // CFL step at the most; the non-pressure forces limit it as usual.
-            dt = std::min(dt, forceLimit(maxOtherAcc_));
-            dt = std::min(dt, std::max(forceLimit(maxAcc_), 0.25 * cfl));
-        }
+        if (maxSpeed_ > 0) dt = std::min(dt, maxCo * h / maxSpeed_);
+        // The force criterion on the accelerations an explicit step integrates: all of them
+        // for WCSPH; for PCISPH the non-pressure ones. PCISPH's pressure acceleration is
+        // solved for within the step, for its dt: it grows as the compression to remove
+        // times h / dt^2, so limiting dt by it shortens the step, which raises it, which
+        // shortens the step again (at an impact, down to nothing). The speeds it makes are
+        // limited by the CFL condition.
+        const double acc = s_.solver == "WCSPH" ? maxAcc_ : maxOtherAcc_;
+        if (acc > 0) dt = std::min(dt, 0.25 * std::sqrt(h / acc));
         if (s_.solver == "WCSPH") dt = std::min(dt, maxCo * h / (c0_ + maxSpeed_));
         // Explicit viscous diffusion (Morris et al. 1997): dt <= 0.125 h^2 / nu.
         if (s_.viscosity == "laminar" && s_.nu > 0) dt = std::min(dt, 0.125 * h * h / s_.nu);

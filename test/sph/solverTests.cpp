@@ -345,12 +345,12 @@ BOOST_AUTO_TEST_CASE(stableDeltaTFollowsTheCriteria)
     BOOST_TEST(w->stableDeltaT(0.4) == 0.4 * h / 22, boost::test_tools::tolerance(1e-6));
 }
 
-BOOST_AUTO_TEST_CASE(pcisphStableDeltaTLimitsHowFarThePressureShortensTheStep)
+BOOST_AUTO_TEST_CASE(pcisphStableDeltaTIgnoresThePressureItSolvesFor)
 {
     // A block compressed to 0.95 dp at rest, no gravity: the first step's pressure
     // acceleration is large. For PCISPH it is the outcome of that step's dt (it would grow
-    // as 1/dt^2 if dt shrank for it), so it shortens the next step to a quarter of the CFL
-    // step at the most; WCSPH integrates it explicitly, so its force criterion applies.
+    // as 1/dt^2 if dt shrank for it), so only the CFL on the speeds it made limits the next
+    // step; WCSPH integrates it explicitly, so its force criterion applies.
     const double dp = 0.01;
     ParticleSet ps;
     ps.dimension = 2;
@@ -369,7 +369,7 @@ BOOST_AUTO_TEST_CASE(pcisphStableDeltaTLimitsHowFarThePressureShortensTheStep)
                                       << " m/s, force criterion " << force << " s, CFL " << cfl << " s");
         BOOST_TEST(r.maxAcceleration > 100.0);
         if (solverName == "PCISPH")
-            BOOST_TEST(solver->stableDeltaT(0.4) == std::max(force, 0.25 * cfl), boost::test_tools::tolerance(1e-6));
+            BOOST_TEST(solver->stableDeltaT(0.4) == cfl, boost::test_tools::tolerance(1e-6));
         else
             BOOST_TEST(solver->stableDeltaT(0.4) <= force * (1 + 1e-6));
     }
