@@ -233,6 +233,10 @@ int main(int argc, char** argv)
         // Where the wall time goes, for the summary at the end (s).
         double stepSeconds = 0, sampleSeconds = 0, writeSeconds = 0;
         long steps = 0;
+        // Steps PCISPH left above maxDensityError, for the summary at the end.
+        long notConverged = 0;
+        double worstError = 0;
+        std::string worstTime;
         auto seconds = [](auto since) {
             return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
         };
@@ -251,6 +255,13 @@ int main(int argc, char** argv)
             ++steps;
             runTime.advance(step.dt);
             logStep(runTime, settings, *solver, step.report, step.notes);
+            if (settings.solver == "PCISPH" && !step.report.converged) {
+                ++notConverged;
+                if (step.report.maxDensityError > worstError) {
+                    worstError = step.report.maxDensityError;
+                    worstTime = runTime.timeName();
+                }
+            }
 
             // ---- function objects and writing, with one copy from the device when due:
             // all particles to write, else only those around the gauges that are due.
@@ -301,6 +312,12 @@ int main(int argc, char** argv)
             summary << std::setprecision(4) << "Wall time: steps " << stepSeconds << " s (" << steps
                     << " steps, " << 1e3 * stepSeconds / double(steps) << " ms each), function objects "
                     << sampleSeconds << " s, writing " << writeSeconds << " s\n";
+            if (settings.solver == "PCISPH")
+                summary << "PCISPH: " << notConverged << " of " << steps << " steps did not converge"
+                        << (notConverged > 0 ? " (the largest density error left " + percent(worstError) +
+                                                   ", at t = " + worstTime + ")"
+                                             : "")
+                        << '\n';
             std::cout << summary.str();
         }
         std::cout << "End\n" << std::flush;

@@ -187,7 +187,13 @@ def case_overlap_adaptive(work):
     speed = np.linalg.norm(end["U"][end["type"] == 0], axis=1).max()
     # With a fixed deltaT of 0.005 the same start settles below 1.1 m/s.
     expect(speed < 5, f"overlapping start, adaptive: max |U| {speed:.3g} m/s after 0.01 s", out)
-    return f"overlapping start, adaptive: max |U| {speed:.3g} m/s"
+    # The summary at the end counts the steps the log marks as not converged.
+    marked = out.stdout.count("(not converged")
+    steps = len(re.findall(r"^Time = ", out.stdout, re.M))
+    m = re.search(r"^PCISPH: (\d+) of (\d+) steps did not converge", out.stdout, re.M)
+    expect(m is not None and (int(m.group(1)), int(m.group(2))) == (marked, steps),
+           f"the summary {m.group(0) if m else None!r} does not match the log ({marked} of {steps})", out)
+    return f"overlapping start, adaptive: max |U| {speed:.3g} m/s; {marked} of {steps} steps not converged, summarised"
 
 
 CASES = {"nan": case_nan, "nanInput": case_nan_input, "lost": case_lost, "retry": case_retry,
