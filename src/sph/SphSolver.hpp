@@ -182,13 +182,7 @@ public:
     {
         Backend::synchronize();
         HostCopy h;
-        const std::size_t n = std::size_t(n_);
-        h.x.resize(n);
-        h.v.resize(n);
-        h.p.resize(n);
-        h.rho.resize(n);
-        h.type.resize(n);
-        h.id.resize(n);
+        h.resize(std::size_t(n_));
         thrust::copy(x_.begin(), x_.begin() + n_, h.x.begin());
         thrust::copy(v_.begin(), v_.begin() + n_, h.v.begin());
         thrust::copy(p_.begin(), p_.begin() + n_, h.p.begin());
@@ -588,48 +582,53 @@ private:
         std::vector<float> p, rho;
         std::vector<int> type;
         std::vector<long long> id;
-    };
-    void toParticleSet(const std::vector<SampledParticle>& packed, ParticleSet& out) const
-    {
-        HostCopy h;
-        const std::size_t m = packed.size();
-        h.x.resize(m);
-        h.v.resize(m);
-        h.p.resize(m);
-        h.rho.resize(m);
-        h.type.resize(m);
-        h.id.resize(m);
-        for (std::size_t k = 0; k < m; ++k)
+        void resize(std::size_t n)
         {
-            h.x[k] = packed[k].x;
-            h.v[k] = packed[k].v;
-            h.p[k] = packed[k].p;
-            h.rho[k] = packed[k].rho;
-            h.type[k] = packed[k].type;
-            h.id[k] = packed[k].id;
+            x.resize(n);
+            v.resize(n);
+            p.resize(n);
+            rho.resize(n);
+            type.resize(n);
+            id.resize(n);
         }
-        toParticleSet(h, out);
-    }
-    void toParticleSet(const HostCopy& h, ParticleSet& out) const
+    };
+    /// out sized for n particles of this case (its dimension, dp, h).
+    void prepare(ParticleSet& out, std::size_t n) const
     {
-        const std::size_t n = h.x.size();
         out.resize(n);
         out.dimension = s_.dimension;
         out.dp = s_.dp;
         out.h = s_.h();
-        for (std::size_t i = 0; i < n; ++i)
+    }
+    /// Particle i of out from the device's float4 layout.
+    void put(ParticleSet& out, std::size_t i, const Real4& x, const Real4& v, float p, float rho, int type,
+             long long id) const
+    {
+        const bool d3 = s_.dimension == 3;
+        out.x[i] = x.x;
+        out.y[i] = x.y;
+        out.z[i] = d3 ? x.z : 0.f;
+        out.ux[i] = v.x;
+        out.uy[i] = v.y;
+        out.uz[i] = d3 ? v.z : 0.f;
+        out.p[i] = p;
+        out.rho[i] = rho;
+        out.type[i] = type;
+        out.id[i] = id;
+    }
+    void toParticleSet(const std::vector<SampledParticle>& packed, ParticleSet& out) const
+    {
+        prepare(out, packed.size());
+        for (std::size_t k = 0; k < packed.size(); ++k)
         {
-            out.x[i] = h.x[i].x;
-            out.y[i] = h.x[i].y;
-            out.z[i] = s_.dimension == 3 ? h.x[i].z : 0.f;
-            out.ux[i] = h.v[i].x;
-            out.uy[i] = h.v[i].y;
-            out.uz[i] = s_.dimension == 3 ? h.v[i].z : 0.f;
-            out.p[i] = h.p[i];
-            out.rho[i] = h.rho[i];
-            out.type[i] = h.type[i];
-            out.id[i] = h.id[i];
+            const SampledParticle& q = packed[k];
+            put(out, k, q.x, q.v, q.p, q.rho, q.type, q.id);
         }
+    }
+    void toParticleSet(const HostCopy& h, ParticleSet& out) const
+    {
+        prepare(out, h.x.size());
+        for (std::size_t i = 0; i < h.x.size(); ++i) put(out, i, h.x[i], h.v[i], h.p[i], h.rho[i], h.type[i], h.id[i]);
     }
 
     /// Runs one phase of a step, timed when phase timing is on; an error of the backend

@@ -10,24 +10,12 @@
 #include <iostream>
 #include <map>
 
+#include "RequireCuda.hpp"
 #include "sph/ParticleSolver.hpp"
 
 using namespace pcisph;
 
 namespace {
-
-struct RequireCuda
-{
-    RequireCuda()
-    {
-        std::string why;
-        if (!cudaBackendAvailable(&why))
-        {
-            std::cout << "CUDA backend not available (" << why << "): skipped\n";
-            std::exit(77);
-        }
-    }
-};
 
 /// A 2D dam break: a 20 x 40 column in a 60 x 50 tank, dp = 0.01, walls of 3 layers.
 ParticleSet damBreak(double dp)

@@ -15,25 +15,13 @@
 
 #include <cuda_runtime.h>
 
+#include "RequireCuda.hpp"
 #include "sph/ParticleSolver.hpp"
 #include "sph/SolverInspection.hpp"
 
 using namespace pcisph;
 
 namespace {
-
-struct RequireCuda
-{
-    RequireCuda()
-    {
-        std::string why;
-        if (!cudaBackendAvailable(&why))
-        {
-            std::cout << "CUDA backend not available (" << why << "): skipped\n";
-            std::exit(77);
-        }
-    }
-};
 
 /// Takes device memory until about `leaveBytes` are free; frees it again when destroyed.
 class MemoryHog
