@@ -312,6 +312,9 @@ int main(int argc, char** argv)
             summary << std::setprecision(4) << "Wall time: steps " << stepSeconds << " s (" << steps
                     << " steps, " << 1e3 * stepSeconds / double(steps) << " ms each), function objects "
                     << sampleSeconds << " s, writing " << writeSeconds << " s\n";
+            if (guardedStep.fluidLost() > 0)
+                summary << "Fluid: " << guardedStep.fluidLost() << " of " << guardedStep.fluidAtStart()
+                        << " particles left the domain\n";
             if (settings.solver == "PCISPH")
                 summary << "PCISPH: " << notConverged << " of " << steps << " steps did not converge"
                         << (notConverged > 0 ? " (the largest density error left " + percent(worstError) +

@@ -44,7 +44,7 @@ GuardedStep::GuardedStep(ParticleSolver& solver, TimeStepControl& dtControl, con
                          std::ostream& log, std::function<void(ParticleSet&)> writeLastGood,
                          GuardedStepOptions options)
     : solver_(solver), dtControl_(dtControl), settings_(settings), log_(log),
-      writeLastGood_(std::move(writeLastGood)), options_(options)
+      writeLastGood_(std::move(writeLastGood)), options_(options), fluidAtStart_(solver.fluidCount())
 {
 }
 
@@ -86,7 +86,10 @@ GuardedStep::Result GuardedStep::take(const TimeControl& runTime)
 
         if (r.finite && !(r.maxDensityError > options_.divergedDensityError) && !lostFluid) {
             if (dtControl_.accept(dt, r.iterations, r.converged, r.maxDensityError, r.startDensityError) || lastTry) {
-                if (r.removedParticles > 0) nameEscapes();
+                if (r.removedParticles > 0) {
+                    nameEscapes();
+                    warnOfLosses();
+                }
                 if (r.neighbourListGrew) nameCrowding(r);
                 return {dt, r, notes_.str()};
             }
@@ -164,6 +167,24 @@ void GuardedStep::nameEscapes()
            << describe(gone, options_.named) << '\n';
     if (escapesNamed_ == options_.namedEscapes)
         notes_ << "    (later removals are counted in the step log only)\n";
+}
+
+void GuardedStep::warnOfLosses()
+{
+    // Each step loses little; a run that keeps losing is losing its water. Warned once at
+    // each of these shares of the fluid.
+    static const double shares[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5};
+    if (fluidAtStart_ == 0) return;
+    const double lost = double(fluidLost()) / double(fluidAtStart_);
+    double reached = 0;
+    for (double share : shares)
+        if (lost >= share) reached = share;
+    if (reached <= lossWarned_) return;
+    lossWarned_ = reached;
+    notes_ << "    Warning: " << percent(reached) << " of the fluid has left the domain since the start ("
+           << fluidLost() << " of " << fluidAtStart_
+           << " particles). A splash over an open top loses a few; many mean particles shot out by "
+              "violent steps, and the result has lost that much water\n";
 }
 
 void GuardedStep::nameCrowding(const StepReport& r)

@@ -29,8 +29,8 @@ struct GuardedStepOptions
     double lostFluidFraction = 0.05;
     /// Particles named per problem in the log and in error messages.
     std::size_t named = 5;
-    /// Steps whose escaped particles are named (each costs the step once more, to find
-    /// them); later escapes are only counted in the step log.
+    /// Steps whose escaped particles are named; later escapes are only counted in the step
+    /// log.
     int namedEscapes = 20;
 };
 
@@ -58,10 +58,17 @@ public:
     /// message names the time, dt, what went wrong and the particles (ids and positions).
     Result take(const TimeControl& runTime);
 
+    /// Fluid particles at the start of the run and lost out of the domain since.
+    std::size_t fluidAtStart() const { return fluidAtStart_; }
+    std::size_t fluidLost() const { return fluidAtStart_ - solver_.fluidCount(); }
+
 private:
     [[noreturn]] void stop(const TimeControl& runTime, const std::string& what);
     /// The particles the step removed (they left the domain), named in the step notes.
     void nameEscapes();
+    /// A warning in the step notes when the fluid lost since the start passes 1, 2, 5, 10,
+    /// 20 or 50%.
+    void warnOfLosses();
     void nameCrowding(const StepReport& report);
 
     ParticleSolver& solver_;
@@ -71,6 +78,9 @@ private:
     std::function<void(ParticleSet&)> writeLastGood_;
     GuardedStepOptions options_;
     int escapesNamed_ = 0;
+    std::size_t fluidAtStart_ = 0;
+    /// The share of the fluid lost since the start that was last warned about (a fraction).
+    double lossWarned_ = 0;
     std::ostringstream notes_;
 };
 

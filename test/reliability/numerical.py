@@ -133,6 +133,29 @@ def case_escape(work):
     return f"particle {shot['id']} shot out: removed, named, every other kept"
 
 
+def case_leak(work):
+    case = R.make_case(work, "leak", functions=False, endTime="0.01")
+    shot = {}
+
+    def shoot(p):
+        ids = fluid(p)
+        n = int(0.03 * len(ids)) + 1  # 3% of the fluid, above 2%, below the 5% a step may lose
+        for k, i in enumerate(ids[-n:]):
+            p["x"][i] = [0.05 + 0.02 * k, 0.7, 0]
+            p["U"][i] = [0, 60, 0]
+        shot["n"], shot["fluid"] = n, len(ids)
+
+    edit_start(case, shoot)
+    out = R.run(case)
+    expect(out.returncode == 0, f"exit {out.returncode}", out)
+    warnings = re.findall(r"Warning: (\d+)% of the fluid has left the domain since the start \((\d+) of (\d+)", out.stdout)
+    expect(warnings == [("2", str(shot["n"]), str(shot["fluid"]))],
+           f"expected one warning at 2% ({shot['n']} of {shot['fluid']}), got {warnings}", out)
+    expect(f"Fluid: {shot['n']} of {shot['fluid']} particles left the domain" in out.stdout,
+           "the loss is not in the summary at the end", out)
+    return f"{shot['n']} of {shot['fluid']} fluid particles shot out: warned once at 2%, summarised"
+
+
 def case_overflow(work):
     case = R.make_case(work, "overflow", functions=False, deltaT="0.002", endTime="0.004", writeInterval="0.002")
     edit_start(case, slam(40))
@@ -197,7 +220,7 @@ def case_overlap_adaptive(work):
 
 
 CASES = {"nan": case_nan, "nanInput": case_nan_input, "lost": case_lost, "retry": case_retry,
-         "escape": case_escape, "overflow": case_overflow, "clump": case_clump,
+         "escape": case_escape, "leak": case_leak, "overflow": case_overflow, "clump": case_clump,
          "overlapAdaptive": case_overlap_adaptive}
 
 
