@@ -109,13 +109,6 @@ TimeStepControl::Settings timeStepSettings(const TimeControl& runTime, const Sph
     return s;
 }
 
-std::string percent(double fraction)
-{
-    std::ostringstream os;
-    os << std::setprecision(3) << 100 * fraction << '%';
-    return os.str();
-}
-
 /// The log of one step, as OpenFOAM's solvers print it.
 void logStep(const TimeControl& runTime, const SphSettings& settings, const ParticleSolver& solver,
              const StepReport& r, const std::string& notes)

@@ -15,13 +15,6 @@ namespace pcisph {
 
 namespace {
 
-std::string percent(double fraction)
-{
-    std::ostringstream os;
-    os << std::setprecision(3) << 100 * fraction << '%';
-    return os.str();
-}
-
 std::string number(double v)
 {
     std::ostringstream os;

@@ -20,14 +20,6 @@ ParticleNote noteOf(const ParticleSet& ps, std::size_t i, std::string what)
 
 bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-std::string percent(double fraction)
-{
-    std::ostringstream os;
-    os.precision(3);
-    os << 100 * fraction << '%';
-    return os.str();
-}
-
 /// The indices of the maxCount largest scores, largest first (ties: the lower index).
 std::vector<std::size_t> largest(const std::vector<double>& score, std::size_t maxCount)
 {
@@ -43,6 +35,14 @@ std::vector<std::size_t> largest(const std::vector<double>& score, std::size_t m
 }
 
 } // namespace
+
+std::string percent(double fraction)
+{
+    std::ostringstream os;
+    os.precision(3);
+    os << 100 * fraction << '%';
+    return os.str();
+}
 
 std::vector<ParticleNote> nonFiniteParticles(const ParticleSet& ps, std::size_t maxCount)
 {

@@ -37,6 +37,9 @@ std::vector<ParticleNote> mostCrowded(const ParticleSet&, double radius, std::si
 /// The particles of `before` whose id is missing from `after`, with their state in `before`.
 std::vector<ParticleNote> missingParticles(const ParticleSet& before, const ParticleSet& after);
 
+/// A fraction as a percentage with 3 significant digits: 0.0123 -> "1.23%".
+std::string percent(double fraction);
+
 /// "id 12 at (x y z), U (u v w) m/s: what" lines, each indented, at most maxLines of them
 /// (then "... and N more").
 std::string describe(const std::vector<ParticleNote>&, std::size_t maxLines = 10);

@@ -432,7 +432,7 @@ private:
         return pv;
     }
 
-    NeighbourView neighbours() { return NeighbourView{n_, width_, raw(list_)}; }
+    NeighbourView neighbours() { return NeighbourView{width_, raw(list_)}; }
 
     /// Hash, radix sort by cell key (fluid before boundary within a cell), reorder the
     /// particle arrays (gather into scratch and swap: no allocation), drop particles outside

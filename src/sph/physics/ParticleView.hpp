@@ -58,7 +58,6 @@ struct ParticleView
 struct NeighbourView
 {
     static constexpr int tile = 32;
-    int n = 0;
     int width = 0;
     int* list = nullptr;
 
