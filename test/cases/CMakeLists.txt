@@ -8,12 +8,13 @@ set(env "PCISPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCISPH_BINARY_DIR=${PROJECT_BIN
 add_test(NAME tutorial_hydrostaticTank2D COMMAND bash -c
   "${run} hydrostaticTank2D ${work}/hydrostaticTank2D && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/checkHydrostatic.py ${work}/hydrostaticTank2D")
 
-# The paper's 2D column collapse at a coarse spacing: Allrun's report keeps HT and SR
-# within 0.5 of the experiment at the four times of the paper's Table 1 (allowing the
-# experiment's 0.1 t_rel timing uncertainty). A guard against regressions: the front at
-# t_abs = 5.111 s, where the obstacle's jet breaks up, is 0.44 short at this spacing.
+# The paper's 2D column collapse at dp 0.2 m (15,625 fluid particles, about a minute on
+# two threads): Allrun's report keeps HT and SR within 0.1 of the experiment at the four
+# times of the paper's Table 1, allowing the experiment's 0.1 t_rel timing uncertainty (the
+# issue's guard). Coarser spacings break the jet off the obstacle into spray, which the
+# front ignores: at dp 0.5 the front at t_abs = 5.111 s is 0.44 short.
 add_test(NAME tutorial_damBreak2D COMMAND
-  env PCISPH_VALIDATION_TOLERANCE=0.5 ${run} damBreak2D ${work}/damBreak2D system/blockParticlesDict:dp=0.5)
+  env PCISPH_VALIDATION_TOLERANCE=0.1 ${run} damBreak2D ${work}/damBreak2D system/blockParticlesDict:dp=0.2)
 
 # SPHERIC Test 2, the first 0.1 s at the coarse default: gauges and sensors are written.
 add_test(NAME tutorial_damBreak3D COMMAND bash -c

@@ -181,5 +181,6 @@ BOOST_AUTO_TEST_CASE(the_experiments_time_uncertainty_can_be_allowed_for)
     BOOST_TEST(md.find("SR ours within t_rel +- 0.1 |") != std::string::npos, md);
     // the window's best value is the experiment's own
     BOOST_TEST(md.find(" 1.330 |\n") != std::string::npos, md);
-    BOOST_TEST(md.find("allowing the time uncertainty") != std::string::npos);
+    BOOST_TEST(md.find("within t_rel +- 0.1; tolerance 0.03 (to the value within the time uncertainty): passed") !=
+               std::string::npos, md);
 }
