@@ -122,7 +122,9 @@ void logStep(const TimeControl& runTime, const SphSettings& settings, const Part
         std::cout << "WCSPH: max density error " << percent(r.maxDensityError);
     std::cout << "\n    particles " << solver.fluidCount() << " fluid, " << solver.boundaryCount()
               << " boundary";
-    if (r.removedParticles > 0) std::cout << ", " << r.removedParticles << " left the domain";
+    if (r.removedParticles > r.removedInWalls)
+        std::cout << ", " << r.removedParticles - r.removedInWalls << " left the domain";
+    if (r.removedInWalls > 0) std::cout << ", " << r.removedInWalls << " removed from inside walls";
     std::cout << "; neighbours mean " << std::setprecision(3) << r.meanNeighbours << " max "
               << r.maxNeighbours << ", list width " << r.neighbourListWidth
               << (r.neighbourListGrew ? " (grown)" : "") << "; max |U| " << r.maxSpeed
@@ -305,9 +307,12 @@ int main(int argc, char** argv)
             summary << std::setprecision(4) << "Wall time: steps " << stepSeconds << " s (" << steps
                     << " steps, " << 1e3 * stepSeconds / double(steps) << " ms each), function objects "
                     << sampleSeconds << " s, writing " << writeSeconds << " s\n";
-            if (guardedStep.fluidLost() > 0)
-                summary << "Fluid: " << guardedStep.fluidLost() << " of " << guardedStep.fluidAtStart()
-                        << " particles left the domain\n";
+            const std::size_t lost = guardedStep.fluidLost(), inWalls = guardedStep.fluidInWalls();
+            if (lost > 0 && inWalls == 0)
+                summary << "Fluid: " << lost << " of " << guardedStep.fluidAtStart() << " particles left the domain\n";
+            else if (lost > 0)
+                summary << "Fluid: " << lost << " of " << guardedStep.fluidAtStart() << " particles removed: "
+                        << lost - inWalls << " left the domain, " << inWalls << " got inside walls\n";
             if (settings.solver == "PCISPH")
                 summary << "PCISPH: " << notConverged << " of " << steps << " steps did not converge"
                         << (notConverged > 0 ? " (the largest density error left " + percent(worstError) +

@@ -80,6 +80,7 @@ GuardedStep::Result GuardedStep::take(const TimeControl& runTime)
         if (r.finite && !(r.maxDensityError > options_.divergedDensityError) && !lostFluid) {
             if (dtControl_.accept(dt, r.iterations, r.converged, r.maxDensityError, r.startDensityError) || lastTry) {
                 if (r.removedParticles > 0) {
+                    fluidInWalls_ += std::size_t(r.removedInWalls);
                     nameEscapes();
                     warnOfLosses();
                 }
@@ -111,8 +112,10 @@ GuardedStep::Result GuardedStep::take(const TimeControl& runTime)
             solver_.download(before);
             bad = missingParticles(before, failed);
             what << " shot " << plural(bad.size(), "fluid particle") << " of " << fluidBefore
-                 << " out of the domain, more than " << percent(options_.lostFluidFraction)
-                 << " (their state before the step listed)";
+                 << (r.removedInWalls == 0 ? " out of the domain"
+                     : r.removedInWalls == r.removedParticles ? " into the walls"
+                                                              : " out of the domain or into the walls")
+                 << ", more than " << percent(options_.lostFluidFraction) << " (their state before the step listed)";
         }
         if (!lastTry) {
             dtControl_.reject(dt);
@@ -150,14 +153,24 @@ void GuardedStep::nameEscapes()
     if (escapesNamed_ >= options_.namedEscapes) return;
     ++escapesNamed_;
     // The solver keeps the particles it removed, as they left: only those are copied.
-    ParticleSet removed;
-    solver_.removedInLastStep(removed);
-    std::vector<ParticleNote> gone;
-    for (std::size_t i = 0; i < removed.size(); ++i)
-        gone.push_back(ParticleNote{removed.id[i], removed.position(i), removed.velocity(i), ""});
-    notes_ << "    " << plural(gone.size(), "particle") << " left the domain and "
-           << (gone.size() == 1 ? "was" : "were") << " removed (as they left):"
-           << describe(gone, options_.named) << '\n';
+    ParticleSet leftDomain, inWalls;
+    solver_.removedInLastStep(leftDomain, inWalls);
+    auto notes = [](const ParticleSet& removed) {
+        std::vector<ParticleNote> gone;
+        for (std::size_t i = 0; i < removed.size(); ++i)
+            gone.push_back(ParticleNote{removed.id[i], removed.position(i), removed.velocity(i), ""});
+        return gone;
+    };
+    if (leftDomain.size() > 0)
+        notes_ << "    " << plural(leftDomain.size(), "particle") << " left the domain and "
+               << (leftDomain.size() == 1 ? "was" : "were") << " removed (as they left):"
+               << describe(notes(leftDomain), options_.named) << '\n';
+    if (inWalls.size() > 0)
+        notes_ << "    " << plural(inWalls.size(), "fluid particle") << " got inside a wall and "
+               << (inWalls.size() == 1 ? "was" : "were")
+               << " removed: past the wall's surface layer, where no pressure pushes fluid out "
+                  "and it stays compressed (density from boundary particles alone at least "
+               << percent(double(inWallShare)) << " of rho0):" << describe(notes(inWalls), options_.named) << '\n';
     if (escapesNamed_ == options_.namedEscapes)
         notes_ << "    (later removals are counted in the step log only)\n";
 }
@@ -174,10 +187,13 @@ void GuardedStep::warnOfLosses()
         if (lost >= share) reached = share;
     if (reached <= lossWarned_) return;
     lossWarned_ = reached;
-    notes_ << "    Warning: " << percent(reached) << " of the fluid has left the domain since the start ("
-           << fluidLost() << " of " << fluidAtStart_
-           << " particles). A splash over an open top loses a few; many mean particles shot out by "
-              "violent steps, and the result has lost that much water\n";
+    const std::size_t inWalls = fluidInWalls_, leftDomain = fluidLost() - inWalls;
+    notes_ << "    Warning: " << percent(reached) << " of the fluid has "
+           << (inWalls == 0 ? "left the domain" : "been removed") << " since the start (" << fluidLost() << " of "
+           << fluidAtStart_ << " particles";
+    if (inWalls > 0) notes_ << ": " << leftDomain << " left the domain, " << inWalls << " got inside walls";
+    notes_ << "). A splash over an open top loses a few; many mean particles shot out or into the "
+              "walls by violent steps, and the result has lost that much water\n";
 }
 
 void GuardedStep::nameCrowding(const StepReport& r)

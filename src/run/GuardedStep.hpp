@@ -1,8 +1,9 @@
 // GuardedStep: one time step of pcisphFoam that never crashes or hangs the run. A step that
 // produces NaN/Inf or a diverging density error is retried with a smaller dt (adjustTimeStep
 // yes) or stops the run after the last good state is written (fixed deltaT, or the smallest
-// dt); particles that leave the domain and a neighbour list that grows are logged by id and
-// position; an exception inside the solver also stops with the last good state written.
+// dt); particles that leave the domain or are removed from inside a wall, and a neighbour
+// list that grows, are logged by id and position; an exception inside the solver also stops
+// with the last good state written.
 #pragma once
 
 #include <cstddef>
@@ -23,9 +24,9 @@ struct GuardedStepOptions
     /// A step whose max density error exceeds this fraction of rho0 has blown up
     /// (PCISPH keeps it near maxDensityError, 1% by default).
     double divergedDensityError = 1.0;
-    /// A step that loses more than this fraction of the fluid out of the domain has blown
-    /// up too (particles shot through the walls by a step far too long): a run that lost
-    /// its water is no result.
+    /// A step that loses more than this fraction of the fluid out of the domain or into the
+    /// walls has blown up too (particles shot through or into the walls by a step far too
+    /// long): a run that lost its water is no result.
     double lostFluidFraction = 0.05;
     /// Particles named per problem in the log and in error messages.
     std::size_t named = 5;
@@ -60,7 +61,10 @@ public:
 
     /// Fluid particles at the start of the run and lost out of the domain since.
     std::size_t fluidAtStart() const { return fluidAtStart_; }
+    /// Fluid particles removed since the start: out of the domain or from inside walls.
     std::size_t fluidLost() const { return fluidAtStart_ - solver_.fluidCount(); }
+    /// Of those, the ones removed from inside walls.
+    std::size_t fluidInWalls() const { return fluidInWalls_; }
 
 private:
     [[noreturn]] void stop(const TimeControl& runTime, const std::string& what);
@@ -79,6 +83,7 @@ private:
     GuardedStepOptions options_;
     int escapesNamed_ = 0;
     std::size_t fluidAtStart_ = 0;
+    std::size_t fluidInWalls_ = 0;
     /// The share of the fluid lost since the start that was last warned about (a fraction).
     double lossWarned_ = 0;
     std::ostringstream notes_;

@@ -72,7 +72,10 @@ struct StepReport
     bool converged = true;         ///< maxDensityError <= settings.maxDensityError
     double maxSpeed = 0;           ///< m/s, fluid, after the step
     double maxAcceleration = 0;    ///< m/s2, fluid, total
-    std::int64_t removedParticles = 0; ///< left the domain in this step
+    std::int64_t removedParticles = 0; ///< removed by this step: left the domain or entered a wall
+    /// Of those, fluid particles inside a wall: past the wall's surface layer, where the
+    /// static layers around them keep them compressed for good (inWallShare).
+    std::int64_t removedInWalls = 0;
     int neighbourListWidth = 0;    ///< max_n after the step (grows on overflow)
     bool neighbourListGrew = false;
     double meanNeighbours = 0;     ///< fluid particles, self included
@@ -105,9 +108,10 @@ public:
     virtual void downloadWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes,
                                 ParticleSet& out) const = 0;
 
-    /// The particles the last step removed because they left the domain, as they were when
-    /// they left (empty when none did). Only these are copied: cheap, for the step log.
-    virtual void removedInLastStep(ParticleSet& out) const = 0;
+    /// The particles the last step removed, as they were when it removed them: those that
+    /// left the domain, and the fluid particles found inside a wall (empty when none). Only
+    /// these are copied: cheap, for the step log.
+    virtual void removedInLastStep(ParticleSet& leftDomain, ParticleSet& enteredWalls) const = 0;
 
     /// Particle mass, kg (the same for every particle).
     virtual double particleMass() const = 0;
@@ -137,7 +141,7 @@ public:
     /// each phase is timed (CUDA events on the GPU, std::chrono on the CPU) and accumulated.
     virtual void setPhaseTiming(bool on) = 0;
     /// Milliseconds per phase accumulated since the last reset, in step order: "hash+sort",
-    /// "neighbour list", "density", "non-pressure forces", "pressure iterations",
+    /// "neighbour list and density", "compression", "non-pressure forces", "pressure iterations",
     /// "integration".
     virtual std::vector<std::pair<std::string, double>> phaseTimes() const = 0;
     virtual void resetPhaseTimes() = 0;

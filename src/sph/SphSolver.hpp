@@ -122,8 +122,7 @@ public:
                                                type_.begin() + n_, boundaryType));
 
         // The state at the start time: densities, accelerations, speeds for stableDeltaT.
-        buildNeighbourList(false);
-        thrust::for_each(Backend::policy(), first(), last(), ComputeDensity{view(), neighbours(), grid_, k_});
+        buildNeighbourList(false, true);
         thrust::copy(Backend::policy(), rho_.begin(), rho_.begin() + n_, rhoPred_.begin());
         thrust::for_each(Backend::policy(), first(), last(),
                          ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_});
@@ -139,11 +138,22 @@ public:
     {
         StepReport r;
         removed_.resize(0);
+        removedInWall_.resize(0);
         timed(0, [&] { reorder(false); }); // p and rho* are recomputed by this step
-        timed(1, [&] { r.neighbourListGrew = buildNeighbourList(false); });
+        // The list and rho_i in one pass over the candidates.
+        timed(1, [&] {
+            r.neighbourListGrew = buildNeighbourList(false, true);
+            if (lastInWall_ > 0)
+            {
+                // Fluid particles inside a wall (inWallShare): no pressure gets them out, and
+                // their compression would stop every step from converging. They go before
+                // the step, as particles that leave the domain do after it.
+                pendingRemoval_ = true;
+                r.removedInWalls = reorder(false, true);
+                r.neighbourListGrew |= buildNeighbourList(false, true);
+            }
+        });
         timed(2, [&] {
-            thrust::for_each(Backend::policy(), first(), last(),
-                             ComputeDensity{view(), neighbours(), grid_, k_});
             // The compression at the start of the step, read at its end (no wait here; the
             // passes that write err_ again are queued after this reduction).
             thrust::transform(Backend::policy(), first(), last(), err_.begin(),
@@ -165,10 +175,11 @@ public:
             r.maxAcceleration = maxAcc_ = std::sqrt(double(st.maxAcc2));
             maxOtherAcc_ = std::sqrt(double(st.maxOtherAcc2));
             r.finite = st.nonFinite == 0;
+            r.removedParticles = r.removedInWalls;
             if (st.outside > 0)
             {
                 pendingRemoval_ = true;
-                r.removedParticles = reorder();
+                r.removedParticles += reorder();
             }
         });
         r.startDensityError = startErrMax_.value();
@@ -223,7 +234,11 @@ public:
         toParticleSet(packed, out);
     }
 
-    void removedInLastStep(ParticleSet& out) const override { out = removed_; }
+    void removedInLastStep(ParticleSet& leftDomain, ParticleSet& enteredWalls) const override
+    {
+        leftDomain = removed_;
+        enteredWalls = removedInWall_;
+    }
 
     double particleMass() const override { return m_; }
     std::size_t fluidCount() const override { return std::size_t(n_) - nBoundary_; }
@@ -298,7 +313,7 @@ public:
     void setPhaseTiming(bool on) override { timing_ = on; }
     std::vector<std::pair<std::string, double>> phaseTimes() const override
     {
-        static const char* names[] = {"hash+sort",           "neighbour list", "density",
+        static const char* names[] = {"hash+sort",           "neighbour list and density", "compression",
                                       "non-pressure forces", "pressure iterations", "integration"};
         std::vector<std::pair<std::string, double>> t;
         for (int i = 0; i < 6; ++i) t.emplace_back(names[i], phaseMs_[i]);
@@ -393,12 +408,13 @@ private:
         thrust::copy(id.begin(), id.end(), id_.begin());
         thrust::copy(ps.p.begin(), ps.p.end(), p_.begin());
         thrust::fill(Backend::policy(), rhoBase_.begin(), rhoBase_.end(), 0.f);
+        thrust::fill(Backend::policy(), rhoWall_.begin(), rhoWall_.end(), 0.f);
     }
 
     void allocate(std::size_t n)
     {
         for (auto* a : {&x_, &v_, &xPred_, &aOther_, &aPressure_, &scratch4_}) a->resize(n);
-        for (auto* a : {&rho_, &rhoPred_, &p_, &rhoBase_, &err_, &scratchF_}) a->resize(n);
+        for (auto* a : {&rho_, &rhoPred_, &p_, &rhoBase_, &rhoWall_, &err_, &scratchF_}) a->resize(n);
         for (auto* a : {&type_, &scratchI_, &index_}) a->resize(n);
         pressureTerm_.resize(n);
         id_.resize(n);
@@ -426,6 +442,7 @@ private:
         pv.rhoPred = raw(rhoPred_);
         pv.p = raw(p_);
         pv.rhoBase = raw(rhoBase_);
+        pv.rhoWall = raw(rhoWall_);
         pv.err = raw(err_);
         pv.pressureTerm = raw(pressureTerm_);
         pv.type = raw(type_);
@@ -436,23 +453,30 @@ private:
 
     /// Hash, radix sort by cell key (fluid before boundary within a cell), reorder the
     /// particle arrays (gather into scratch and swap: no allocation), drop particles outside
-    /// the domain, and the table of where each cell key starts. Returns the number removed.
+    /// the domain and, after a step, fluid particles inside a wall, and the table of where
+    /// each cell key starts. Returns the number removed.
+    /// inWallRemoval: also drop the fluid particles inside a wall (rhoWall of the list just
+    /// built).
     /// keepOutputs: also carry p and rho* along (when they are read before the next step
     /// recomputes them: downloads, the state at the start).
-    int reorder(bool keepOutputs = true)
+    int reorder(bool keepOutputs = true, bool inWallRemoval = false)
     {
         auto pol = Backend::policy();
-        thrust::for_each(pol, first(), last(), ComputeCellKey{grid_, raw(x_), raw(type_), raw(key_), raw(index_)});
+        thrust::for_each(pol, first(), last(),
+                         ComputeCellKey{grid_, raw(x_), raw(type_), raw(key_), raw(index_), inWallRemoval,
+                                        raw(rhoWall_), k_.inWallDensity});
         thrust::sort_by_key(pol, key_.begin(), key_.begin() + n_, index_.begin());
-        int nValid = n_;
+        int nValid = n_, nInWall = 0;
         if (pendingRemoval_)
         {
-            // removedCell is the largest key: the particles outside sort to the end.
-            nValid = int(thrust::lower_bound(pol, key_.begin(), key_.begin() + n_, removedCell) -
+            // inWallCell and removedCell are the largest keys: those particles sort to the end.
+            nValid = int(thrust::lower_bound(pol, key_.begin(), key_.begin() + n_, inWallCell) -
                          key_.begin());
+            nInWall = int(thrust::lower_bound(pol, key_.begin(), key_.begin() + n_, removedCell) -
+                          key_.begin()) - nValid;
             pendingRemoval_ = false;
         }
-        if (nValid < n_) keepRemoved(nValid);
+        if (nValid < n_) keepRemoved(nValid, nInWall);
         auto gather = [&](auto& data, auto& scratch) {
             thrust::gather(pol, index_.begin(), index_.begin() + nValid, data.begin(), scratch.begin());
             data.swap(scratch);
@@ -482,9 +506,10 @@ private:
         return removed;
     }
 
-    /// The particles that sort behind nValid (outside the domain), copied to removed_
-    /// before the arrays are compacted.
-    void keepRemoved(int nValid)
+    /// The particles that sort behind nValid, copied before the arrays are compacted: the
+    /// first nInWall (inside a wall) to removedInWall_, the others (outside the domain) to
+    /// removed_ (added to what the step removed so far).
+    void keepRemoved(int nValid, int nInWall)
     {
         const std::size_t m = std::size_t(n_ - nValid);
         if (regionPacked_.size() < m) regionPacked_.resize(m);
@@ -492,22 +517,33 @@ private:
                           regionPacked_.begin(), PackSampledParticle{view(), raw(id_)});
         std::vector<SampledParticle> packed(m);
         thrust::copy(regionPacked_.begin(), regionPacked_.begin() + std::ptrdiff_t(m), packed.begin());
-        toParticleSet(packed, removed_);
+        const auto wallEnd = packed.begin() + nInWall;
+        ParticleSet inWall, outside;
+        toParticleSet(std::vector<SampledParticle>(packed.begin(), wallEnd), inWall);
+        toParticleSet(std::vector<SampledParticle>(wallEnd, packed.end()), outside);
+        removedInWall_.append(inWall);
+        removed_.append(outside);
     }
 
     /// Builds the list; an overflow (detected on the device: a count above max_n - 1) grows
     /// max_n and rebuilds. Returns whether it grew. Also sets the neighbour statistics.
-    bool buildNeighbourList(bool allBoundaryNeighbours)
+    /// With withDensity, the same pass sets rho_i and 1 / rho_i (as ComputeDensity does).
+    bool buildNeighbourList(bool allBoundaryNeighbours, bool withDensity = false)
     {
         bool grew = false;
+        ListDensity density;
+        if (withDensity)
+            density = ListDensity{raw(rho_), raw(v_), raw(rhoWall_), raw(rhoBase_), k_.kernel, k_.m, k_.W0};
         for (;;)
         {
             thrust::for_each(Backend::policy(), first(), last(),
                              BuildNeighbourList{grid_, raw(x_), raw(type_), raw(keyBegin_),
-                                                neighbours(), k_.support2, allBoundaryNeighbours});
+                                                neighbours(), k_.support2, allBoundaryNeighbours, density});
             const NeighbourStats st = thrust::transform_reduce(
-                Backend::policy(), first(), last(), NeighbourStatsOf{neighbours(), raw(type_)},
+                Backend::policy(), first(), last(),
+                NeighbourStatsOf{neighbours(), raw(type_), withDensity ? raw(rhoWall_) : nullptr, k_.inWallDensity},
                 NeighbourStats{}, CombineNeighbourStats{});
+            lastInWall_ = st.inWall;
             if (st.maxAll <= width_ - 1)
             {
                 const std::size_t fluid = std::size_t(n_) - nBoundary_;
@@ -562,7 +598,8 @@ private:
     {
         auto pol = Backend::policy();
         const float B = float(s_.rho0 * c0_ * c0_ / s_.gamma);
-        thrust::for_each(pol, first(), last(), TaitPressure{view(), float(s_.rho0), B, float(s_.gamma)});
+        thrust::for_each(pol, first(), last(),
+                         TaitPressure{view(), float(s_.rho0), B, float(s_.gamma)});
         r.maxDensityError = thrust::reduce(pol, err_.begin(), err_.begin() + n_, 0.f, thrust::maximum<float>());
         r.converged = true;
         r.iterations = 0;
@@ -635,7 +672,7 @@ private:
     /// (a CUDA fault, an allocation that fails) is reported with the phase's name.
     template <class F> void timed(int phase, F&& f)
     {
-        static const char* names[] = {"hash+sort",           "neighbour list", "density",
+        static const char* names[] = {"hash+sort",           "neighbour list and density", "compression",
                                       "non-pressure forces", "pressure iterations", "integration"};
         try
         {
@@ -667,12 +704,13 @@ private:
     std::size_t nBoundary_ = 0;
     bool pendingRemoval_ = false;
     bool lastGrew_ = false;
+    int lastInWall_ = 0; // fluid particles inside a wall in the last list with density
     double lastMeanNeighbours_ = 0;
     int lastMaxNeighbours_ = 0;
     double maxSpeed_ = 0, maxAcc_ = 0, maxOtherAcc_ = 0;
 
     Vec<Real4> x_, v_, xPred_, aOther_, aPressure_, scratch4_;
-    Vec<float> rho_, rhoPred_, p_, rhoBase_, err_, scratchF_;
+    Vec<float> rho_, rhoPred_, p_, rhoBase_, rhoWall_, err_, scratchF_;
     Vec<PressureTerm> pressureTerm_;
     Vec<int> type_, scratchI_, index_, list_, keyBegin_;
     Vec<long long> id_, scratchL_;
@@ -682,7 +720,7 @@ private:
     // Scratch of downloadWithin (function objects every step): grown once, reused.
     mutable Vec<int> regionIndex_;
     mutable Vec<SampledParticle> regionPacked_;
-    ParticleSet removed_; // removedInLastStep
+    ParticleSet removed_, removedInWall_; // removedInLastStep
     int savedN_ = 0;
     std::size_t savedBoundary_ = 0;
     std::array<double, 3> savedMax_{0, 0, 0};

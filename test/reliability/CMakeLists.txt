@@ -18,8 +18,8 @@ add_test(NAME reliability_kills COMMAND /usr/bin/python3 ${here}/kills.py 10)
 # 4. A file in the way of a time directory, a file size limit, a full tmpfs.
 add_test(NAME reliability_diskFull COMMAND /usr/bin/python3 ${here}/diskFull.py)
 # 5. NaN, NaN input, fluid shot out, retries, an escaped particle, a loss warned about, list
-#    overflow, a clump, an overlapping start with adjustTimeStep.
-foreach(c nan nanInput lost retry escape leak overflow clump overlapAdaptive)
+#    overflow, a clump, an overlapping start with adjustTimeStep, a fluid particle inside a wall.
+foreach(c nan nanInput lost retry escape leak overflow clump overlapAdaptive inWall)
   add_test(NAME reliability_numerical_${c} COMMAND /usr/bin/python3 ${here}/numerical.py ${c})
   list(APPEND tests reliability_numerical_${c})
 endforeach()

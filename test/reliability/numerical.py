@@ -96,6 +96,18 @@ def slam(speed):
     return change
 
 
+def squeeze(speed):
+    """The two halves of the fluid thrown into each other: a crowd inside the fluid."""
+    def change(p):
+        f = p["type"] == 0
+        middle = 0.5 * (p["x"][f, 0].min() + p["x"][f, 0].max())
+        left = f & (p["x"][:, 0] < middle)
+        right = f & (p["x"][:, 0] >= middle)
+        p["U"][left, 0] = speed
+        p["U"][right, 0] = -speed
+    return change
+
+
 def case_retry(work):
     # A step that blows up (NaN: the PCISPH pressure coefficient overflows in a step this
     # short) with adjustTimeStep: retried with ever smaller steps, bounded, then stopped.
@@ -156,9 +168,43 @@ def case_leak(work):
     return f"{shot['n']} of {shot['fluid']} fluid particles shot out: warned once at 2%, summarised"
 
 
+def case_inWall(work):
+    # A fluid particle between the floor's surface layer and the next: the static layers
+    # around it would hold it 18% compressed, and no step would converge again. It is
+    # removed, named and counted; the run converges.
+    case = R.make_case(work, "inWall", functions=False, endTime="0.01")
+    planted = {}
+
+    def plant(p):
+        f = fluid(p)
+        b = np.where(p["type"] != 0)[0]
+        dp = float(np.diff(np.unique(np.round(p["x"][f, 0], 6)))[0])
+        floor = b[p["x"][b, 1] < p["x"][f, 1].min()]
+        surface = p["x"][floor, 1].max()
+        middle = 0.5 * (p["x"][f, 0].min() + p["x"][f, 0].max())
+        i = f[-1]  # from the free surface
+        p["x"][i] = [middle + 0.5 * dp, surface - 0.5 * dp, 0]
+        p["U"][i] = [0, 0, 0]
+        planted.update(id=int(p["id"][i]), fluid=len(f))
+
+    start = edit_start(case, plant)
+    out = R.run(case)
+    expect(out.returncode == 0, f"exit {out.returncode}", out)
+    expect("1 fluid particle got inside a wall and was removed" in out.stdout, "the removal is not logged", out)
+    expect(f"id {planted['id']} at" in out.stdout, "the particle is not named", out)
+    expect(f"Fluid: 1 of {planted['fluid']} particles removed: 0 left the domain, 1 got inside walls"
+           in out.stdout, "the removal is not in the summary at the end", out)
+    expect("PCISPH: 0 of" in out.stdout and "not converged" not in out.stdout,
+           "steps did not converge after the removal", out)
+    end = P.read(os.path.join(case, "0.01", "particles.vtu"))
+    expect(sorted(end["id"]) == sorted(set(start["id"]) - {planted["id"]}), "other particles were lost", out)
+    P.check_case(case)
+    return f"particle {planted['id']} inside the floor: removed, named, summarised; every step converged"
+
+
 def case_overflow(work):
     case = R.make_case(work, "overflow", functions=False, deltaT="0.002", endTime="0.004", writeInterval="0.002")
-    edit_start(case, slam(40))
+    edit_start(case, squeeze(40))
     out = R.run(case)
     expect(out.returncode == 0, f"exit {out.returncode}", out)
     m = re.search(r"the neighbour list grew to room for (\d+) neighbours", out.stdout)
@@ -221,7 +267,7 @@ def case_overlap_adaptive(work):
 
 CASES = {"nan": case_nan, "nanInput": case_nan_input, "lost": case_lost, "retry": case_retry,
          "escape": case_escape, "leak": case_leak, "overflow": case_overflow, "clump": case_clump,
-         "overlapAdaptive": case_overlap_adaptive}
+         "overlapAdaptive": case_overlap_adaptive, "inWall": case_inWall}
 
 
 def main(argv):

@@ -475,3 +475,63 @@ BOOST_AUTO_TEST_CASE(startDensityErrorReportsTheInheritedCompression)
     BOOST_TEST(r.startDensityError > e0 + 0.008);
     BOOST_TEST(r.startDensityError < e0 + 0.012);
 }
+
+BOOST_AUTO_TEST_CASE(aFluidParticleInsideAWallIsRemovedAndNamed)
+{
+    // A tank at rest, with one fluid particle planted between the floor's surface layer
+    // (y = 0) and the next (y = -dp): the static layers around it would keep it 18%
+    // compressed for good, and every step from then on would miss maxDensityError.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    const int nx = 10, ny = 8;
+    const ParticleSet clean = tank2D(dp, nx, ny);
+    ParticleSet planted = clean;
+    const std::int64_t trappedId = 9999;
+    planted.push_back({4.5 * dp, -0.5 * dp, 0}, {}, 0.f, 1000.f, ParticleType::fluid, trappedId);
+
+    auto reference = makeParticleSolver(backendUnderTest(), s, clean);
+    auto solver = makeParticleSolver(backendUnderTest(), s, planted);
+    BOOST_TEST(solver->fluidCount() == std::size_t(nx * ny + 1));
+
+    const StepReport first = solver->step(1e-4);
+    BOOST_TEST(first.removedParticles == 1);
+    BOOST_TEST(first.removedInWalls == 1);
+    BOOST_TEST(solver->fluidCount() == std::size_t(nx * ny));
+    ParticleSet leftDomain, inWalls;
+    solver->removedInLastStep(leftDomain, inWalls);
+    BOOST_TEST(leftDomain.size() == 0u);
+    BOOST_REQUIRE(inWalls.size() == 1u);
+    BOOST_TEST(inWalls.id[0] == trappedId);
+    BOOST_TEST(inWalls.y[0] < 0.f); // where it was: inside the floor
+
+    // Its compression decides nothing: the steps converge as the clean tank's do.
+    BOOST_TEST(first.converged);
+    BOOST_TEST(first.maxDensityError < s.maxDensityError);
+    for (int k = 0; k < 20; ++k)
+    {
+        const StepReport r = solver->step(1e-4);
+        const StepReport c = reference->step(1e-4);
+        BOOST_TEST(r.removedParticles == 0);
+        BOOST_TEST(c.removedParticles == 0);
+        BOOST_TEST(r.converged == c.converged);
+    }
+}
+
+BOOST_AUTO_TEST_CASE(aFluidParticleCrowdedAgainstAWallStays)
+{
+    // Half a dp above the floor's surface layer, between it and the first fluid row: inside
+    // the fluid's space, too close, but not in the wall. The pressure moves it; nothing is
+    // removed.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    ParticleSet ps = tank2D(dp, 10, 8);
+    const std::int64_t crowdedId = 9998;
+    ps.push_back({6.5 * dp, 0.5 * dp, 0}, {}, 0.f, 1000.f, ParticleType::fluid, crowdedId);
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    for (int k = 0; k < 20; ++k) BOOST_TEST(solver->step(1e-4).removedParticles == 0);
+    ParticleSet out;
+    solver->download(out);
+    bool kept = false;
+    for (auto id : out.id) kept |= id == crowdedId;
+    BOOST_TEST(kept);
+}

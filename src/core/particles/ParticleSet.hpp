@@ -68,6 +68,29 @@ struct ParticleSet
         id.push_back(identity);
     }
 
+    /// Appends the particles of other (its field data is not copied, except into an empty set).
+    void append(const ParticleSet& other)
+    {
+        if (empty())
+        {
+            time = other.time;
+            dp = other.dp;
+            h = other.h;
+            dimension = other.dimension;
+        }
+        auto add = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+        add(x, other.x);
+        add(y, other.y);
+        add(z, other.z);
+        add(ux, other.ux);
+        add(uy, other.uy);
+        add(uz, other.uz);
+        add(p, other.p);
+        add(rho, other.rho);
+        add(type, other.type);
+        add(id, other.id);
+    }
+
     Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
     Vec3 velocity(std::size_t i) const { return {ux[i], uy[i], uz[i]}; }
     bool isFluid(std::size_t i) const { return type[i] == std::int32_t(ParticleType::fluid); }

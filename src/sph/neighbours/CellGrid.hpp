@@ -13,6 +13,9 @@ namespace pcisph {
 /// Cell index of the particles outside the domain: they sort after every real cell and are
 /// dropped when the particle arrays are reordered.
 constexpr unsigned removedCell = 0xffffffffu;
+/// Cell index of the fluid particles inside a wall (inWallShare): dropped with them, and
+/// sorted just before them.
+constexpr unsigned inWallCell = removedCell - 1;
 
 struct CellGrid
 {

@@ -15,7 +15,9 @@ PCISPH_HD inline unsigned cellKeyOf(unsigned cellHash, bool boundary)
     return 2u * cellHash + (boundary ? 1u : 0u);
 }
 
-/// key_i = the cell key of x_i (removedCell for a particle outside the domain), index_i = i.
+/// key_i = the cell key of x_i, index_i = i; removedCell for a particle outside the domain
+/// and, with inWallRemoval on, inWallCell for a fluid particle inside a wall (rhoWall from
+/// the list just built). Both sort behind every cell, the wall ones first.
 struct ComputeCellKey
 {
     CellGrid grid;
@@ -23,6 +25,9 @@ struct ComputeCellKey
     const int* type;
     unsigned* key;
     int* index;
+    bool inWallRemoval = false;
+    const float* rhoWall = nullptr;
+    float inWallDensity = 0;
 
     PCISPH_HD void operator()(int i) const
     {
@@ -31,6 +36,11 @@ struct ComputeCellKey
         if (isFinite(xi) && grid.outside(xi))
         {
             key[i] = removedCell;
+            return;
+        }
+        if (inWallRemoval && type[i] == fluidType && rhoWall[i] >= inWallDensity)
+        {
+            key[i] = inWallCell;
             return;
         }
         key[i] = cellKeyOf(grid.hash(grid.coord(xi.x, 0), grid.coord(xi.y, 1), grid.coord(xi.z, 2)),
@@ -50,7 +60,7 @@ struct MarkKeyBegins
     PCISPH_HD void operator()(int i) const
     {
         const unsigned k = key[i];
-        if (k == removedCell) return;
+        if (k >= inWallCell) return;
         if (i == 0 || key[i - 1] != k) keyBegin[k] = i;
     }
 };
@@ -61,6 +71,23 @@ struct MarkKeyBegins
 /// are consecutive hashes, so a fluid particle scans each row of three cells as one range
 /// of the sorted particles. A list that would overflow keeps counting: slot 0 then holds
 /// the true count, larger than width - 1, and the caller regrows the list.
+/// With density.rho set, the same pass also sums the density at the current positions
+/// (paper eq. 2), rho_i = sum_j m W_ij, self included for fluid particles and the base
+/// density for boundary particles (§5.4), over the neighbours it finds, in the list's order,
+/// since it has every |x_ij| in hand: the step needs no separate density pass. 1 / rho_i goes
+/// into the spare w of the velocity, where the viscous pass reads it with v_j in one load;
+/// for fluid particles, the part of rho_i from boundary neighbours goes to rhoWall.
+struct ListDensity
+{
+    float* rho = nullptr;           ///< rho_i, kg/m3; nullptr: no density
+    Real4* v = nullptr;             ///< v_i.w = 1 / rho_i
+    float* rhoWall = nullptr;       ///< fluid: boundary neighbours' part of rho_i; boundary: 0
+    const float* rhoBase = nullptr; ///< boundary particles' base density
+    SmoothingKernel kernel;
+    float m = 0;
+    float W0 = 0;
+};
+
 struct BuildNeighbourList
 {
     CellGrid grid;
@@ -70,6 +97,7 @@ struct BuildNeighbourList
     NeighbourView nb;
     float support2;
     bool allBoundaryNeighbours;
+    ListDensity density;
 
     PCISPH_HD void operator()(int i) const
     {
@@ -86,15 +114,25 @@ struct BuildNeighbourList
         const int xLo = c[0] > 0 ? c[0] - 1 : 0;
         const int xHi = c[0] < grid.cells[0] - 1 ? c[0] + 1 : grid.cells[0] - 1;
         int count = 0;
+        const bool withDensity = density.rho != nullptr;
+        float sumW = 0.f, sumWall = 0.f;
+        const bool fluid = type[i] == fluidType;
         auto scan = [&](int jBegin, int jEnd) {
             for (int j = jBegin; j < jEnd; ++j)
             {
                 if (j == i) continue;
                 const Real4 d = grid.separation(xi, xs[j]);
-                if (dot(d, d) < support2)
+                const float r2 = dot(d, d);
+                if (r2 < support2)
                 {
                     ++count;
                     if (count <= capacity) list[count * NeighbourView::tile] = j;
+                    if (withDensity)
+                    {
+                        const float w = density.kernel.W(sqrtf(r2));
+                        sumW += w;
+                        if (fluid && type[j] != fluidType) sumWall += w;
+                    }
                 }
             }
         };
@@ -125,22 +163,34 @@ struct BuildNeighbourList
             }
         }
         list[0] = count;
+        if (withDensity)
+        {
+            const float base = fluid ? density.m * density.W0 : density.rhoBase[i];
+            const float rho = base + density.m * sumW;
+            density.rho[i] = rho;
+            density.v[i].w = 1.f / rho;
+            density.rhoWall[i] = density.m * sumWall;
+        }
     }
 };
 
-/// Neighbour statistics: sum and maximum of the fluid counts (self included), and the
-/// largest count of any particle (for the overflow check).
+/// Neighbour statistics: sum and maximum of the fluid counts (self included), the largest
+/// count of any particle (for the overflow check) and, with the density, the fluid
+/// particles inside a wall (inWallShare).
 struct NeighbourStats
 {
     long long sumFluid = 0;
     int maxFluid = 0;
     int maxAll = 0;
+    int inWall = 0;
 };
 
 struct NeighbourStatsOf
 {
     NeighbourView nb;
     const int* type;
+    const float* rhoWall = nullptr; ///< nullptr: not counted
+    float inWallDensity = 0;
 
     PCISPH_HD NeighbourStats operator()(int i) const
     {
@@ -151,6 +201,7 @@ struct NeighbourStatsOf
         {
             s.sumFluid = c + 1;
             s.maxFluid = c + 1;
+            s.inWall = rhoWall != nullptr && rhoWall[i] >= inWallDensity ? 1 : 0;
         }
         return s;
     }
@@ -164,6 +215,7 @@ struct CombineNeighbourStats
         s.sumFluid = a.sumFluid + b.sumFluid;
         s.maxFluid = a.maxFluid > b.maxFluid ? a.maxFluid : b.maxFluid;
         s.maxAll = a.maxAll > b.maxAll ? a.maxAll : b.maxAll;
+        s.inWall = a.inWall + b.inWall;
         return s;
     }
 };

@@ -44,6 +44,7 @@ struct ParticleView
     float* rhoPred = nullptr;  ///< predicted density rho* (PCISPH), kg/m3
     float* p = nullptr;        ///< pressure, Pa
     float* rhoBase = nullptr;  ///< boundary particles: density of the boundary-only neighbourhood
+    float* rhoWall = nullptr;  ///< fluid particles: the part of rho from boundary neighbours, kg/m3
     float* err = nullptr;      ///< per-particle density error measure, fraction of rho0
     PressureTerm* pressureTerm = nullptr; ///< p / rho and 1 / rho, written with p
     int* type = nullptr;       ///< fluidType | boundaryType
@@ -87,6 +88,20 @@ struct SphConstants
     ViscosityModel viscosity = ViscosityModel::laminar;
     float alpha = 0;      ///< Monaghan alpha
     float c0 = 0;         ///< numerical speed of sound, m/s
+    /// A fluid particle whose density from boundary particles alone reaches this is inside
+    /// a wall (kg/m3; inWallShare rho0).
+    float inWallDensity = 0;
 };
+
+/// The boundary-only density, as a share of rho0, that puts a fluid particle inside a wall.
+/// On the lattice (first wall layer on the surface, fluid one dp off it) it is 0.19 for the
+/// fluid next to a flat wall, 0.35 at an edge and 0.49 in a corner, and 0.79 for a particle
+/// on the wall's surface layer itself; half a dp into a flat wall it is 0.94, and
+/// between the layers 0.97-1.0, in 2D and 3D alike. A fluid particle in there has the
+/// boundary's full density plus its own and stays some 18% compressed: the static layers
+/// around it push it back from every side. 0.9 is reached a quarter dp or so past the
+/// surface layer of a flat wall, and a quarter dp from the line or point where two or three
+/// walls meet (0.87 and 0.94 there): no fluid particle gets there while the walls hold.
+constexpr float inWallShare = 0.9f;
 
 } // namespace pcisph

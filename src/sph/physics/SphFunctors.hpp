@@ -26,24 +26,6 @@ PCISPH_HD inline float densitySum(int i, const Real4* __restrict__ P, const Neig
     return base + k.m * sum;
 }
 
-/// Density at the current positions (rho), for every particle; 1 / rho also goes into the
-/// spare w of the velocity, where the viscous pass reads it with v_j in one load.
-struct ComputeDensity
-{
-    ParticleView pv;
-    NeighbourView nb;
-    CellGrid grid;
-    SphConstants k;
-
-    PCISPH_HD void operator()(int i) const
-    {
-        const float base = pv.type[i] == fluidType ? k.m * k.W0 : pv.rhoBase[i];
-        const float rho = densitySum(i, pv.x, nb, grid, k, base);
-        pv.rho[i] = rho;
-        pv.v[i].w = 1.f / rho;
-    }
-};
-
 /// The base density of boundary particles from the list with all boundary neighbours
 /// (computed once at start: the boundary does not move); zero for fluid particles.
 struct ComputeBoundaryBaseDensity
