@@ -189,7 +189,7 @@ BOOST_AUTO_TEST_CASE(tutorialGeometries)
         std::string name;
         std::size_t fluid;
     };
-    for (const Expect& e : {Expect{"damBreak2D", 10000}, Expect{"hydrostaticTank2D", 1250},
+    for (const Expect& e : {Expect{"damBreak2D", 125 * 125}, Expect{"hydrostaticTank2D", 1250},
                             Expect{"damBreak3D", 31 * 24 * 13}}) {
         AppCase c("blockParticles-" + e.name);
         fs::copy(tutorials / e.name / "system" / "blockParticlesDict", c.dir / "system" / "blockParticlesDict");
@@ -210,7 +210,7 @@ BOOST_AUTO_TEST_CASE(tutorialGeometries)
                 onSlope += std::abs(p.x - p.y - 50) < 1e-4 && p.y > 0.1 && p.y <= 5;
                 rightWall += std::abs(p.x - 150) < 1e-4 && p.y > 39.9;
             }
-            BOOST_TEST(onSlope == 20u); // (50.25, 0.25) .. (55, 5)
+            BOOST_TEST(onSlope == 25u); // (50.2, 0.2) .. (55, 5) at dp 0.2
             BOOST_TEST(rightWall == 1u);
             requireMessage(c.out, "column               rho0 N dp^2 = 625000, rho0 volume = 625000");
         }
