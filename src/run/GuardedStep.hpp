@@ -68,7 +68,8 @@ public:
 
 private:
     [[noreturn]] void stop(const TimeControl& runTime, const std::string& what);
-    /// The particles the step removed (they left the domain), named in the step notes.
+    /// The particles the step removed (they left the domain or got inside a wall), named in
+    /// the step notes.
     void nameEscapes();
     /// A warning in the step notes when the fluid lost since the start passes 1, 2, 5, 10,
     /// 20 or 50%.

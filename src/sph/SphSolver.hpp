@@ -527,7 +527,8 @@ private:
 
     /// Builds the list; an overflow (detected on the device: a count above max_n - 1) grows
     /// max_n and rebuilds. Returns whether it grew. Also sets the neighbour statistics.
-    /// With withDensity, the same pass sets rho_i and 1 / rho_i (as ComputeDensity does).
+    /// With withDensity, the same pass sets rho_i, 1 / rho_i and rhoWall (ListDensity) and
+    /// counts the fluid particles inside a wall (lastInWall_).
     bool buildNeighbourList(bool allBoundaryNeighbours, bool withDensity = false)
     {
         bool grew = false;

@@ -74,7 +74,7 @@ struct ComputeNonPressureAcceleration
             return;
         }
         const Real4* __restrict__ x = pv.x;
-        const Real4* __restrict__ v = pv.v; // w: 1 / rho (ComputeDensity)
+        const Real4* __restrict__ v = pv.v; // w: 1 / rho (the list pass, ListDensity)
         const Real4 xi = x[i], vi = v[i];
         Real4 a = k.bodyAcc;
         if (k.viscosity != ViscosityModel::none)
