@@ -452,11 +452,10 @@ private:
     NeighbourView neighbours() { return NeighbourView{width_, raw(list_)}; }
 
     /// Hash, radix sort by cell key (fluid before boundary within a cell), reorder the
-    /// particle arrays (gather into scratch and swap: no allocation), drop particles outside
-    /// the domain and, after a step, fluid particles inside a wall, and the table of where
-    /// each cell key starts. Returns the number removed.
-    /// inWallRemoval: also drop the fluid particles inside a wall (rhoWall of the list just
-    /// built).
+    /// particle arrays (gather into scratch and swap: no allocation), drop what is due to go
+    /// (with pendingRemoval_), and the table of where each cell key starts. Returns the
+    /// number removed. Due to go: the particles outside the domain and, with inWallRemoval,
+    /// the fluid particles inside a wall (rhoWall of the list just built).
     /// keepOutputs: also carry p and rho* along (when they are read before the next step
     /// recomputes them: downloads, the state at the start).
     int reorder(bool keepOutputs = true, bool inWallRemoval = false)
@@ -599,8 +598,7 @@ private:
     {
         auto pol = Backend::policy();
         const float B = float(s_.rho0 * c0_ * c0_ / s_.gamma);
-        thrust::for_each(pol, first(), last(),
-                         TaitPressure{view(), float(s_.rho0), B, float(s_.gamma)});
+        thrust::for_each(pol, first(), last(), TaitPressure{view(), float(s_.rho0), B, float(s_.gamma)});
         r.maxDensityError = thrust::reduce(pol, err_.begin(), err_.begin() + n_, 0.f, thrust::maximum<float>());
         r.converged = true;
         r.iterations = 0;
