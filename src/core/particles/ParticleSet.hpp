@@ -78,17 +78,11 @@ struct ParticleSet
             h = other.h;
             dimension = other.dimension;
         }
-        auto add = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
-        add(x, other.x);
-        add(y, other.y);
-        add(z, other.z);
-        add(ux, other.ux);
-        add(uy, other.uy);
-        add(uz, other.uz);
-        add(p, other.p);
-        add(rho, other.rho);
-        add(type, other.type);
-        add(id, other.id);
+        for (auto field : {&ParticleSet::x, &ParticleSet::y, &ParticleSet::z, &ParticleSet::ux, &ParticleSet::uy,
+                           &ParticleSet::uz, &ParticleSet::p, &ParticleSet::rho})
+            (this->*field).insert((this->*field).end(), (other.*field).begin(), (other.*field).end());
+        type.insert(type.end(), other.type.begin(), other.type.end());
+        id.insert(id.end(), other.id.begin(), other.id.end());
     }
 
     Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
