@@ -181,6 +181,7 @@ inline CellGrid makeCellGrid(const SphSettings& s, const ParticleSet& ps)
             g.cells[a] = n;
             g.hashSize[a] = n;
             g.invCell[a] = float(n / length);
+            g.invPeriod[a] = float(1 / length);
         }
         else
         {

@@ -84,51 +84,84 @@ struct SmoothingKernel
     /// W(r), 1/m^D; zero for r >= 2h.
     PCISPH_HD float W(float r) const
     {
-        const float q = r * invH;
-        if (q >= 2.f) return 0.f;
         switch (type)
         {
-        case KernelType::LiuQuartic:
-            return sigma * (2.f / 3.f + q * q * (-9.f / 8.f + q * (19.f / 24.f - q * (5.f / 32.f))));
-        case KernelType::cubicSpline:
-            if (q < 1.f) return sigma * (1.f - 1.5f * q * q + 0.75f * q * q * q);
-            {
-                const float s = 2.f - q;
-                return sigma * 0.25f * s * s * s;
-            }
-        case KernelType::WendlandC2:
-        {
-            const float s = 1.f - 0.5f * q;
-            return sigma * s * s * s * s * (2.f * q + 1.f);
+        case KernelType::cubicSpline: return W<KernelType::cubicSpline>(r);
+        case KernelType::WendlandC2: return W<KernelType::WendlandC2>(r);
+        default: return W<KernelType::LiuQuartic>(r);
         }
-        }
-        return 0.f;
     }
 
     /// dW/dr, 1/m^(D+1); zero for r >= 2h and at r = 0. grad_i W_ij = dWdr(r) r_ij / r.
     PCISPH_HD float dWdr(float r) const
     {
+        switch (type)
+        {
+        case KernelType::cubicSpline: return dWdr<KernelType::cubicSpline>(r);
+        case KernelType::WendlandC2: return dWdr<KernelType::WendlandC2>(r);
+        default: return dWdr<KernelType::LiuQuartic>(r);
+        }
+    }
+
+    /// W(r) of the kernel T (== type): for loops that chose T beforehand (withKernelType).
+    template <KernelType T> PCISPH_HD float W(float r) const
+    {
+        const float q = r * invH;
+        if (q >= 2.f) return 0.f;
+        if constexpr (T == KernelType::LiuQuartic)
+            return sigma * (2.f / 3.f + q * q * (-9.f / 8.f + q * (19.f / 24.f - q * (5.f / 32.f))));
+        else if constexpr (T == KernelType::cubicSpline)
+        {
+            if (q < 1.f) return sigma * (1.f - 1.5f * q * q + 0.75f * q * q * q);
+            const float s = 2.f - q;
+            return sigma * 0.25f * s * s * s;
+        }
+        else
+        {
+            const float s = 1.f - 0.5f * q;
+            return sigma * s * s * s * s * (2.f * q + 1.f);
+        }
+    }
+
+    /// dW/dr of the kernel T (== type).
+    template <KernelType T> PCISPH_HD float dWdr(float r) const
+    {
         const float q = r * invH;
         if (q >= 2.f) return 0.f;
         const float s = gradSigma;
-        switch (type)
-        {
-        case KernelType::LiuQuartic:
+        if constexpr (T == KernelType::LiuQuartic)
             return s * q * (-9.f / 4.f + q * (19.f / 8.f - q * (5.f / 8.f)));
-        case KernelType::cubicSpline:
+        else if constexpr (T == KernelType::cubicSpline)
+        {
             if (q < 1.f) return s * q * (-3.f + 2.25f * q);
-            {
-                const float t = 2.f - q;
-                return -0.75f * s * t * t;
-            }
-        case KernelType::WendlandC2:
+            const float t = 2.f - q;
+            return -0.75f * s * t * t;
+        }
+        else
         {
             const float t = 1.f - 0.5f * q;
             return -5.f * s * q * t * t * t;
         }
-        }
-        return 0.f;
     }
 };
+
+/// A kernel type as a type, for code specialised on it.
+template <KernelType T> struct KernelTag
+{
+    static constexpr KernelType type = T;
+};
+
+/// f(KernelTag<t>{}): a neighbour loop inside f evaluates W<T> with T known at compile time,
+/// so the kernel is chosen once per particle rather than once per neighbour, and the loads
+/// of the next neighbours can be issued across the evaluation of this one.
+template <class F> PCISPH_HD auto withKernelType(KernelType t, F&& f)
+{
+    switch (t)
+    {
+    case KernelType::cubicSpline: return f(KernelTag<KernelType::cubicSpline>{});
+    case KernelType::WendlandC2: return f(KernelTag<KernelType::WendlandC2>{});
+    default: return f(KernelTag<KernelType::LiuQuartic>{});
+    }
+}
 
 } // namespace pcisph

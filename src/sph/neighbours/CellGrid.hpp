@@ -26,6 +26,7 @@ struct CellGrid
     int cells[3] = {1, 1, 1};      ///< cells covering the domain along each axis
     int hashSize[3] = {1, 1, 1};   ///< d_a: a power of two >= cells (== cells when periodic)
     bool periodic[3] = {false, false, false};
+    float invPeriod[3] = {0, 0, 0}; ///< 1 / extent on periodic axes, 0 on the others, 1/m
 
     /// Number of hash entries d_x d_y d_z.
     PCISPH_HD unsigned long long totalCells() const
@@ -67,13 +68,16 @@ struct CellGrid
         return false;
     }
 
-    /// x_i - x_j with the minimum-image convention on periodic axes.
+    /// x_i - x_j with the minimum-image convention on periodic axes. Without branches (on a
+    /// non-periodic axis invPeriod is 0, so nothing is subtracted): it sits in every
+    /// neighbour loop, where a branch would keep the next neighbours' loads from being
+    /// issued early.
     PCISPH_HD Real4 separation(Real4 xi, Real4 xj) const
     {
         Real4 d = xi - xj;
-        if (periodic[0]) d.x -= extent[0] * rintf(d.x / extent[0]);
-        if (periodic[1]) d.y -= extent[1] * rintf(d.y / extent[1]);
-        if (periodic[2]) d.z -= extent[2] * rintf(d.z / extent[2]);
+        d.x -= extent[0] * rintf(d.x * invPeriod[0]);
+        d.y -= extent[1] * rintf(d.y * invPeriod[1]);
+        d.z -= extent[2] * rintf(d.z * invPeriod[2]);
         return d;
     }
 
