@@ -124,7 +124,7 @@ public:
         // The state at the start time: densities, accelerations, speeds for stableDeltaT.
         buildNeighbourList(false, true);
         thrust::copy(Backend::policy(), rho_.begin(), rho_.begin() + n_, rhoPred_.begin());
-        thrust::for_each(Backend::policy(), first(), last(),
+        thrust::for_each(Backend::policy(), first(), fluidEnd(),
                          ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_});
         thrust::fill(Backend::policy(), aPressure_.begin(), aPressure_.end(), Real4{0, 0, 0, 0});
         const StepStats st = stepStats();
@@ -156,20 +156,25 @@ public:
         timed(2, [&] {
             // The compression at the start of the step, read at its end (no wait here; the
             // passes that write err_ again are queued after this reduction).
-            thrust::transform(Backend::policy(), first(), last(), err_.begin(),
+            thrust::transform(Backend::policy(), first(), fluidEnd(), err_.begin(),
                               FluidCompressionOf{raw(rho_), raw(type_), k_.rho0});
-            startErrMax_.start(raw(err_), n_);
+            startErrMax_.start(raw(err_), nFluid());
         });
         timed(3, [&] {
-            thrust::for_each(Backend::policy(), first(), last(),
-                             ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_});
+            // PCISPH's first prediction x*, v* (F^p = 0) comes out of the same pass; the
+            // boundary particles' x* is where they are.
+            const float predictDt = s_.solver == "PCISPH" ? float(dt) : 0.f;
+            thrust::for_each(Backend::policy(), first(), fluidEnd(),
+                             ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_, predictDt});
+            if (predictDt > 0.f) thrust::copy(Backend::policy(), x_.begin() + nFluid(), x_.begin() + n_,
+                                              xPred_.begin() + nFluid());
         });
         timed(4, [&] {
             if (s_.solver == "PCISPH") pcisphIterations(dt, r);
             else wcsphPressure(r);
         });
         timed(5, [&] {
-            thrust::for_each(Backend::policy(), first(), last(), Integrate{view(), grid_, float(dt)});
+            thrust::for_each(Backend::policy(), first(), fluidEnd(), Integrate{view(), grid_, float(dt)});
             const StepStats st = stepStats();
             r.maxSpeed = maxSpeed_ = std::sqrt(double(st.maxSpeed2));
             r.maxAcceleration = maxAcc_ = std::sqrt(double(st.maxAcc2));
@@ -401,6 +406,7 @@ private:
             type[i] = ps.type[i];
             id[i] = ps.id[i];
         }
+        nBoundary_ = std::size_t(std::count(type.begin(), type.end(), boundaryType));
         allocate(std::size_t(n_));
         thrust::copy(x.begin(), x.end(), x_.begin());
         thrust::copy(v.begin(), v.end(), v_.begin());
@@ -426,6 +432,9 @@ private:
 
     thrust::counting_iterator<int> first() const { return thrust::counting_iterator<int>(0); }
     thrust::counting_iterator<int> last() const { return thrust::counting_iterator<int>(n_); }
+    /// The fluid particles are [0, nFluid()) after every reorder (cellKeyOf).
+    int nFluid() const { return n_ - int(nBoundary_); }
+    thrust::counting_iterator<int> fluidEnd() const { return thrust::counting_iterator<int>(nFluid()); }
 
     template <class T> static T* raw(Vec<T>& v) { return thrust::raw_pointer_cast(v.data()); }
 
@@ -451,7 +460,7 @@ private:
 
     NeighbourView neighbours() { return NeighbourView{width_, raw(list_)}; }
 
-    /// Hash, radix sort by cell key (fluid before boundary within a cell), reorder the
+    /// Hash, radix sort by cell key (all fluid, then all boundary, each by cell), reorder the
     /// particle arrays (gather into scratch and swap: no allocation), drop what is due to go
     /// (with pendingRemoval_), and the table of where each cell key starts. Returns the
     /// number removed. Due to go: the particles outside the domain and, with inWallRemoval,
@@ -568,12 +577,11 @@ private:
             deltaDt_ = dt;
         }
         thrust::fill(pol, p_.begin(), p_.begin() + n_, 0.f);
-        thrust::fill(pol, aPressure_.begin(), aPressure_.begin() + n_, Real4{0, 0, 0, 0});
         const float eta = float(s_.maxDensityError);
         int iter = 0;
         float maxErr = 0;
-        // x*, v* with F^p = 0; later predictions are fused into the pressure-force pass.
-        thrust::for_each(pol, first(), last(), PredictPosition{view(), grid_, float(dt)});
+        // x*, v* with F^p = 0 came out of the non-pressure pass; the later predictions come
+        // out of the pressure-force pass.
         bool more = true;
         while (more)
         {
@@ -582,8 +590,8 @@ private:
             // The one device-to-host copy of an iteration, the largest density error, is
             // queued before the pressure-force pass and read while that pass runs. The pass
             // predicts x* for a next iteration in any case (unused after the last one).
-            errMax_.start(raw(err_), n_);
-            thrust::for_each(pol, first(), last(),
+            errMax_.start(raw(err_), nFluid());
+            thrust::for_each(pol, first(), fluidEnd(),
                              ComputePressureAcceleration{view(), neighbours(), grid_, k_, float(dt)});
             maxErr = errMax_.value();
             ++iter;
@@ -599,10 +607,11 @@ private:
         auto pol = Backend::policy();
         const float B = float(s_.rho0 * c0_ * c0_ / s_.gamma);
         thrust::for_each(pol, first(), last(), TaitPressure{view(), float(s_.rho0), B, float(s_.gamma)});
-        r.maxDensityError = thrust::reduce(pol, err_.begin(), err_.begin() + n_, 0.f, thrust::maximum<float>());
+        r.maxDensityError =
+            thrust::reduce(pol, err_.begin(), err_.begin() + nFluid(), 0.f, thrust::maximum<float>());
         r.converged = true;
         r.iterations = 0;
-        thrust::for_each(pol, first(), last(), ComputePressureAcceleration{view(), neighbours(), grid_, k_});
+        thrust::for_each(pol, first(), fluidEnd(), ComputePressureAcceleration{view(), neighbours(), grid_, k_});
     }
 
     StepStats stepStats()

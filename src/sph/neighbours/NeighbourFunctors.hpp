@@ -7,12 +7,14 @@
 
 namespace pcisph {
 
-/// Sort key of a particle: 2 x cell hash, plus 1 for a boundary particle, so that within
-/// each cell the fluid particles come first. A boundary particle, which only looks for fluid
-/// neighbours, then scans just the fluid part of each cell.
-PCISPH_HD inline unsigned cellKeyOf(unsigned cellHash, bool boundary)
+/// Sort key of a particle: its cell hash for a fluid particle, totalCells + the hash for a
+/// boundary particle. All fluid particles sort before all boundary particles, each part by
+/// cell: the passes that only fluid particles need (forces, integration) run over the first
+/// fluid-count particles, in warps without boundary particles, and the boundary particles
+/// of a row of cells are one range too.
+PCISPH_HD inline unsigned cellKeyOf(unsigned cellHash, bool boundary, unsigned totalCells)
 {
-    return 2u * cellHash + (boundary ? 1u : 0u);
+    return boundary ? totalCells + cellHash : cellHash;
 }
 
 /// key_i = the cell key of x_i, index_i = i; removedCell for a particle outside the domain
@@ -44,7 +46,7 @@ struct ComputeCellKey
             return;
         }
         key[i] = cellKeyOf(grid.hash(grid.coord(xi.x, 0), grid.coord(xi.y, 1), grid.coord(xi.z, 2)),
-                           type[i] != fluidType);
+                           type[i] != fluidType, unsigned(grid.totalCells()));
     }
 };
 
@@ -68,9 +70,10 @@ struct MarkKeyBegins
 /// The neighbours j != i with |x_ij| < 2h, in the 3^D cells around particle i. Boundary
 /// particles skip boundary neighbours (their base density covers them) unless
 /// allBoundaryNeighbours is set (for the base density itself). The cells of a row along x
-/// are consecutive hashes, so a fluid particle scans each row of three cells as one range
-/// of the sorted particles. A list that would overflow keeps counting: slot 0 then holds
-/// the true count, larger than width - 1, and the caller regrows the list.
+/// are consecutive hashes, so the fluid of a row of three cells is one range of the sorted
+/// particles and its boundary particles another (cellKeyOf). A list that would overflow
+/// keeps counting: slot 0 then holds the true count, larger than width - 1, and the caller
+/// regrows the list.
 /// With density.rho set, the same pass also sums the density at the current positions
 /// (paper eq. 2), rho_i = sum_j m W_ij, self included for fluid particles and the base
 /// density for boundary particles (§5.4), over the neighbours it finds, in the list's order,
@@ -101,6 +104,11 @@ struct BuildNeighbourList
 
     PCISPH_HD void operator()(int i) const
     {
+        withKernelType(density.kernel.type, [&](auto kernelType) { build<decltype(kernelType)::type>(i); });
+    }
+
+    template <KernelType K> PCISPH_HD void build(int i) const
+    {
         const Real4* __restrict__ xs = x;
         const int* __restrict__ begin = keyBegin;
         int* __restrict__ list = nb.list + nb.base(i);
@@ -117,7 +125,8 @@ struct BuildNeighbourList
         const bool withDensity = density.rho != nullptr;
         float sumW = 0.f, sumWall = 0.f;
         const bool fluid = type[i] == fluidType;
-        auto scan = [&](int jBegin, int jEnd) {
+        // wall: the range holds boundary particles (cellKeyOf), whose W goes to rhoWall too.
+        auto scan = [&](int jBegin, int jEnd, bool wall) {
             for (int j = jBegin; j < jEnd; ++j)
             {
                 if (j == i) continue;
@@ -129,12 +138,18 @@ struct BuildNeighbourList
                     if (count <= capacity) list[count * NeighbourView::tile] = j;
                     if (withDensity)
                     {
-                        const float w = density.kernel.W(sqrtf(r2));
+                        const float w = density.kernel.W<K>(sqrtf(r2));
                         sumW += w;
-                        if (fluid && type[j] != fluidType) sumWall += w;
+                        if (wall) sumWall += w;
                     }
                 }
             }
+        };
+        // Cells hLo..hHi of one row (consecutive hashes): their fluid, then their boundary.
+        const unsigned T = unsigned(grid.totalCells());
+        auto scanRow = [&](unsigned hLo, unsigned hHi) {
+            scan(begin[hLo], begin[hHi + 1], false);
+            if (!fluidOnly) scan(begin[T + hLo], begin[T + hHi + 1], fluid);
         };
         for (int oz = -zRange; oz <= zRange; ++oz)
         {
@@ -144,22 +159,17 @@ struct BuildNeighbourList
             {
                 const int cy = grid.neighbourCoord(c[1], oy, 1);
                 if (cy < 0) continue;
-                if (fluidOnly || rowWraps)
+                if (rowWraps)
                 {
-                    // Cell by cell: the fluid part of each cell, or a wrapping row.
+                    // Cell by cell: the row wraps around the periodic x axis.
                     for (int ox = -1; ox <= 1; ++ox)
                     {
-                        const int cx = grid.neighbourCoord(c[0], ox, 0);
-                        if (cx < 0) continue;
-                        const unsigned k = cellKeyOf(grid.hash(cx, cy, cz), false);
-                        scan(begin[k], begin[k + (fluidOnly ? 1 : 2)]);
+                        const unsigned h = grid.hash(grid.neighbourCoord(c[0], ox, 0), cy, cz);
+                        scanRow(h, h);
                     }
                 }
                 else
-                {
-                    scan(begin[cellKeyOf(grid.hash(xLo, cy, cz), false)],
-                         begin[cellKeyOf(grid.hash(xHi, cy, cz), false) + 2]);
-                }
+                    scanRow(grid.hash(xLo, cy, cz), grid.hash(xHi, cy, cz));
             }
         }
         list[0] = count;

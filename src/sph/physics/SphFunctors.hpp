@@ -15,14 +15,18 @@ PCISPH_HD inline float densitySum(int i, const Real4* __restrict__ P, const Neig
     const int* __restrict__ list = nb.list + nb.base(i);
     const Real4 Pi = P[i];
     const int count = list[0];
-    float sum = 0.f;
-    PCISPH_UNROLL_NEIGHBOURS
-    for (int s = 1; s <= count; ++s)
-    {
-        const int j = list[s * NeighbourView::tile];
-        const Real4 d = grid.separation(Pi, P[j]);
-        sum += k.kernel.W(sqrtf(dot(d, d)));
-    }
+    const float sum = withKernelType(k.kernel.type, [&](auto kernelType) {
+        constexpr KernelType K = decltype(kernelType)::type;
+        float w = 0.f;
+        PCISPH_UNROLL_NEIGHBOURS
+        for (int s = 1; s <= count; ++s)
+        {
+            const int j = list[s * NeighbourView::tile];
+            const Real4 d = grid.separation(Pi, P[j]);
+            w += k.kernel.W<K>(sqrtf(dot(d, d)));
+        }
+        return w;
+    });
     return base + k.m * sum;
 }
 
@@ -59,12 +63,15 @@ struct ComputeBoundaryBaseDensity
 
 /// a_i^{v,g}: viscosity (Morris laminar or Monaghan artificial), gravity and body force, for
 /// fluid particles; zero for boundary particles. Boundary velocities are zero (no slip).
+/// With predictDt > 0 it also makes PCISPH's first prediction of a fluid particle i,
+/// v*_i = v_i + dt a^{v,g}_i, x*_i = x_i + dt v*_i (F^p = 0 before the first iteration).
 struct ComputeNonPressureAcceleration
 {
     ParticleView pv;
     NeighbourView nb;
     CellGrid grid;
     SphConstants k;
+    float predictDt = 0.f;
 
     PCISPH_HD void operator()(int i) const
     {
@@ -81,7 +88,9 @@ struct ComputeNonPressureAcceleration
         {
             const int* __restrict__ list = nb.list + nb.base(i);
             const int count = list[0];
-            Real4 visc{0, 0, 0, 0};
+            const Real4 visc = withKernelType(k.kernel.type, [&](auto kernelType) {
+            constexpr KernelType K = decltype(kernelType)::type;
+            Real4 sum{0, 0, 0, 0};
             PCISPH_UNROLL_NEIGHBOURS
             for (int s = 1; s <= count; ++s)
             {
@@ -92,7 +101,7 @@ struct ComputeNonPressureAcceleration
                 const float r = sqrtf(r2);
                 // dW/dr <= 0 keeps every pair dissipative (the Liu quartic's gradient turns
                 // positive for r > 1.8h, where it is tiny).
-                const float dW = fminf(k.kernel.dWdr(r), 0.f);
+                const float dW = fminf(k.kernel.dWdr<K>(r), 0.f);
                 const Real4 vj = v[j];
                 const Real4 vij = vi - vj;
                 if (k.viscosity == ViscosityModel::laminar)
@@ -101,7 +110,7 @@ struct ComputeNonPressureAcceleration
                     // mu = rho nu, so (mu_i + mu_j)/(rho_i rho_j) = nu (1/rho_i + 1/rho_j);
                     // r_ij . gradW = dW/dr r <= 0, so it always dissipates.
                     const float c = k.m * k.nu * (vi.w + vj.w) * (dW * r) / (r2 + k.eta2);
-                    visc += c * vij;
+                    sum += c * vij;
                 }
                 else
                 {
@@ -114,34 +123,16 @@ struct ComputeNonPressureAcceleration
                         // rho_ij = (rho_i + rho_j) / 2, from 1/rho_i and 1/rho_j
                         const float rhoij = 0.5f * (vi.w + vj.w) / (vi.w * vj.w);
                         const float Pi = -k.alpha * k.c0 * mu / rhoij;
-                        visc += (-k.m * Pi * dW / r) * d;
+                        sum += (-k.m * Pi * dW / r) * d;
                     }
                 }
             }
+            return sum;
+            });
             a += visc;
         }
         pv.aOther[i] = a;
-    }
-};
-
-/// PCISPH prediction: v*_i = v_i + dt (a^{v,g}_i + F^p_i/m), x*_i = x_i + dt v*_i (fluid);
-/// boundary particles stay where they are.
-struct PredictPosition
-{
-    ParticleView pv;
-    CellGrid grid;
-    float dt;
-
-    PCISPH_HD void operator()(int i) const
-    {
-        const Real4 xi = pv.x[i];
-        if (pv.type[i] != fluidType)
-        {
-            pv.xPred[i] = xi;
-            return;
-        }
-        const Real4 vStar = pv.v[i] + dt * (pv.aOther[i] + pv.aPressure[i]);
-        pv.xPred[i] = xi + dt * vStar;
+        if (predictDt > 0.f) pv.xPred[i] = xi + predictDt * (vi + predictDt * a);
     }
 };
 
@@ -224,7 +215,9 @@ struct ComputePressureAcceleration
         // (p_i + p_j) / (rho_i rho_j) = (p_i / rho_i) (1 / rho_j) + (p_j / rho_j) (1 / rho_i)
         const int* __restrict__ list = nb.list + nb.base(i);
         const int count = list[0];
-        Real4 a{0, 0, 0, 0};
+        const Real4 a = withKernelType(k.kernel.type, [&](auto kernelType) {
+        constexpr KernelType K = decltype(kernelType)::type;
+        Real4 sum{0, 0, 0, 0};
         PCISPH_UNROLL_NEIGHBOURS
         for (int s = 1; s <= count; ++s)
         {
@@ -235,9 +228,11 @@ struct ComputePressureAcceleration
             const float r = sqrtf(r2);
             const PressureTerm tj = pt[j];
             const float c = -k.m * (ti.pOverRho * tj.invRho + tj.pOverRho * ti.invRho) *
-                            k.kernel.dWdr(r) / r;
-            a += c * d;
+                            k.kernel.dWdr<K>(r) / r;
+            sum += c * d;
         }
+        return sum;
+        });
         pv.aPressure[i] = a;
         if (predictDt > 0.f)
         {
