@@ -37,6 +37,30 @@ struct UnionFind
 
 Vec3 normalised(Vec3 v) { return v / norm(v); }
 
+/// Particles near a line: s along it and the squared distance from it, m and m2.
+struct OnLine
+{
+    double s, across2;
+    bool operator<(const OnLine& o) const { return s < o.s; }
+};
+
+/// sum_j W(|x - x_j|) over the particles of `near` (sorted by s) within the support of the
+/// point at s on the line. Points come in increasing s: `first` is the first particle
+/// not yet left behind, kept between calls.
+double kernelSumOnLine(const std::vector<OnLine>& near, std::size_t& first, double s, double support,
+                       const SmoothingKernel& kernel)
+{
+    while (first < near.size() && near[first].s < s - support) ++first;
+    const double support2 = support * support;
+    double sum = 0;
+    for (std::size_t j = first; j < near.size() && near[j].s <= s + support; ++j) {
+        const double ds = s - near[j].s;
+        const double r2 = near[j].across2 + ds * ds;
+        if (r2 <= support2) sum += kernel.W(float(std::sqrt(r2)));
+    }
+    return sum;
+}
+
 } // namespace
 
 ParticleSampler::ParticleSampler(const ParticleSet& particles, const SampleContext& context,
@@ -162,15 +186,35 @@ InterfaceHeight ParticleSampler::interfaceHeight(Vec3 location, Vec3 up) const
         // the float positions put the first layer a hair above.
         if (s <= 0.25 * dp) start = std::max(start, s);
     });
-    // The top of the water near the line: nothing is integrated above it.
+    // The top of the water near the line: nothing is integrated above it. The particles
+    // within 2h of the line, sorted along it, are all the liquid fraction reads: each point
+    // of the integral then visits the few within 2h of it along the line.
     double top = -std::numeric_limits<double>::infinity();
+    std::vector<OnLine> fluidNear, boundaryNear;
     fluid_.forEachInCellsOf(columnBox(location, up, support_), [&](std::size_t j) {
         double s;
-        if (alongAndAcross(j, s) > support_) return;
+        const double across = alongAndAcross(j, s);
+        if (across > support_) return;
         lowest = std::min(lowest, s);
         top = std::max(top, s);
+        fluidNear.push_back({s, across * across});
     });
     top += support_;
+    boundary_.forEachInCellsOf(columnBox(location, up, support_), [&](std::size_t b) {
+        double s;
+        const double across = alongAndAcross(b, s);
+        if (across <= support_) boundaryNear.push_back({s, across * across});
+    });
+    std::sort(fluidNear.begin(), fluidNear.end());
+    std::sort(boundaryNear.begin(), boundaryNear.end());
+    std::size_t fluidFirst = 0, boundaryFirst = 0;
+    // liquidFraction(location + s up), from the particles near the line.
+    auto fractionAt = [&](double s) {
+        const double fluidW = kernelSumOnLine(fluidNear, fluidFirst, s, support_, kernel_);
+        const double boundaryW = kernelSumOnLine(boundaryNear, boundaryFirst, s, support_, kernel_);
+        const double free = std::max(1.0 - cellVolume_ * boundaryW, minFreeFraction);
+        return std::min(1.0, cellVolume_ * fluidW / free);
+    };
 
     InterfaceHeight result;
     if (std::isfinite(start))
@@ -184,9 +228,9 @@ InterfaceHeight ParticleSampler::interfaceHeight(Vec3 location, Vec3 up) const
     if (top > start) {
         const long n = std::max(1L, long(std::ceil((top - start) / (0.25 * dp))));
         const double ds = (top - start) / double(n);
-        double previous = liquidFraction(location + start * up);
+        double previous = fractionAt(start);
         for (long i = 1; i <= n; ++i) {
-            const double next = liquidFraction(location + (start + double(i) * ds) * up);
+            const double next = fractionAt(start + double(i) * ds);
             hB += 0.5 * (previous + next) * ds;
             previous = next;
         }
