@@ -3,21 +3,45 @@
 #pragma once
 
 #include <chrono>
+#include <cstddef>
 #include <string>
 
 #include <omp.h>
 #include <thrust/functional.h>
+#include <thrust/iterator/counting_iterator.h>
 #include <thrust/reduce.h>
 #include <thrust/system/omp/execution_policy.h>
 #include <thrust/system/omp/vector.h>
 
 namespace pcisph {
 
+/// Thrust's OpenMP system, except that for_each hands out the particles in chunks to the
+/// threads as they free up. The fluid particles, with many more neighbours than the
+/// boundary ones, come first in the arrays (cellKeyOf), so the even static split of
+/// Thrust's own for_each would leave one thread with most of the work of a pass over all
+/// particles. Every other algorithm is Thrust's OpenMP one.
+struct OmpPolicy : thrust::system::omp::execution_policy<OmpPolicy>
+{
+};
+
+/// The passes over particles i in [first, last), found by Thrust for OmpPolicy (argument-
+/// dependent lookup, as for a custom system); for_each over other iterators (inside other
+/// algorithms) stays Thrust's.
+template <class Function>
+thrust::counting_iterator<int> for_each(OmpPolicy, thrust::counting_iterator<int> first,
+                                        thrust::counting_iterator<int> last, Function f)
+{
+    const int begin = *first, end = *last;
+#pragma omp parallel for schedule(dynamic, 512)
+    for (int i = begin; i < end; ++i) f(i);
+    return last;
+}
+
 struct OmpBackend
 {
     template <class T> using Vector = thrust::omp::vector<T>;
 
-    static auto policy() { return thrust::omp::par; }
+    static OmpPolicy policy() { return OmpPolicy{}; }
     static void synchronize() {}
     /// Errors on the CPU are exceptions already: nothing to check after a phase.
     static void checkPhase(const char*) {}

@@ -68,16 +68,23 @@ struct CellGrid
         return false;
     }
 
-    /// x_i - x_j with the minimum-image convention on periodic axes. Without branches (on a
-    /// non-periodic axis invPeriod is 0, so nothing is subtracted): it sits in every
-    /// neighbour loop, where a branch would keep the next neighbours' loads from being
-    /// issued early.
+    /// x_i - x_j with the minimum-image convention on periodic axes. On the GPU without
+    /// branches (on a non-periodic axis invPeriod is 0, so nothing is subtracted): it sits
+    /// in every neighbour loop, where a branch would keep the next neighbours' loads from
+    /// being issued early. On the CPU rintf is a library call (x86-64 without SSE4.1), so
+    /// only periodic axes pay for it.
     PCISPH_HD Real4 separation(Real4 xi, Real4 xj) const
     {
         Real4 d = xi - xj;
+#if defined(__CUDA_ARCH__)
         d.x -= extent[0] * rintf(d.x * invPeriod[0]);
         d.y -= extent[1] * rintf(d.y * invPeriod[1]);
         d.z -= extent[2] * rintf(d.z * invPeriod[2]);
+#else
+        if (periodic[0]) d.x -= extent[0] * rintf(d.x * invPeriod[0]);
+        if (periodic[1]) d.y -= extent[1] * rintf(d.y * invPeriod[1]);
+        if (periodic[2]) d.z -= extent[2] * rintf(d.z * invPeriod[2]);
+#endif
         return d;
     }
 
