@@ -103,7 +103,7 @@ struct SmoothingKernel
         }
     }
 
-    /// W(r) of the kernel T (== type): for loops that chose T beforehand (withKernelType).
+    /// W(r) of the kernel T (== type): for loops that chose T beforehand (withLoopTraits).
     template <KernelType T> PCISPH_HD float W(float r) const
     {
         const float q = r * invH;
@@ -150,18 +150,5 @@ template <KernelType T> struct KernelTag
 {
     static constexpr KernelType type = T;
 };
-
-/// f(KernelTag<t>{}): a neighbour loop inside f evaluates W<T> with T known at compile time,
-/// so the kernel is chosen once per particle rather than once per neighbour, and the loads
-/// of the next neighbours can be issued across the evaluation of this one.
-template <class F> PCISPH_HD auto withKernelType(KernelType t, F&& f)
-{
-    switch (t)
-    {
-    case KernelType::cubicSpline: return f(KernelTag<KernelType::cubicSpline>{});
-    case KernelType::WendlandC2: return f(KernelTag<KernelType::WendlandC2>{});
-    default: return f(KernelTag<KernelType::LiuQuartic>{});
-    }
-}
 
 } // namespace pcisph

@@ -68,13 +68,23 @@ struct CellGrid
         return false;
     }
 
-    /// x_i - x_j with the minimum-image convention on periodic axes. On the GPU without
-    /// branches (on a non-periodic axis invPeriod is 0, so nothing is subtracted): it sits
-    /// in every neighbour loop, where a branch would keep the next neighbours' loads from
-    /// being issued early. On the CPU rintf is a library call (x86-64 without SSE4.1), so
-    /// only periodic axes pay for it.
+    /// Whether any axis is periodic.
+    PCISPH_HD bool anyPeriodic() const { return periodic[0] || periodic[1] || periodic[2]; }
+
+    /// x_i - x_j with the minimum-image convention on periodic axes.
     PCISPH_HD Real4 separation(Real4 xi, Real4 xj) const
     {
+        return anyPeriodic() ? separation<true>(xi, xj) : xi - xj;
+    }
+
+    /// separation() for a neighbour loop that knows whether anyPeriodic() (withLoopTraits):
+    /// without periodic axes it is a difference. With them, on the GPU without branches (on
+    /// a non-periodic axis invPeriod is 0, so nothing is subtracted), as a branch in the
+    /// loop would keep the next neighbours' loads from being issued early; on the CPU rintf
+    /// is a library call (x86-64 without SSE4.1), so only periodic axes pay for it.
+    template <bool Periodic> PCISPH_HD Real4 separation(Real4 xi, Real4 xj) const
+    {
+        if constexpr (!Periodic) return xi - xj;
         Real4 d = xi - xj;
 #if defined(__CUDA_ARCH__)
         d.x -= extent[0] * rintf(d.x * invPeriod[0]);

@@ -104,10 +104,10 @@ struct BuildNeighbourList
 
     PCISPH_HD void operator()(int i) const
     {
-        withKernelType(density.kernel.type, [&](auto kernelType) { build<decltype(kernelType)::type>(i); });
+        withLoopTraits(density.kernel.type, grid.anyPeriodic(), [&](auto loop) { build<decltype(loop)>(i); });
     }
 
-    template <KernelType K> PCISPH_HD void build(int i) const
+    template <class L> PCISPH_HD void build(int i) const
     {
         const Real4* __restrict__ xs = x;
         const int* __restrict__ begin = keyBegin;
@@ -130,7 +130,7 @@ struct BuildNeighbourList
             for (int j = jBegin; j < jEnd; ++j)
             {
                 if (j == i) continue;
-                const Real4 d = grid.separation(xi, xs[j]);
+                const Real4 d = grid.separation<L::periodic>(xi, xs[j]);
                 const float r2 = dot(d, d);
                 if (r2 < support2)
                 {
@@ -138,7 +138,7 @@ struct BuildNeighbourList
                     if (count <= capacity) list[count * NeighbourView::tile] = j;
                     if (withDensity)
                     {
-                        const float w = density.kernel.W<K>(sqrtf(r2));
+                        const float w = density.kernel.W<L::kernel>(sqrtf(r2));
                         sumW += w;
                         if (wall) sumWall += w;
                     }

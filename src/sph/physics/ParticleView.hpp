@@ -93,6 +93,32 @@ struct SphConstants
     float inWallDensity = 0;
 };
 
+/// What a neighbour loop is compiled for: the smoothing kernel and whether an axis is
+/// periodic (CellGrid::separation).
+template <KernelType K, bool Periodic> struct LoopTraits
+{
+    static constexpr KernelType kernel = K;
+    static constexpr bool periodic = Periodic;
+};
+
+/// f(LoopTraits<kernel, periodic>{}): a neighbour loop inside f evaluates W<kernel> and
+/// separation<periodic> known at compile time, so both are chosen once per particle rather
+/// than once per neighbour (no branch in the loop to keep the next neighbours' loads from
+/// being issued early), and the minimum image costs nothing without periodic axes.
+template <class F> PCISPH_HD auto withLoopTraits(KernelType kernel, bool periodic, F&& f)
+{
+    auto with = [&](auto kernelTag) {
+        constexpr KernelType K = decltype(kernelTag)::type;
+        return periodic ? f(LoopTraits<K, true>{}) : f(LoopTraits<K, false>{});
+    };
+    switch (kernel)
+    {
+    case KernelType::cubicSpline: return with(KernelTag<KernelType::cubicSpline>{});
+    case KernelType::WendlandC2: return with(KernelTag<KernelType::WendlandC2>{});
+    default: return with(KernelTag<KernelType::LiuQuartic>{});
+    }
+}
+
 /// The boundary-only density, as a share of rho0, that puts a fluid particle inside a wall.
 /// On the lattice (first wall layer on the surface, fluid one dp off it) it is 0.19 for the
 /// fluid next to a flat wall, 0.35 at an edge and 0.49 in a corner, and 0.79 for a particle

@@ -15,15 +15,15 @@ PCISPH_HD inline float densitySum(int i, const Real4* __restrict__ P, const Neig
     const int* __restrict__ list = nb.list + nb.base(i);
     const Real4 Pi = P[i];
     const int count = list[0];
-    const float sum = withKernelType(k.kernel.type, [&](auto kernelType) {
-        constexpr KernelType K = decltype(kernelType)::type;
+    const float sum = withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
+        using L = decltype(loop);
         float w = 0.f;
         PCISPH_UNROLL_NEIGHBOURS
         for (int s = 1; s <= count; ++s)
         {
             const int j = list[s * NeighbourView::tile];
-            const Real4 d = grid.separation(Pi, P[j]);
-            w += k.kernel.W<K>(sqrtf(dot(d, d)));
+            const Real4 d = grid.separation<L::periodic>(Pi, P[j]);
+            w += k.kernel.W<L::kernel>(sqrtf(dot(d, d)));
         }
         return w;
     });
@@ -88,20 +88,20 @@ struct ComputeNonPressureAcceleration
         {
             const int* __restrict__ list = nb.list + nb.base(i);
             const int count = list[0];
-            const Real4 visc = withKernelType(k.kernel.type, [&](auto kernelType) {
-            constexpr KernelType K = decltype(kernelType)::type;
+            const Real4 visc = withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
+            using L = decltype(loop);
             Real4 sum{0, 0, 0, 0};
             PCISPH_UNROLL_NEIGHBOURS
             for (int s = 1; s <= count; ++s)
             {
                 const int j = list[s * NeighbourView::tile];
-                const Real4 d = grid.separation(xi, x[j]);
+                const Real4 d = grid.separation<L::periodic>(xi, x[j]);
                 const float r2 = dot(d, d);
                 if (r2 <= 0.f) continue;
                 const float r = sqrtf(r2);
                 // dW/dr <= 0 keeps every pair dissipative (the Liu quartic's gradient turns
                 // positive for r > 1.8h, where it is tiny).
-                const float dW = fminf(k.kernel.dWdr<K>(r), 0.f);
+                const float dW = fminf(k.kernel.dWdr<L::kernel>(r), 0.f);
                 const Real4 vj = v[j];
                 const Real4 vij = vi - vj;
                 if (k.viscosity == ViscosityModel::laminar)
@@ -215,20 +215,20 @@ struct ComputePressureAcceleration
         // (p_i + p_j) / (rho_i rho_j) = (p_i / rho_i) (1 / rho_j) + (p_j / rho_j) (1 / rho_i)
         const int* __restrict__ list = nb.list + nb.base(i);
         const int count = list[0];
-        const Real4 a = withKernelType(k.kernel.type, [&](auto kernelType) {
-        constexpr KernelType K = decltype(kernelType)::type;
+        const Real4 a = withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
+        using L = decltype(loop);
         Real4 sum{0, 0, 0, 0};
         PCISPH_UNROLL_NEIGHBOURS
         for (int s = 1; s <= count; ++s)
         {
             const int j = list[s * NeighbourView::tile];
-            const Real4 d = grid.separation(xi, x[j]);
+            const Real4 d = grid.separation<L::periodic>(xi, x[j]);
             const float r2 = dot(d, d);
             if (r2 <= 0.f) continue;
             const float r = sqrtf(r2);
             const PressureTerm tj = pt[j];
             const float c = -k.m * (ti.pOverRho * tj.invRho + tj.pOverRho * ti.invRho) *
-                            k.kernel.dWdr<K>(r) / r;
+                            k.kernel.dWdr<L::kernel>(r) / r;
             sum += c * d;
         }
         return sum;
