@@ -45,6 +45,11 @@ struct SphSettings
     /// Mass calibration: "lattice" (interior lattice particle has rho0) or "volume"
     /// (m = rho0 dp^D).
     std::string massCalibration = "lattice";
+    /// "kernel": the pressure force with the kernel's gradient (paper eq. 1);
+    /// "ThomasCouchman": its magnitude held at its peak inside the peak's radius (Thomas &
+    /// Couchman 1992), so that two particles pushed close together repel instead of
+    /// sticking (the gradient of a bell-shaped kernel vanishes at r = 0).
+    std::string pressureGradient = "kernel";
 
     std::array<bool, 3> periodic{false, false, false};
     /// Domain: particles outside are removed. Defaults to the bounding box of the initial

@@ -220,6 +220,7 @@ inline SphConstants makeConstants(const SphSettings& s, double m, double c0,
     k.eta2 = float(0.01 * s.h() * s.h());
     k.W0 = k.kernel.W(0.f);
     k.inWallDensity = inWallShare * k.rho0;
+    k.pressureGradientRadius = s.pressureGradient == "ThomasCouchman" ? k.kernel.gradientPeakRadius() : 0.f;
     const Vec3 acc = s.g + s.bodyForce;
     k.bodyAcc = makeReal4(float(acc.x), float(acc.y), s.dimension == 3 ? float(acc.z) : 0.f);
     k.viscosity = s.viscosity == "laminar"      ? ViscosityModel::laminar

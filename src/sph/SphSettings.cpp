@@ -32,8 +32,9 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
     // ---- system/sphSchemes
     {
         const Dictionary d = readRequired(caseDir, "system/sphSchemes");
-        d.checkKeywords({"kernel", "hByDp", "viscosity", "artificialCoeffs", "massCalibration"});
+        d.checkKeywords({"kernel", "hByDp", "viscosity", "artificialCoeffs", "massCalibration", "pressureGradient"});
         s.kernel = d.getWordOrDefault("kernel", {"LiuQuartic", "cubicSpline", "WendlandC2"}, s.kernel);
+        s.pressureGradient = d.getWordOrDefault("pressureGradient", {"kernel", "ThomasCouchman"}, s.pressureGradient);
         s.hByDp = d.getInRangeOrDefault<double>("hByDp", 0.5, 3.0, s.hByDp);
         s.viscosity = d.getWordOrDefault("viscosity", {"laminar", "artificial", "none"}, s.viscosity);
         if (d.found("artificialCoeffs"))

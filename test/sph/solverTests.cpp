@@ -535,3 +535,44 @@ BOOST_AUTO_TEST_CASE(aFluidParticleCrowdedAgainstAWallStays)
     for (auto id : out.id) kept |= id == crowdedId;
     BOOST_TEST(kept);
 }
+
+// Two fluid particles pushed 0.05 dp apart inside a resting tank: the gradient of a bell-
+// shaped kernel vanishes at r = 0, so with the kernel's own gradient the pair barely repels
+// and keeps the +20% density of a doubled particle (the self term m W(0) twice); with
+// pressureGradient ThomasCouchman the gradient is held at its peak inside r = 0.63 h and
+// pushes the pair apart within a few steps.
+BOOST_AUTO_TEST_CASE(aCloselyPairedParticleSeparatesWithThomasCouchman)
+{
+    const double dp = 0.01;
+    double separation[2] = {0, 0};
+    for (int variant = 0; variant < 2; ++variant)
+    {
+        SphSettings s = testSettings(2, dp);
+        s.pressureGradient = variant == 0 ? "kernel" : "ThomasCouchman";
+        ParticleSet ps = tank2D(dp, 20, 20);
+        // particle (10, 10) of the fluid lattice next to (11, 10)
+        std::size_t a = 0, b = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+        {
+            if (!ps.isFluid(i)) continue;
+            if (std::abs(ps.x[i] - 10 * dp) < 1e-6 && std::abs(ps.y[i] - 10 * dp) < 1e-6) a = i;
+            if (std::abs(ps.x[i] - 11 * dp) < 1e-6 && std::abs(ps.y[i] - 10 * dp) < 1e-6) b = i;
+        }
+        BOOST_REQUIRE(a != b);
+        ps.x[a] = float(ps.x[b] - 0.05 * dp);
+        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+        for (int step = 0; step < 30; ++step) BOOST_REQUIRE(solver->step(5e-4).finite);
+        ParticleSet out;
+        solver->download(out);
+        Vec3 xa, xb;
+        for (std::size_t i = 0; i < out.size(); ++i)
+        {
+            if (out.id[i] == ps.id[a]) xa = out.position(i);
+            if (out.id[i] == ps.id[b]) xb = out.position(i);
+        }
+        separation[variant] = norm(xa - xb) / dp;
+        BOOST_TEST_MESSAGE(s.pressureGradient << ": the pair is " << separation[variant] << " dp apart after 30 steps");
+    }
+    BOOST_TEST(separation[1] > 0.5);
+    BOOST_TEST(separation[1] > 2 * separation[0]);
+}

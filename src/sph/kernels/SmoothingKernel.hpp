@@ -81,6 +81,18 @@ struct SmoothingKernel
     /// The support radius 2h, m.
     PCISPH_HD float support() const { return 2.f * h; }
 
+    /// The radius where |dW/dr| peaks, m: q = (19 - sqrt(91)) / 15 = 0.631 for the Liu
+    /// quartic, 2/3 for the cubic spline, 1/2 for Wendland C2.
+    PCISPH_HD float gradientPeakRadius() const
+    {
+        switch (type)
+        {
+        case KernelType::cubicSpline: return h * (2.f / 3.f);
+        case KernelType::WendlandC2: return h * 0.5f;
+        default: return h * ((19.f - sqrtf(91.f)) / 15.f);
+        }
+    }
+
     /// W(r), 1/m^D; zero for r >= 2h.
     PCISPH_HD float W(float r) const
     {

@@ -91,6 +91,9 @@ struct SphConstants
     /// A fluid particle whose density from boundary particles alone reaches this is inside
     /// a wall (kg/m3; inWallShare rho0).
     float inWallDensity = 0;
+    /// The pressure force takes dW/dr at max(r, this): 0, or the radius of the gradient's
+    /// peak (pressureGradient ThomasCouchman), m.
+    float pressureGradientRadius = 0;
 };
 
 /// What a neighbour loop is compiled for: the smoothing kernel and whether an axis is

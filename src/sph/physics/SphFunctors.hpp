@@ -228,7 +228,7 @@ struct ComputePressureAcceleration
             const float r = sqrtf(r2);
             const PressureTerm tj = pt[j];
             const float c = -k.m * (ti.pOverRho * tj.invRho + tj.pOverRho * ti.invRho) *
-                            k.kernel.dWdr<L::kernel>(r) / r;
+                            k.kernel.dWdr<L::kernel>(fmaxf(r, k.pressureGradientRadius)) / r;
             sum += c * d;
         }
         return sum;
