@@ -104,18 +104,20 @@ AxisCoords boxAxisCoords(const BlockSpec& s, const Lattice& lat, const Region& r
             if (std::abs(c - x) < 0.5 * dp - tol) return false;
         return true;
     };
-    for (int side = 0; side < 2; ++side) {
-        if (!r.faces[2 * a + side]) continue;
-        const double face = side == 0 ? lo : hi;
-        const double into = (side == 0) == outside ? -1.0 : 1.0; // direction into the solid
-        for (int k = 0; k < r.layers; ++k) {
+    // Layer k of both faces before layer k + 1 of either: where the layers of two faces
+    // meet (an obstacle thinner than twice its layers, or one filled solid), each face
+    // keeps its surface layer and the deeper layers give way.
+    for (int k = 0; k < r.layers; ++k)
+        for (int side = 0; side < 2; ++side) {
+            if (!r.faces[2 * a + side]) continue;
+            const double face = side == 0 ? lo : hi;
+            const double into = (side == 0) == outside ? -1.0 : 1.0; // direction into the solid
             const double x = face + into * k * dp;
-            if (!outside && (x < lo - tol || x > hi + tol)) break;
-            if (!farFromAll(x)) continue; // a thin obstacle: the other face's layers are there
+            if (!outside && (x < lo - tol || x > hi + tol)) continue;
+            if (!farFromAll(x)) continue; // the other face's layers are there
             out.c.push_back(x);
             out.wall.push_back(true);
         }
-    }
     // Tangential lattice nodes: a node exactly dp/2 from a wall plane is left out too, so
     // that spacings stay within (dp/2, 3/2 dp].
     auto clearOfWalls = [&](double x) {
