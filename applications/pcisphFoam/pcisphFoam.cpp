@@ -114,11 +114,12 @@ void logStep(const TimeControl& runTime, const SphSettings& settings, const Part
              const StepReport& r, const std::string& notes)
 {
     std::cout << "Time = " << runTime.timeName() << "  deltaT = " << runTime.deltaT() << "  ";
-    if (settings.solver == "PCISPH")
-        std::cout << "PCISPH: iterations " << r.iterations << ", max density error "
-                  << percent(r.maxDensityError)
-                  << (r.converged ? "" : " (not converged; compression at the start " + percent(r.startDensityError) + ")");
-    else
+    if (settings.solver == "PCISPH") {
+        std::cout << "PCISPH: iterations " << r.iterations << ", max density error " << percent(r.maxDensityError);
+        if (!r.converged)
+            std::cout << " (not converged; compression at the start " << percent(r.startDensityError)
+                      << "; largest error: id " << r.worstId << " at " << r.worstPosition << ")";
+    } else
         std::cout << "WCSPH: max density error " << percent(r.maxDensityError);
     std::cout << "\n    particles " << solver.fluidCount() << " fluid, " << solver.boundaryCount()
               << " boundary";

@@ -75,6 +75,10 @@ struct StepReport
     /// shrink the next ones) instead.
     double startDensityError = 0;
     bool converged = true;         ///< maxDensityError <= settings.maxDensityError
+    /// When not converged: the fluid particle with the largest error of the last iteration,
+    /// and where it was at the start of the step (m).
+    std::int64_t worstId = -1;
+    Vec3 worstPosition;
     double maxSpeed = 0;           ///< m/s, fluid, after the step
     double maxAcceleration = 0;    ///< m/s2, fluid, total
     std::int64_t removedParticles = 0; ///< removed by this step: left the domain or entered a wall

@@ -600,6 +600,18 @@ private:
         r.iterations = iter;
         r.maxDensityError = maxErr;
         r.converged = maxErr <= eta;
+        if (!r.converged) worstParticle(r);
+    }
+
+    /// The fluid particle with the largest error of the last iteration (err_), with its
+    /// position at the start of the step: only for a step that did not converge.
+    void worstParticle(StepReport& r)
+    {
+        const auto it = thrust::max_element(Backend::policy(), err_.begin(), err_.begin() + nFluid());
+        const std::ptrdiff_t i = it - err_.begin();
+        const Real4 x = x_[std::size_t(i)];
+        r.worstId = id_[std::size_t(i)];
+        r.worstPosition = Vec3{x.x, x.y, s_.dimension == 3 ? x.z : 0.f};
     }
 
     void wcsphPressure(StepReport& r)

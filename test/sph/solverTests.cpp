@@ -540,7 +540,8 @@ BOOST_AUTO_TEST_CASE(aFluidParticleCrowdedAgainstAWallStays)
 // shaped kernel vanishes at r = 0, so with the kernel's own gradient the pair barely repels
 // and keeps the +20% density of a doubled particle (the self term m W(0) twice); with
 // pressureGradient ThomasCouchman the gradient is held at its peak inside r = 0.63 h and
-// pushes the pair apart within a few steps.
+// pushes the pair apart within a few steps. The first step does not converge and names a
+// particle of the pair as the one with the largest error.
 BOOST_AUTO_TEST_CASE(aCloselyPairedParticleSeparatesWithThomasCouchman)
 {
     const double dp = 0.01;
@@ -561,7 +562,13 @@ BOOST_AUTO_TEST_CASE(aCloselyPairedParticleSeparatesWithThomasCouchman)
         BOOST_REQUIRE(a != b);
         ps.x[a] = float(ps.x[b] - 0.05 * dp);
         auto solver = makeParticleSolver(backendUnderTest(), s, ps);
-        for (int step = 0; step < 30; ++step) BOOST_REQUIRE(solver->step(5e-4).finite);
+        // The doubled particle's +20% is more than the first step removes: it does not
+        // converge and names one of the pair, where it stands.
+        const StepReport first = solver->step(5e-4);
+        BOOST_TEST(!first.converged);
+        BOOST_TEST((first.worstId == ps.id[a] || first.worstId == ps.id[b]));
+        BOOST_TEST(norm(first.worstPosition - ps.position(b)) < 0.1 * dp);
+        for (int step = 1; step < 30; ++step) BOOST_REQUIRE(solver->step(5e-4).finite);
         ParticleSet out;
         solver->download(out);
         Vec3 xa, xb;
