@@ -141,6 +141,32 @@ AxisCoords boxAxisCoords(const BlockSpec& s, const Lattice& lat, const Region& r
     return sorted;
 }
 
+/// For an obstacle box (solid inside): empty when its layers fill it, else why it is a
+/// hollow shell and the layers that fill it. The layers of the two faces of one axis span
+/// the whole box across that axis, so one axis whose layers meet (less than 1.5 dp left
+/// between the deepest of each face) makes it solid. A fluid particle that gets into a
+/// hollow obstacle stays there, compressed, where neither the in-wall test (its boundary
+/// density is a flat wall's) nor any pressure gets it out.
+std::string hollowBoxNote(const BlockSpec& s, const Region& r, const BoxShape& box)
+{
+    if (r.solid != SolidSide::inside) return "";
+    double narrowest = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < s.dimension; ++a) {
+        if (!r.faces[2 * a] || !r.faces[2 * a + 1]) continue;
+        const double extent = box.max()[a] - box.min()[a];
+        if (extent - 2 * (r.layers - 1) * s.dp <= 1.5 * s.dp) return "";
+        narrowest = std::min(narrowest, extent);
+    }
+    if (!std::isfinite(narrowest)) return ""; // no axis closed on both sides
+    const int needed = int(std::ceil((narrowest / s.dp + 1) / 2));
+    std::ostringstream os;
+    os << "a hollow shell at dp = " << s.dp << " (" << r.layers << " layers a face leave "
+       << narrowest - 2 * (r.layers - 1) * s.dp
+       << " m between the deepest layers of opposite faces); fluid that gets inside stays there: layers "
+       << needed << " make it solid";
+    return os.str();
+}
+
 std::vector<Vec3> boxBoundary(const BlockSpec& s, const Lattice& lat, const Region& r,
                               const BoxShape& box)
 {
@@ -320,6 +346,11 @@ BlockResult generateParticles(const BlockSpec& s)
                         regionError(s, r, os.str());
                     }
         result.regions.push_back({r.name, r.role, pts.size(), r.shape->volume()});
+        if (const auto* box = dynamic_cast<const BoxShape*>(r.shape.get());
+            box && r.role == RegionRole::boundary) {
+            const std::string hollow = hollowBoxNote(s, r, *box);
+            if (!hollow.empty()) result.warnings.push_back("region '" + r.name + "': " + hollow);
+        }
         if (r.role == RegionRole::boundary && r.layers < 3)
             result.warnings.push_back("region '" + r.name + "': layers " +
                                       std::to_string(r.layers) +

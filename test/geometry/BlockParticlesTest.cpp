@@ -460,3 +460,33 @@ BOOST_AUTO_TEST_CASE(badRegionsNameRegionFileAndLine)
         BOOST_TEST(m.find("line 20") != std::string::npos, m);
     }
 }
+
+// An obstacle box whose layers do not meet is a hollow shell: blockParticles warns, with
+// the layers that fill it; with those, the box is solid (the interior lattice nodes all
+// carry boundary particles, the surface layers stay on every face) and it does not warn.
+BOOST_AUTO_TEST_CASE(aHollowObstacleBoxIsReported)
+{
+    for (int layers : {4, 9})
+    {
+        BlockSpec s = spec(3, 0.01);
+        Region box = boundary("obstacle", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{0.161, 0.2, 0.1}, 3),
+                              SolidSide::inside, layers);
+        box.faces = {true, true, true, true, false, true};
+        s.regions.push_back(box);
+        const BlockResult r = generateParticles(s);
+        bool hollow = false;
+        for (const std::string& w : r.warnings)
+            hollow |= w.find("region 'obstacle': a hollow shell") != std::string::npos &&
+                      w.find("layers 9 make it solid") != std::string::npos;
+        BOOST_TEST(hollow == (layers == 4));
+        const auto b = positions(r.particles, ParticleType::boundary);
+        std::size_t onFar = 0, deep = 0;
+        for (const Vec3& p : b)
+        {
+            onFar += std::abs(p.x - 0.161) < 1e-6;
+            deep += std::abs(p.x - 0.08) < 0.006 && std::abs(p.y - 0.1) < 0.006 && std::abs(p.z - 0.05) < 0.006;
+        }
+        BOOST_TEST(onFar > 0u);               // the far face keeps its surface layer
+        BOOST_TEST((deep > 0u) == (layers == 9)); // the middle is filled only when solid
+    }
+}
