@@ -118,8 +118,6 @@ public:
         buildNeighbourList(true);
         thrust::for_each(Backend::policy(), first(), last(),
                          ComputeBoundaryBaseDensity{view(), neighbours(), grid_, k_});
-        nBoundary_ = std::size_t(thrust::count(Backend::policy(), type_.begin(),
-                                               type_.begin() + n_, boundaryType));
 
         // The state at the start time: densities, accelerations, speeds for stableDeltaT.
         buildNeighbourList(false, true);
