@@ -104,6 +104,7 @@ public:
     {
         checkSettings(s_, initial);
         grid_ = makeCellGrid(s_, initial);
+        while (fluidKeyBits_ > 1 && (grid_.totalCells() - 1) >> (fluidKeyBits_ - 1) == 0) --fluidKeyBits_;
         const SmoothingKernel kernel(kernelTypeFromName(s_.kernel), s_.dimension, float(s_.h()));
         proto_ = latticePrototype(kernel, s_.dimension, s_.dp);
         m_ = calibratedMass(s_, proto_);
@@ -159,21 +160,20 @@ public:
             startErrMax_.start(raw(err_), nFluid());
         });
         timed(3, [&] {
-            // PCISPH's first prediction x*, v* (F^p = 0) comes out of the same pass; the
-            // boundary particles' x* is where they are.
+            // PCISPH's first prediction x*, v* (F^p = 0) comes out of the same pass (the
+            // boundary particles' x* is where they are, set by reorder).
             const float predictDt = s_.solver == "PCISPH" ? float(dt) : 0.f;
             thrust::for_each(Backend::policy(), first(), fluidEnd(),
                              ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_, predictDt});
-            if (predictDt > 0.f) thrust::copy(Backend::policy(), x_.begin() + nFluid(), x_.begin() + n_,
-                                              xPred_.begin() + nFluid());
         });
         timed(4, [&] {
             if (s_.solver == "PCISPH") pcisphIterations(dt, r);
             else wcsphPressure(r);
         });
         timed(5, [&] {
-            thrust::for_each(Backend::policy(), first(), fluidEnd(), Integrate{view(), grid_, float(dt)});
-            const StepStats st = stepStats();
+            const StepStats st = thrust::transform_reduce(Backend::policy(), first(), fluidEnd(),
+                                                          IntegrateAndMeasure{view(), grid_, float(dt)},
+                                                          StepStats{}, CombineStepStats{});
             r.maxSpeed = maxSpeed_ = std::sqrt(double(st.maxSpeed2));
             r.maxAcceleration = maxAcc_ = std::sqrt(double(st.maxAcc2));
             maxOtherAcc_ = std::sqrt(double(st.maxOtherAcc2));
@@ -284,6 +284,7 @@ public:
         if (!hasSaved_) return;
         n_ = savedN_;
         nBoundary_ = savedBoundary_;
+        boundaryInPlace_ = false; // the saved arrays are in the order of their time
         forEachStateArray([&](auto& a, auto& b) {
             thrust::copy(Backend::policy(), b.begin(), b.begin() + n_, a.begin());
         });
@@ -405,6 +406,7 @@ private:
             id[i] = ps.id[i];
         }
         nBoundary_ = std::size_t(std::count(type.begin(), type.end(), boundaryType));
+        boundaryInPlace_ = false;
         allocate(std::size_t(n_));
         thrust::copy(x.begin(), x.end(), x_.begin());
         thrust::copy(v.begin(), v.end(), v_.begin());
@@ -417,13 +419,14 @@ private:
 
     void allocate(std::size_t n)
     {
-        for (auto* a : {&x_, &v_, &xPred_, &aOther_, &aPressure_, &scratch4_}) a->resize(n);
+        for (auto* a : {&x_, &v_, &xPred_, &aOther_, &aPressure_, &scratch4_, &scratchV_}) a->resize(n);
         for (auto* a : {&rho_, &rhoPred_, &p_, &rhoBase_, &rhoWall_, &err_, &scratchF_}) a->resize(n);
         for (auto* a : {&type_, &scratchI_, &index_}) a->resize(n);
         pressureTerm_.resize(n);
         id_.resize(n);
         scratchL_.resize(n);
         key_.resize(n);
+        keyScratch_.resize(n);
         list_.resize(NeighbourView::words(n, width_));
         keyBegin_.resize(std::size_t(2 * grid_.totalCells() + 1));
     }
@@ -459,19 +462,56 @@ private:
     NeighbourView neighbours() { return NeighbourView{width_, raw(list_)}; }
 
     /// Hash, radix sort by cell key (all fluid, then all boundary, each by cell), reorder the
-    /// particle arrays (gather into scratch and swap: no allocation), drop what is due to go
-    /// (with pendingRemoval_), and the table of where each cell key starts. Returns the
-    /// number removed. Due to go: the particles outside the domain and, with inWallRemoval,
-    /// the fluid particles inside a wall (rhoWall of the list just built).
-    /// keepOutputs: also carry p and rho* along (when they are read before the next step
-    /// recomputes them: downloads, the state at the start).
+    /// particle arrays, and the table of where each cell key starts. Returns the number of
+    /// particles removed. The boundary particles never move: once sorted behind the fluid
+    /// they keep their place, and a step sorts and moves the fluid alone (reorderFluid).
+    /// All particles are sorted again after an upload or a restore, to carry p and rho*
+    /// along (keepOutputs: they are read before the next step recomputes them, as by
+    /// downloads and the state at the start), and to drop what is due to go
+    /// (pendingRemoval_): the particles outside the domain and, with inWallRemoval, the
+    /// fluid particles inside a wall (rhoWall of the list just built).
     int reorder(bool keepOutputs = true, bool inWallRemoval = false)
+    {
+        if (boundaryInPlace_ && !keepOutputs && !pendingRemoval_ && !inWallRemoval)
+        {
+            reorderFluid();
+            return 0;
+        }
+        return reorderAll(keepOutputs, inWallRemoval);
+    }
+
+    /// The fluid part of reorder: keys of the fluid particles, sorted on the bits of a cell
+    /// hash, the fluid's arrays gathered in scratch arrays whose boundary part is a copy of
+    /// the live one (so that swapping them keeps it), the fluid's part of the key table.
+    void reorderFluid()
+    {
+        auto pol = Backend::policy();
+        const int nF = nFluid();
+        thrust::for_each(pol, first(), fluidEnd(),
+                         ComputeCellKey{grid_, raw(x_), raw(type_), raw(keyScratch_), raw(scratchI_)});
+        Backend::sortPairs(raw(keyScratch_), raw(key_), raw(scratchI_), raw(index_), nF, fluidKeyBits_);
+        auto gather = [&](auto& data, auto& scratch) {
+            thrust::gather(pol, index_.begin(), index_.begin() + nF, data.begin(), scratch.begin());
+            data.swap(scratch);
+        };
+        gather(x_, scratch4_);
+        gather(v_, scratchV_);
+        gather(id_, scratchL_);
+        // keyBegin[totalCells] is the first boundary particle, nF: it ends the fluid's scan.
+        const auto cells = std::ptrdiff_t(grid_.totalCells());
+        thrust::fill(pol, keyBegin_.begin(), keyBegin_.begin() + cells, n_);
+        thrust::for_each(pol, first(), fluidEnd(), MarkKeyBegins{raw(key_), raw(keyBegin_)});
+        const auto fluidKeys = keyBegin_.rbegin() + (std::ptrdiff_t(keyBegin_.size()) - cells - 1);
+        thrust::inclusive_scan(pol, fluidKeys, keyBegin_.rend(), fluidKeys, thrust::minimum<int>());
+    }
+
+    int reorderAll(bool keepOutputs, bool inWallRemoval)
     {
         auto pol = Backend::policy();
         thrust::for_each(pol, first(), last(),
-                         ComputeCellKey{grid_, raw(x_), raw(type_), raw(key_), raw(index_), inWallRemoval,
+                         ComputeCellKey{grid_, raw(x_), raw(type_), raw(keyScratch_), raw(scratchI_), inWallRemoval,
                                         raw(rhoWall_), k_.inWallDensity});
-        thrust::sort_by_key(pol, key_.begin(), key_.begin() + n_, index_.begin());
+        Backend::sortPairs(raw(keyScratch_), raw(key_), raw(scratchI_), raw(index_), n_, 32);
         int nValid = n_, nInWall = 0;
         if (pendingRemoval_)
         {
@@ -488,7 +528,7 @@ private:
             data.swap(scratch);
         };
         gather(x_, scratch4_);
-        gather(v_, scratch4_);
+        gather(v_, scratchV_);
         if (keepOutputs)
         {
             gather(p_, scratchF_);
@@ -509,6 +549,16 @@ private:
         thrust::for_each(pol, first(), last(), MarkKeyBegins{raw(key_), raw(keyBegin_)});
         thrust::inclusive_scan(pol, keyBegin_.rbegin(), keyBegin_.rend(), keyBegin_.rbegin(),
                                thrust::minimum<int>());
+        // The boundary part, in place from now on: copied into the scratch arrays the fluid
+        // reorder swaps with, and as the boundary's x*, which is x.
+        auto boundaryPart = [&](auto& from, auto& to) {
+            thrust::copy(pol, from.begin() + nFluid(), from.begin() + n_, to.begin() + nFluid());
+        };
+        boundaryPart(x_, scratch4_);
+        boundaryPart(v_, scratchV_);
+        boundaryPart(id_, scratchL_);
+        boundaryPart(x_, xPred_);
+        boundaryInPlace_ = true;
         return removed;
     }
 
@@ -626,7 +676,7 @@ private:
 
     StepStats stepStats()
     {
-        return thrust::transform_reduce(Backend::policy(), first(), last(), StepStatsOf{view(), grid_},
+        return thrust::transform_reduce(Backend::policy(), first(), fluidEnd(), StepStatsOf{view(), grid_},
                                         StepStats{}, CombineStepStats{});
     }
 
@@ -721,18 +771,20 @@ private:
     int n_ = 0, capacity_ = 0, width_ = 0;
     std::size_t nBoundary_ = 0;
     bool pendingRemoval_ = false;
+    bool boundaryInPlace_ = false; // the boundary sorted behind the fluid (reorder)
+    int fluidKeyBits_ = 32;        // bits that hold every fluid cell key
     bool lastGrew_ = false;
     int lastInWall_ = 0; // fluid particles inside a wall in the last list with density
     double lastMeanNeighbours_ = 0;
     int lastMaxNeighbours_ = 0;
     double maxSpeed_ = 0, maxAcc_ = 0, maxOtherAcc_ = 0;
 
-    Vec<Real4> x_, v_, xPred_, aOther_, aPressure_, scratch4_;
+    Vec<Real4> x_, v_, xPred_, aOther_, aPressure_, scratch4_, scratchV_;
     Vec<float> rho_, rhoPred_, p_, rhoBase_, rhoWall_, err_, scratchF_;
     Vec<PressureTerm> pressureTerm_;
     Vec<int> type_, scratchI_, index_, list_, keyBegin_;
     Vec<long long> id_, scratchL_;
-    Vec<unsigned> key_;
+    Vec<unsigned> key_, keyScratch_;
 
     State saved_;
     // Scratch of downloadWithin (function objects every step): grown once, reused.

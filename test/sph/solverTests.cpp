@@ -284,6 +284,39 @@ BOOST_AUTO_TEST_CASE(restoreStateUndoesSteps)
     BOOST_TEST(before.p == after.p);
 }
 
+BOOST_AUTO_TEST_CASE(stepsThatSortTheFluidAloneEqualStepsThatSortEverything)
+{
+    // A step sorts and moves only the fluid: the boundary keeps its place from the last full
+    // sort. A restore makes the next step sort all particles again. Both orders are the
+    // same (a stable sort by cell key of the same arrays), so the runs agree exactly.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    ParticleSet ps = tank2D(dp, 16, 8);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.isFluid(i)) ps.ux[i] = 0.8f; // slosh: particles change cells
+    auto fluidOnly = makeParticleSolver(backendUnderTest(), s, ps);
+    auto fullSorts = makeParticleSolver(backendUnderTest(), s, ps);
+    for (int i = 0; i < 60; ++i)
+    {
+        fluidOnly->step(1e-3);
+        fullSorts->saveState();
+        fullSorts->restoreState();
+        fullSorts->step(1e-3);
+    }
+    ParticleSet a, b;
+    fluidOnly->download(a);
+    fullSorts->download(b);
+    BOOST_TEST(a.id == b.id);
+    BOOST_TEST(a.x == b.x);
+    BOOST_TEST(a.uy == b.uy);
+    BOOST_TEST(a.p == b.p);
+    // The fluid moved across cells (2h = 2.6 dp), so the order changed along the way.
+    double moved = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        moved = std::max(moved, double(std::abs(a.x[i] - ps.x[std::size_t(a.id[i])])));
+    BOOST_TEST(moved > 3 * dp);
+}
+
 BOOST_AUTO_TEST_CASE(downloadWithinCopiesExactlyTheParticlesInTheBoxes)
 {
     // What function objects sample every step: the particles in the gauges' boxes, with the

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_reduce.cuh>
 #include <cuda_runtime.h>
 #include <thrust/system/cuda/execution_policy.h>
@@ -93,6 +94,23 @@ struct CudaBackend
             throw std::runtime_error(std::string("CUDA error in the '") + phase + "' kernels: " +
                                      cudaGetErrorString(e) +
                                      (syncEachPhase ? "" : " (PCISPH_CUDA_CHECK=1 pins it to its phase)"));
+    }
+
+    /// keysOut, valuesOut: n pairs of keysIn, valuesIn sorted by key, stable, on the low
+    /// keyBits bits of the keys (every key below 2^keyBits): a radix sort of 8 bits a pass,
+    /// so a grid of fewer than 2^24 keys needs three passes instead of four.
+    static void sortPairs(const unsigned* keysIn, unsigned* keysOut, const int* valuesIn, int* valuesOut, int n,
+                          int keyBits)
+    {
+        std::size_t bytes = 0;
+        cudaCheck(cub::DeviceRadixSort::SortPairs(nullptr, bytes, keysIn, keysOut, valuesIn, valuesOut, n, 0, keyBits),
+                  "cub::DeviceRadixSort::SortPairs");
+        char* temp = allocator().allocate(std::ptrdiff_t(bytes));
+        // The storage goes back to the cache at once: the next use is queued behind the sort.
+        const cudaError_t e =
+            cub::DeviceRadixSort::SortPairs(temp, bytes, keysIn, keysOut, valuesIn, valuesOut, n, 0, keyBits);
+        allocator().deallocate(temp, bytes);
+        cudaCheck(e, "cub::DeviceRadixSort::SortPairs");
     }
 
     static std::string description()

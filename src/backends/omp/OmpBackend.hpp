@@ -9,7 +9,9 @@
 #include <omp.h>
 #include <thrust/functional.h>
 #include <thrust/iterator/counting_iterator.h>
+#include <thrust/copy.h>
 #include <thrust/reduce.h>
+#include <thrust/sort.h>
 #include <thrust/system/omp/execution_policy.h>
 #include <thrust/system/omp/vector.h>
 
@@ -49,6 +51,16 @@ struct OmpBackend
     {
         const int n = omp_get_max_threads();
         return "cpu (OpenMP, " + std::to_string(n) + (n == 1 ? " thread)" : " threads)");
+    }
+
+    /// keysOut, valuesOut: n pairs of keysIn, valuesIn sorted by key, stable (keyBits, the
+    /// bits that hold every key, counts only for the CUDA backend's radix sort).
+    static void sortPairs(const unsigned* keysIn, unsigned* keysOut, const int* valuesIn, int* valuesOut, int n,
+                          int /*keyBits*/)
+    {
+        thrust::copy(thrust::omp::par, keysIn, keysIn + n, keysOut);
+        thrust::copy(thrust::omp::par, valuesIn, valuesIn + n, valuesOut);
+        thrust::stable_sort_by_key(thrust::omp::par, keysOut, keysOut + n, valuesOut);
     }
 
     /// The largest of n floats >= 0 (the CUDA backend overlaps it with later work; here

@@ -274,7 +274,8 @@ struct FluidCompressionOf
 };
 
 /// After a step: largest fluid speed and acceleration (all forces, and the non-pressure
-/// part alone), non-finite particles, fluid particles that left the domain.
+/// part alone), non-finite fluid particles, fluid particles that left the domain. Boundary
+/// particles never move; their p and rho* follow the fluid's.
 struct StepStats
 {
     float maxSpeed2 = 0;
@@ -304,6 +305,22 @@ struct StepStatsOf
             s.outside = grid.outside(x) ? 1 : 0;
         }
         return s;
+    }
+};
+
+/// Integrate and StepStatsOf in one pass over the fluid: the statistics of the step (for
+/// the next dt) come out of the integration, without a second read of the particles. A
+/// reduction evaluates it once per particle.
+struct IntegrateAndMeasure
+{
+    ParticleView pv;
+    CellGrid grid;
+    float dt;
+
+    PCISPH_HD StepStats operator()(int i) const
+    {
+        Integrate{pv, grid, dt}(i);
+        return StepStatsOf{pv, grid}(i);
     }
 };
 
