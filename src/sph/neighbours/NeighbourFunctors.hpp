@@ -71,7 +71,10 @@ struct MarkKeyBegins
 /// particles skip boundary neighbours (their base density covers them) unless
 /// allBoundaryNeighbours is set (for the base density itself). The cells of a row along x
 /// are consecutive hashes, so the fluid of a row of three cells is one range of the sorted
-/// particles and its boundary particles another (cellKeyOf). A list that would overflow
+/// particles and its boundary particles another (cellKeyOf). A row is scanned only as far
+/// along x as the support reaches at the row's distance from x_i in y and z (from x_i to the
+/// row's nearer cell faces), and not at all when that distance is beyond the support: in
+/// 3D, about 250 candidates a particle instead of the 330 of 27 cells. A list that would overflow
 /// keeps counting: slot 0 then holds the true count, larger than width - 1, and the caller
 /// regrows the list.
 /// With density.rho set, the same pass also sums the density at the current positions
@@ -119,8 +122,16 @@ struct BuildNeighbourList
         const int capacity = nb.width - 1;
         // A row x-1..x+1 is one hash range unless it wraps around a periodic x axis.
         const bool rowWraps = grid.periodic[0] && (c[0] == 0 || c[0] == grid.cells[0] - 1);
-        const int xLo = c[0] > 0 ? c[0] - 1 : 0;
-        const int xHi = c[0] < grid.cells[0] - 1 ? c[0] + 1 : grid.cells[0] - 1;
+        // The reach a hair beyond the support, so that the rounding of cell faces never
+        // skips a particle the distance test below keeps.
+        const float reach2 = support2 * (1.f + 2e-4f);
+        // Distance from x_i along axis a to the faces of the neighbour cells at offset o (m).
+        auto faceDistance = [&](float xa, int a, int o) {
+            if (o == 0) return 0.f;
+            float f = (xa - grid.origin[a]) * grid.invCell[a] - float(c[a]);
+            f = fminf(fmaxf(f, 0.f), 1.f);
+            return (o < 0 ? f : 1.f - f) / grid.invCell[a];
+        };
         int count = 0;
         const bool withDensity = density.rho != nullptr;
         float sumW = 0.f, sumWall = 0.f;
@@ -155,10 +166,14 @@ struct BuildNeighbourList
         {
             const int cz = grid.dimension == 3 ? grid.neighbourCoord(c[2], oz, 2) : 0;
             if (cz < 0) continue;
+            const float dz = faceDistance(xi.z, 2, oz);
             for (int oy = -1; oy <= 1; ++oy)
             {
                 const int cy = grid.neighbourCoord(c[1], oy, 1);
                 if (cy < 0) continue;
+                const float dy = faceDistance(xi.y, 1, oy);
+                const float rest2 = reach2 - dy * dy - dz * dz;
+                if (rest2 <= 0.f) continue; // the whole row lies beyond the support
                 if (rowWraps)
                 {
                     // Cell by cell: the row wraps around the periodic x axis.
@@ -169,7 +184,13 @@ struct BuildNeighbourList
                     }
                 }
                 else
+                {
+                    const float reach = sqrtf(rest2);
+                    const int lo = grid.coord(xi.x - reach, 0), hi = grid.coord(xi.x + reach, 0);
+                    const int xLo = lo > c[0] - 1 ? lo : c[0] - 1;
+                    const int xHi = hi < c[0] + 1 ? hi : c[0] + 1;
                     scanRow(grid.hash(xLo, cy, cz), grid.hash(xHi, cy, cz));
+                }
             }
         }
         list[0] = count;
