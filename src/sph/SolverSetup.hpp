@@ -119,8 +119,8 @@ inline double soundSpeedOf(const SphSettings& s, const ParticleSet& ps)
 }
 
 /// The domain and the cell grid. Non-periodic axes: the given domain, else the bounding box
-/// of the particles grown by domainMargin support radii; cells of 2h, the hash sized to the
-/// cells (the paper rounds d_a up to powers of two). Periodic axes: the domain length is the
+/// of the particles grown by domainMargin support radii; cells of 2h, hash sizes rounded
+/// up to powers of two (the paper's cyclic hash). Periodic axes: the domain length is the
 /// period (the bounding box grown by dp/2 on each side when no domain is given, which is
 /// the period of a lattice), split into an integer number (>= 3) of cells of at least 2h.
 inline CellGrid makeCellGrid(const SphSettings& s, const ParticleSet& ps)
@@ -190,11 +190,11 @@ inline CellGrid makeCellGrid(const SphSettings& s, const ParticleSet& ps)
                 throw InputError("system/sphSolution", 0,
                                  "the domain is too large for the cell grid (over 2^20 cells of 2h "
                                  "along one axis); give a smaller domain");
-            // d_a = the cells along the axis (a grid sized to the domain, physics.md), not the
-            // paper's power of two: the same order of cells, a cell table up to 8x smaller.
             const int n = std::max(1, int(nc));
+            int d = 1;
+            while (d < n) d *= 2;
             g.cells[a] = n;
-            g.hashSize[a] = n;
+            g.hashSize[a] = d;
             g.invCell[a] = float(1 / support);
         }
     }

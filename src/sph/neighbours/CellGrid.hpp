@@ -1,6 +1,6 @@
 // CellGrid: the uniform grid of the neighbour search (paper §5.1-5.2): cell = support 2h,
-// the paper's per-axis hash h_z d_x d_y + h_y d_x + h_x on a grid sized to the domain,
-// periodic axes with the minimum-image convention; host and device.
+// the paper's cyclic per-axis hash with power-of-two sizes, periodic axes with the
+// minimum-image convention; host and device.
 #pragma once
 
 #include <cmath>
@@ -24,7 +24,7 @@ struct CellGrid
     float extent[3] = {0, 0, 0};   ///< domain size (the period along periodic axes), m
     float invCell[3] = {1, 1, 1};  ///< 1 / cell size, 1/m (cell size >= 2h)
     int cells[3] = {1, 1, 1};      ///< cells covering the domain along each axis
-    int hashSize[3] = {1, 1, 1};   ///< d_a of the hash: the cells along each axis
+    int hashSize[3] = {1, 1, 1};   ///< d_a: a power of two >= cells (== cells when periodic)
     bool periodic[3] = {false, false, false};
     float invPeriod[3] = {0, 0, 0}; ///< 1 / extent on periodic axes, 0 on the others, 1/m
 
