@@ -7,9 +7,9 @@
 #include <string>
 
 #include <omp.h>
+#include <thrust/copy.h>
 #include <thrust/functional.h>
 #include <thrust/iterator/counting_iterator.h>
-#include <thrust/copy.h>
 #include <thrust/reduce.h>
 #include <thrust/sort.h>
 #include <thrust/system/omp/execution_policy.h>
