@@ -16,7 +16,8 @@
 //   box; edges and corners are filled, and lattice nodes within dp/2 of a face plane are
 //   left to the face. So the first layer lies on the surface even when the face is not on
 //   the lattice. Where the layers of opposite faces meet (more layers than half the box:
-//   a solid obstacle) each face keeps its surface layer and the deeper layers give way. Any other shape takes the lattice nodes within dp/2 of its surface,
+//   a solid obstacle) each face keeps its surface layer and the deeper layers give way.
+//   Any other shape takes the lattice nodes within dp/2 of its surface,
 //   projected onto the surface (the first layer), then thinned so that no two lie closer
 //   than dp/2, plus the lattice nodes in the solid whose depth lies in [dp/2,
 //   (layers-1) dp] and that are at least dp/2 from every surface particle.
