@@ -419,8 +419,12 @@ private:
 
     void allocate(std::size_t n)
     {
-        for (auto* a : {&x_, &v_, &xPred_, &aOther_, &aPressure_, &scratch4_, &scratchV_}) a->resize(n);
-        for (auto* a : {&rho_, &rhoPred_, &p_, &rhoBase_, &rhoWall_, &err_, &scratchF_}) a->resize(n);
+        for (auto* a : {&x_, &v_, &xPred_, &aOther_, &aPressure_, &scratch4_, &scratchV_, &checked_.aPressure,
+                         &closest_.aPressure})
+            a->resize(n);
+        for (auto* a : {&rho_, &rhoPred_, &p_, &rhoBase_, &rhoWall_, &err_, &scratchF_, &checked_.p, &closest_.p,
+                         &closest_.rhoPred, &closest_.err})
+            a->resize(n);
         for (auto* a : {&type_, &scratchI_, &index_}) a->resize(n);
         pressureTerm_.resize(n);
         id_.resize(n);
@@ -616,6 +620,14 @@ private:
         return grew;
     }
 
+    /// PCISPH's prediction-correction loop (physics.md). Iteration k predicts x*, rho* with
+    /// the pressure force of p_{k-1}, measures the density error e_k and updates p_k from it.
+    /// A step that converges goes on with p_k, as the method has it. A step that does not
+    /// goes on with the pressure whose prediction came closest, from the second iteration
+    /// on (the first one checks no pressure at all): the compression it hands to the next
+    /// step is then the one the report gives. Going on with the last, unchecked update
+    /// instead can leave more, and at a free surface that grows from one failed step to the
+    /// next until no step converges.
     void pcisphIterations(double dt, StepReport& r)
     {
         auto pol = Backend::policy();
@@ -628,26 +640,55 @@ private:
         const float eta = float(s_.maxDensityError);
         int iter = 0;
         float maxErr = 0;
+        float closestErr = std::numeric_limits<float>::infinity();
         // x*, v* with F^p = 0 came out of the non-pressure pass; the later predictions come
-        // out of the pressure-force pass.
+        // out of the pressure-force pass. The buffers are swapped, never copied: p_ and
+        // aPressure_ take the update, checked_ keeps the one before it, whose prediction is
+        // in rhoPred_ and err_, and closest_ the iteration that came closest.
         bool more = true;
         while (more)
         {
+            p_.swap(checked_.p);
             thrust::for_each(pol, first(), last(),
-                             PredictDensityAndUpdatePressure{view(), neighbours(), grid_, k_, float(delta_)});
+                             PredictDensityAndUpdatePressure{view(), neighbours(), grid_, k_, float(delta_),
+                                                             raw(checked_.p)});
             // The one device-to-host copy of an iteration, the largest density error, is
             // queued before the pressure-force pass and read while that pass runs. The pass
             // predicts x* for a next iteration in any case (unused after the last one).
             errMax_.start(raw(err_), nFluid());
+            aPressure_.swap(checked_.aPressure);
             thrust::for_each(pol, first(), fluidEnd(),
                              ComputePressureAcceleration{view(), neighbours(), grid_, k_, float(dt)});
             maxErr = errMax_.value();
             ++iter;
             more = (maxErr > eta || iter < s_.minIterations) && iter < s_.maxIterations;
+            if (more && iter >= 2 && maxErr < closestErr)
+            {
+                closestErr = maxErr;
+                checked_.swap(closest_);
+                rhoPred_.swap(closest_.rhoPred);
+                err_.swap(closest_.err);
+            }
+        }
+        r.converged = maxErr <= eta;
+        if (!r.converged && iter >= 2)
+        {
+            if (maxErr < closestErr) // the last check came closest
+            {
+                p_.swap(checked_.p);
+                aPressure_.swap(checked_.aPressure);
+            }
+            else
+            {
+                p_.swap(closest_.p);
+                aPressure_.swap(closest_.aPressure);
+                rhoPred_.swap(closest_.rhoPred);
+                err_.swap(closest_.err);
+                maxErr = closestErr;
+            }
         }
         r.iterations = iter;
         r.maxDensityError = maxErr;
-        r.converged = maxErr <= eta;
         if (!r.converged) worstParticle(r);
     }
 
@@ -781,6 +822,21 @@ private:
 
     Vec<Real4> x_, v_, xPred_, aOther_, aPressure_, scratch4_, scratchV_;
     Vec<float> rho_, rhoPred_, p_, rhoBase_, rhoWall_, err_, scratchF_;
+    /// A pressure and its force, kept during pcisphIterations (with the prediction they
+    /// made, for the closest one).
+    struct PressureIterate
+    {
+        Vec<float> p;         ///< Pa
+        Vec<Real4> aPressure; ///< m/s2
+        Vec<float> rhoPred, err;
+        void swap(PressureIterate& o)
+        {
+            p.swap(o.p);
+            aPressure.swap(o.aPressure);
+        }
+    };
+    PressureIterate checked_; // the update before the latest
+    PressureIterate closest_; // the update whose prediction came closest
     Vec<PressureTerm> pressureTerm_;
     Vec<int> type_, scratchI_, index_, list_, keyBegin_;
     Vec<long long> id_, scratchL_;

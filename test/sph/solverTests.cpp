@@ -509,6 +509,42 @@ BOOST_AUTO_TEST_CASE(startDensityErrorReportsTheInheritedCompression)
     BOOST_TEST(r.startDensityError < e0 + 0.012);
 }
 
+BOOST_AUTO_TEST_CASE(aStepThatDoesNotConvergeLeavesTheCompressionItReports)
+{
+    // Sloshing water with a tolerance the few iterations allowed cannot reach: each step
+    // that does not converge goes on with the pressure whose prediction it checked, so the
+    // next step starts with the compression the report gave (within the support's edge:
+    // the next list has the pairs that came within 2h during the step).
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    s.maxDensityError = 0.001;
+    s.maxIterations = 3;
+    ParticleSet ps = tank2D(dp, 16, 16);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.isFluid(i)) ps.ux[i] = 0.8f;
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    StepReport last = solver->step(2e-3);
+    int failed = 0;
+    double above = 0, below = 0; // the start compression against the report
+    for (int i = 0; i < 80; ++i)
+    {
+        const StepReport r = solver->step(2e-3);
+        BOOST_REQUIRE(r.finite);
+        if (!last.converged)
+        {
+            ++failed;
+            above = std::max(above, r.startDensityError - last.maxDensityError);
+            below = std::max(below, last.maxDensityError - r.startDensityError);
+        }
+        last = r;
+    }
+    BOOST_TEST_MESSAGE(failed << " steps did not converge; the next start compression was up to " << above
+                              << " above and " << below << " below the report");
+    BOOST_TEST(failed > 40);
+    BOOST_TEST(above < 1e-5);
+    BOOST_TEST(below < 1e-3);
+}
+
 BOOST_AUTO_TEST_CASE(aFluidParticleInsideAWallIsRemovedAndNamed)
 {
     // A tank at rest, with one fluid particle planted between the floor's surface layer

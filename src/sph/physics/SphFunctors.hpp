@@ -143,6 +143,8 @@ struct ComputeNonPressureAcceleration
 /// pressure is at a free surface (truncated support), which no pressure can or should fix.
 /// Boundary particles get pressure but do not decide convergence: their compression shows
 /// in the densities of the fluid next to them, which do.
+/// The update reads the pressure of the last iteration from pPrevious and writes the new
+/// one to pv.p: the last one is kept, since it made the forces this prediction checks.
 struct PredictDensityAndUpdatePressure
 {
     ParticleView pv;
@@ -150,6 +152,7 @@ struct PredictDensityAndUpdatePressure
     CellGrid grid;
     SphConstants k;
     float delta;
+    const float* pPrevious; ///< Pa
 
     PCISPH_HD void operator()(int i) const
     {
@@ -157,7 +160,7 @@ struct PredictDensityAndUpdatePressure
         const float base = fluid ? k.m * k.W0 : pv.rhoBase[i];
         const float rhoStar = densitySum(i, pv.xPred, nb, grid, k, base);
         const float e = rhoStar - k.rho0;
-        float p = pv.p[i] + delta * e;
+        float p = pPrevious[i] + delta * e;
         p = p > 0.f ? p : 0.f;
         pv.p[i] = p;
         const float invRho = 1.f / pv.rho[i];
