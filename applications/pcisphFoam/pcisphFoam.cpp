@@ -260,7 +260,8 @@ int main(int argc, char** argv)
             }
 
             // ---- function objects and writing, with one copy from the device when due:
-            // all particles to write, else only those around the gauges that are due.
+            // all particles to write, else only those around the gauges that are due,
+            // which are then sampled on a host thread while the next step runs.
             const long index = runTime.timeIndex();
             const bool write = runTime.writeTime();
             const bool sample = functions.due(index, runTime.value(), write);
@@ -274,7 +275,7 @@ int main(int argc, char** argv)
                     gaugeRegion.clear();
                     for (const Box& b : gaugeBoxes) gaugeRegion.emplace_back(b.lo, b.hi);
                     solver->downloadWithin(gaugeRegion, nearGauges);
-                    functions.execute(nearGauges, index, runTime.value(), write);
+                    functions.executeInBackground(nearGauges, index, runTime.value(), write);
                 } else {
                     if (!write && !stopNow) solver->download(particles);
                     functions.execute(particles, index, runTime.value(), write);
@@ -294,6 +295,11 @@ int main(int argc, char** argv)
             std::cout << "stopAt " << runTime.stopAt() << ": stopped at " << runTime.timeName()
                       << (writtenIndex == runTime.timeIndex() ? " (written)" : " (not written)") << '\n';
 
+        {
+            const auto t0 = std::chrono::steady_clock::now();
+            functions.finish();
+            sampleSeconds += seconds(t0);
+        }
         {
             const auto t0 = std::chrono::steady_clock::now();
             try {

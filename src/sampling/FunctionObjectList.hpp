@@ -51,8 +51,17 @@ public:
     /// lines plus the kernel support): execute() reads only the particles inside them, so a
     /// solver may copy just those. False when one of them needs every particle (surgeFront).
     bool dueRegion(long timeIndex, double time, bool writeTime, std::vector<Box>& boxes) const;
-    /// Evaluates the function objects that are due on `particles` (the state at `time`).
+    /// Evaluates the function objects that are due on `particles` (the state at `time`),
+    /// after the evaluation in the background, if any, has finished.
     void execute(const ParticleSet& particles, long timeIndex, double time, bool writeTime);
+    /// execute() on a host thread of its own, so that the solver takes its next step while
+    /// the rows are computed and written. Which objects are due is settled here, and the
+    /// rows come in the order of the calls. `particles` is swapped with the set the call
+    /// before handed over, so the caller's buffer is reused rather than reallocated. Waits
+    /// for the evaluation before and throws its error (a row that could not be written).
+    void executeInBackground(ParticleSet& particles, long timeIndex, double time, bool writeTime);
+    /// Waits for the evaluation in the background, if any; throws its error.
+    void finish();
     /// Evaluates every function object whatever its writeControl (sampleGauges on written
     /// times, as OpenFOAM's postProcess does).
     void executeAll(const ParticleSet& particles, double time);
@@ -61,8 +70,13 @@ public:
     double nextSampleTime(double time) const;
 
 private:
+    /// The objects due at a step, their time control told that they ran.
+    std::vector<FunctionObject*> takeDue(long timeIndex, double time, bool writeTime);
+
     std::vector<std::unique_ptr<FunctionObject>> objects_;
     SampleContext context_;
+    class Worker; // the host thread of executeInBackground, started at its first call
+    std::unique_ptr<Worker> worker_;
 };
 
 } // namespace pcisph

@@ -1,9 +1,14 @@
 // The function objects (probes, interfaceHeight, surgeFront) and the list that runs them.
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <functional>
 #include <iomanip>
 #include <limits>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "sampling/FunctionObject.hpp"
 #include "sampling/FunctionObjectList.hpp"
@@ -260,6 +265,75 @@ std::unique_ptr<FunctionObject> FunctionObject::make(const std::string& name, co
 
 // ---- the list ----------------------------------------------------------------------------
 
+/// One host thread that runs one job at a time; the next job waits for the one before.
+class FunctionObjectList::Worker
+{
+public:
+    Worker() : thread_([this] { run(); }) {}
+    ~Worker()
+    {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        thread_.join(); // finishes the job in hand: its rows are written whole
+    }
+
+    /// The set the next job reads; the caller fills it (swaps it in) after wait().
+    ParticleSet& set() { return set_; }
+
+    void submit(std::function<void()> job)
+    {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            job_ = std::move(job);
+        }
+        wake_.notify_all();
+    }
+
+    /// Waits until no job is in hand; rethrows the error of the last one.
+    void wait()
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        done_.wait(lock, [&] { return !job_; });
+        if (error_) {
+            std::exception_ptr e = error_;
+            error_ = nullptr;
+            std::rethrow_exception(e);
+        }
+    }
+
+private:
+    void run()
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        for (;;) {
+            wake_.wait(lock, [&] { return stop_ || job_; });
+            if (!job_) return;
+            lock.unlock();
+            std::exception_ptr error;
+            try {
+                job_();
+            } catch (...) {
+                error = std::current_exception();
+            }
+            lock.lock();
+            error_ = error;
+            job_ = nullptr;
+            done_.notify_all();
+        }
+    }
+
+    ParticleSet set_;
+    std::mutex mutex_;
+    std::condition_variable wake_, done_;
+    std::function<void()> job_;
+    std::exception_ptr error_;
+    bool stop_ = false;
+    std::thread thread_; // last: starts once the rest exists
+};
+
 FunctionObjectList::FunctionObjectList() = default;
 FunctionObjectList::~FunctionObjectList() = default;
 FunctionObjectList::FunctionObjectList(FunctionObjectList&&) noexcept = default;
@@ -343,19 +417,45 @@ bool FunctionObjectList::dueRegion(long timeIndex, double time, bool writeTime,
     return !due.empty() && !boxes.empty();
 }
 
-void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, double time,
-                                 bool writeTime)
+std::vector<FunctionObject*> FunctionObjectList::takeDue(long timeIndex, double time, bool writeTime)
 {
     std::vector<FunctionObject*> due;
     for (const auto& o : objects_)
         if (o->control().due(timeIndex, time, writeTime)) due.push_back(o.get());
+    for (FunctionObject* o : due) o->control().executed(timeIndex, time);
+    return due;
+}
+
+void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, double time,
+                                 bool writeTime)
+{
+    finish();
+    const std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
     if (due.empty()) return;
     // Binning only the particles near the gauges keeps sampling every step cheap on large sets.
     const ParticleSampler sampler(particles, context_, regionOf(due));
-    for (FunctionObject* o : due) {
-        o->write(sampler, time);
-        o->control().executed(timeIndex, time);
-    }
+    for (FunctionObject* o : due) o->write(sampler, time);
+}
+
+void FunctionObjectList::executeInBackground(ParticleSet& particles, long timeIndex, double time,
+                                             bool writeTime)
+{
+    if (!worker_) worker_ = std::make_unique<Worker>();
+    worker_->wait();
+    std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
+    if (due.empty()) return;
+    std::swap(particles, worker_->set());
+    // The job holds what it reads by value or by stable pointer (the objects and the set
+    // live on the heap), so the list may be moved meanwhile.
+    worker_->submit([set = &worker_->set(), context = context_, due = std::move(due), time] {
+        const ParticleSampler sampler(*set, context, regionOf(due));
+        for (FunctionObject* o : due) o->write(sampler, time);
+    });
+}
+
+void FunctionObjectList::finish()
+{
+    if (worker_) worker_->wait();
 }
 
 void FunctionObjectList::executeAll(const ParticleSet& particles, double time)

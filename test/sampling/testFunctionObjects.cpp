@@ -129,6 +129,54 @@ BOOST_AUTO_TEST_CASE(files_are_in_openfoams_layouts)
     BOOST_TEST(f.comments.back().find("Time front columnHeight") != std::string::npos);
 }
 
+BOOST_AUTO_TEST_CASE(rows_sampled_beside_the_steps_equal_rows_sampled_in_the_loop)
+{
+    // pcisphFoam samples the gauges on a host thread while it takes the next step: the
+    // rows, one per step from that step's set, are the ones the loop itself would write.
+    TempCase inLoop, beside;
+    const SampleContext c = context(2, 0.02);
+    const std::string gauges = R"(
+        gauges { type probes; fields (p U rho); probeLocations ((0.37 0.1 0) (0.5 0 0)); }
+        heights { type interfaceHeight; locations ((0.37 0.1 0) (0.81 0 0)); }
+    )";
+    FunctionObjectList a(controlDict(gauges), inLoop.dir, "0", c);
+    FunctionObjectList b(controlDict(gauges), beside.dir, "0", c);
+    ParticleSet buffer;
+    for (long step = 1; step <= 12; ++step) {
+        const ParticleSet layer = restingLayer(c, 1.0, 0.2 + 0.01 * double(step)); // rising water
+        a.execute(layer, step, 0.1 * double(step), false);
+        buffer = layer; // the caller's buffer, refilled each step as pcisphFoam's is
+        b.executeInBackground(buffer, step, 0.1 * double(step), false);
+    }
+    b.finish();
+    auto text = [](const fs::path& f) {
+        std::ifstream in(f);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    };
+    for (const auto& [name, object] : {std::pair{"p", "gauges"}, {"U", "gauges"}, {"rho", "gauges"},
+                                       {"height.dat", "heights"}, {"position.dat", "heights"}}) {
+        BOOST_TEST_CONTEXT(name)
+        {
+            BOOST_TEST(text(beside.file(name, object)) == text(inLoop.file(name, object)));
+            BOOST_TEST(PostProcessingFile::read(beside.file(name, object)).rows.size() == 12u);
+        }
+    }
+    const auto h = PostProcessingFile::read(beside.file("height.dat", "heights"));
+    BOOST_TEST(std::abs(h.rows.back()[0] - 0.32) < 0.5 * c.dp); // the last step's depth
+
+    // A row that cannot be written stops the run at the next call or at finish(), once.
+    TempCase blocked;
+    fs::create_directories(blocked.dir / "postProcessing");
+    std::ofstream(blocked.dir / "postProcessing" / "gauges") << "a file where the folder goes\n";
+    FunctionObjectList d(controlDict(gauges), blocked.dir, "0", c);
+    buffer = restingLayer(c, 1.0, 0.2);
+    d.executeInBackground(buffer, 1, 0.1, false);
+    BOOST_CHECK_THROW(d.finish(), std::runtime_error);
+    BOOST_CHECK_NO_THROW(d.finish());
+}
+
 BOOST_AUTO_TEST_CASE(write_controls_choose_the_rows)
 {
     TempCase tc;
