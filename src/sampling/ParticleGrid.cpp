@@ -2,7 +2,9 @@
 #include "sampling/ParticleGrid.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 
 namespace pcisph {
@@ -93,6 +95,55 @@ ParticleGrid::ParticleGrid(const ParticleSet& set, ParticleType type, double cel
     sorted_.resize(members.size());
     std::vector<std::size_t> fill(cellStart_.begin(), cellStart_.end() - 1);
     for (std::size_t m = 0; m < members.size(); ++m) sorted_[fill[cellOf[m]]++] = members[m];
+}
+
+std::vector<std::size_t> ParticleGrid::bodies(double link) const
+{
+    if (sorted_.empty()) return {};
+    if (!(cell_ * std::sqrt(3.0) <= link)) return {};
+    const std::size_t nCells = cellStart_.size() - 1;
+    // Disjoint sets of cells, with path halving.
+    std::vector<std::size_t> parent(nCells);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](std::size_t c) {
+        while (parent[c] != c) c = parent[c] = parent[parent[c]];
+        return c;
+    };
+    const long reach = long(std::ceil(link / cell_));
+    const double link2 = link * link;
+    auto linked = [&](std::size_t a, std::size_t b) {
+        for (std::size_t s = cellStart_[a]; s < cellStart_[a + 1]; ++s) {
+            const std::size_t p = sorted_[s];
+            for (std::size_t t = cellStart_[b]; t < cellStart_[b + 1]; ++t) {
+                const std::size_t q = sorted_[t];
+                const Vec3 d{set_->x[p] - set_->x[q], set_->y[p] - set_->y[q], set_->z[p] - set_->z[q]};
+                if (dot(d, d) <= link2) return true;
+            }
+        }
+        return false;
+    };
+    for (long k = 0; k < dims_[2]; ++k)
+        for (long j = 0; j < dims_[1]; ++j)
+            for (long i = 0; i < dims_[0]; ++i) {
+                const std::size_t a = std::size_t((k * dims_[1] + j) * dims_[0] + i);
+                if (cellStart_[a] == cellStart_[a + 1]) continue;
+                // The cells after this one within reach: each pair of cells once.
+                for (long dk = 0; dk <= reach; ++dk)
+                    for (long dj = (dk == 0 ? 0 : -reach); dj <= reach; ++dj)
+                        for (long di = (dk == 0 && dj == 0 ? 1 : -reach); di <= reach; ++di) {
+                            const long ii = i + di, jj = j + dj, kk = k + dk;
+                            if (ii < 0 || jj < 0 || ii >= dims_[0] || jj >= dims_[1] || kk >= dims_[2]) continue;
+                            const std::size_t b = std::size_t((kk * dims_[1] + jj) * dims_[0] + ii);
+                            if (cellStart_[b] == cellStart_[b + 1]) continue;
+                            const std::size_t ra = find(a), rb = find(b);
+                            if (ra == rb || !linked(a, b)) continue;
+                            parent[std::max(ra, rb)] = std::min(ra, rb);
+                        }
+            }
+    std::vector<std::size_t> label(sorted_.size());
+    for (std::size_t c = 0; c < nCells; ++c)
+        for (std::size_t s = cellStart_[c]; s < cellStart_[c + 1]; ++s) label[s] = find(c);
+    return label;
 }
 
 } // namespace pcisph

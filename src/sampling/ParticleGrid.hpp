@@ -76,6 +76,15 @@ public:
                 }
     }
 
+    /// The connected bodies of the binned particles: two are linked when at most `link` (m)
+    /// apart, and a body is everything linked to each other through a chain of links.
+    /// Returns per member (members() order) a body label, the same for the whole body;
+    /// empty when the cells are too large for this (edge above link / sqrt(3)): the caller
+    /// then links particle by particle. Any two particles of such a cell are linked, so
+    /// bodies grow cell by cell, and a pair of neighbouring cells is tested only until its
+    /// first link: far fewer distances than testing every pair.
+    std::vector<std::size_t> bodies(double link) const;
+
 private:
     /// The cells touched by a box, clamped to the grid; false when none.
     bool cellRange(const Box& box, std::array<long, 3>& lo, std::array<long, 3>& hi) const;

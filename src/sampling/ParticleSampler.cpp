@@ -256,16 +256,32 @@ SurgeFront ParticleSampler::surgeFront(const SurgeFrontSettings& settings) const
         return result;
     }
 
-    UnionFind bodies(ps.size());
-    for (std::size_t i : fluid) {
-        fluid_.forEachWithin(ps.position(i), link, [&](std::size_t j, double) {
-            if (j > i) bodies.unite(i, j);
-        });
+    // The body of each fluid particle (an index into ps): by cells of edge link / sqrt(3),
+    // else, when a runaway splash made the grid's cells larger, particle by particle.
+    const ParticleGrid byBodies(ps, ParticleType::fluid, link / std::sqrt(3.0) * (1 - 1e-9));
+    const std::vector<std::size_t>& members = byBodies.members();
+    std::vector<std::size_t> body(ps.size(), std::numeric_limits<std::size_t>::max());
+    const std::vector<std::size_t> cellBodies = byBodies.bodies(link);
+    if (!cellBodies.empty()) {
+        // A body is named by its first member in members() order, an index into ps.
+        const std::size_t labels = *std::max_element(cellBodies.begin(), cellBodies.end()) + 1;
+        std::vector<std::size_t> first(labels, std::numeric_limits<std::size_t>::max());
+        for (std::size_t m = 0; m < members.size(); ++m)
+            if (first[cellBodies[m]] == std::numeric_limits<std::size_t>::max()) first[cellBodies[m]] = m;
+        for (std::size_t m = 0; m < members.size(); ++m) body[members[m]] = members[first[cellBodies[m]]];
+    } else {
+        UnionFind bodies(ps.size());
+        for (std::size_t i : fluid) {
+            fluid_.forEachWithin(ps.position(i), link, [&](std::size_t j, double) {
+                if (j > i) bodies.unite(i, j);
+            });
+        }
+        for (std::size_t i : fluid) body[i] = bodies.find(i);
     }
     std::vector<std::size_t> bodySize(ps.size(), 0);
-    std::size_t mainRoot = fluid.front();
+    std::size_t mainRoot = body[fluid.front()];
     for (std::size_t i : fluid) {
-        const std::size_t r = bodies.find(i);
+        const std::size_t r = body[i];
         if (++bodySize[r] > bodySize[mainRoot] || (bodySize[r] == bodySize[mainRoot] && r < mainRoot))
             mainRoot = r;
     }
@@ -275,14 +291,14 @@ SurgeFront ParticleSampler::surgeFront(const SurgeFrontSettings& settings) const
     double front = -std::numeric_limits<double>::infinity();
     double rear = std::numeric_limits<double>::infinity();
     for (std::size_t i : fluid) {
-        if (bodies.find(i) != mainRoot) continue;
+        if (body[i] != mainRoot) continue;
         const double s = dot(inPlane(ps.position(i)) - settings.origin, dir);
         front = std::max(front, s);
         rear = std::min(rear, s);
     }
     double height = -std::numeric_limits<double>::infinity();
     for (std::size_t i : fluid) {
-        if (bodies.find(i) != mainRoot) continue;
+        if (body[i] != mainRoot) continue;
         const Vec3 d = inPlane(ps.position(i)) - settings.origin;
         if (dot(d, dir) <= rear + strip) height = std::max(height, dot(d, upward));
     }

@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 
@@ -40,6 +41,49 @@ BOOST_AUTO_TEST_CASE(grid_finds_what_brute_force_finds)
             if (ps.isFluid(j) && norm(ps.position(j) - x) <= r) expected.insert(j);
         BOOST_TEST(found == expected);
     }
+}
+
+BOOST_AUTO_TEST_CASE(bodies_by_cells_are_the_bodies_by_pairs)
+{
+    // Points scattered near the density where clusters join up, in 2D and 3D: the bodies
+    // the grid finds cell by cell are exactly those of linking every pair within `link`.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int dimension : {2, 3}) {
+        const double link = dimension == 2 ? 0.03 : 0.09;
+        ParticleSet ps;
+        for (int i = 0; i < 1500; ++i)
+            ps.push_back({u(rng), u(rng), dimension == 3 ? u(rng) : 0.0}, {}, 0, 1000, ParticleType::fluid, i);
+        const ParticleGrid grid(ps, ParticleType::fluid, link / std::sqrt(3.0) * (1 - 1e-9));
+        const std::vector<std::size_t> label = grid.bodies(link);
+        BOOST_REQUIRE(label.size() == ps.size());
+        // Brute force: disjoint sets over every pair.
+        std::vector<std::size_t> parent(ps.size());
+        for (std::size_t i = 0; i < ps.size(); ++i) parent[i] = i;
+        auto find = [&](std::size_t i) {
+            while (parent[i] != i) i = parent[i] = parent[parent[i]];
+            return i;
+        };
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            for (std::size_t j = i + 1; j < ps.size(); ++j)
+                if (norm(ps.position(i) - ps.position(j)) <= link) parent[find(i)] = find(j);
+        // The same partition: equal labels exactly where the roots are equal.
+        const auto& members = grid.members();
+        std::map<std::size_t, std::size_t> rootOfLabel, labelOfRoot;
+        for (std::size_t m = 0; m < members.size(); ++m) {
+            const std::size_t r = find(members[m]);
+            BOOST_TEST(rootOfLabel.emplace(label[m], r).first->second == r);
+            BOOST_TEST(labelOfRoot.emplace(r, label[m]).first->second == label[m]);
+        }
+        BOOST_TEST_MESSAGE(dimension << "D: " << labelOfRoot.size() << " bodies");
+        BOOST_TEST(labelOfRoot.size() > 20u);      // many bodies ...
+        BOOST_TEST(labelOfRoot.size() < 1000u);    // ... most of them of several points
+    }
+    // Cells larger than link / sqrt(3): no labels, the caller links pair by pair.
+    ParticleSet two;
+    two.push_back({0, 0, 0}, {}, 0, 1000, ParticleType::fluid, 0);
+    two.push_back({1, 0, 0}, {}, 0, 1000, ParticleType::fluid, 1);
+    BOOST_TEST(ParticleGrid(two, ParticleType::fluid, 0.1).bodies(0.1).empty());
 }
 
 BOOST_AUTO_TEST_CASE(lattice_mass_gives_rest_density)
