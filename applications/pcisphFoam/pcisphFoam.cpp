@@ -16,6 +16,7 @@
 #include "core/time/TimeControl.hpp"
 #include "io/ParticleFile.hpp"
 #include "run/GuardedStep.hpp"
+#include "run/HostMemory.hpp"
 #include "run/ParticleDiagnostics.hpp"
 #include "run/RestartSetup.hpp"
 #include "run/TimeWriter.hpp"
@@ -152,6 +153,7 @@ int main(int argc, char** argv)
         const fs::path& caseDir = args.caseDir();
         // A file size limit or a closed log pipe must fail a write, not kill the run.
         StopSignals::ignoreWriteFailureSignals();
+        keepFreedHostMemory(); // the loop's host buffers come and go every few steps
 
         // ---- set up: the case's clock, particles and physics, all checked before any step
         TimeControl runTime(caseDir);
