@@ -223,10 +223,11 @@ int main(int argc, char** argv)
 
         guardedStep.checkStart(particles);
 
-        // Host copies for the function objects, reused from step to step.
+        // Host copies for the function objects, reused from step to step: the particles
+        // around the gauges, or all of them, handed to the sampling thread.
         std::vector<Box> gaugeBoxes;
         std::vector<std::pair<Vec3, Vec3>> gaugeRegion;
-        ParticleSet nearGauges;
+        ParticleSet sampled;
 
         // Where the wall time goes, for the summary at the end (s).
         double stepSeconds = 0, sampleSeconds = 0, writeSeconds = 0;
@@ -262,8 +263,8 @@ int main(int argc, char** argv)
             }
 
             // ---- function objects and writing, with one copy from the device when due:
-            // all particles to write, else only those around the gauges that are due,
-            // which are then sampled on a host thread while the next step runs.
+            // all particles to write; else those around the gauges that are due (all of
+            // them for surgeFront), sampled on a host thread while the next step runs.
             const long index = runTime.timeIndex();
             const bool write = runTime.writeTime();
             const bool sample = functions.due(index, runTime.value(), write);
@@ -273,14 +274,17 @@ int main(int argc, char** argv)
             writeSeconds += seconds(t0);
             t0 = std::chrono::steady_clock::now();
             if (sample) {
-                if (!write && !stopNow && functions.dueRegion(index, runTime.value(), write, gaugeBoxes)) {
-                    gaugeRegion.clear();
-                    for (const Box& b : gaugeBoxes) gaugeRegion.emplace_back(b.lo, b.hi);
-                    solver->downloadWithin(gaugeRegion, nearGauges);
-                    functions.executeInBackground(nearGauges, index, runTime.value(), write);
-                } else {
-                    if (!write && !stopNow) solver->download(particles);
+                if (write || stopNow) {
                     functions.execute(particles, index, runTime.value(), write);
+                } else {
+                    if (functions.dueRegion(index, runTime.value(), write, gaugeBoxes)) {
+                        gaugeRegion.clear();
+                        for (const Box& b : gaugeBoxes) gaugeRegion.emplace_back(b.lo, b.hi);
+                        solver->downloadWithin(gaugeRegion, sampled);
+                    } else {
+                        solver->download(sampled); // surgeFront needs every particle
+                    }
+                    functions.executeInBackground(sampled, index, runTime.value(), write);
                 }
             }
             sampleSeconds += seconds(t0);
