@@ -636,7 +636,6 @@ private:
             delta_ = pcisphDeltaOf(proto_, m_, s_.rho0, dt);
             deltaDt_ = dt;
         }
-        thrust::fill(pol, p_.begin(), p_.begin() + n_, 0.f);
         const float eta = float(s_.maxDensityError);
         int iter = 0;
         float maxErr = 0;
@@ -648,10 +647,10 @@ private:
         bool more = true;
         while (more)
         {
-            p_.swap(checked_.p);
+            p_.swap(checked_.p); // the first iteration starts from p = 0
             thrust::for_each(pol, first(), last(),
                              PredictDensityAndUpdatePressure{view(), neighbours(), grid_, k_, float(delta_),
-                                                             raw(checked_.p)});
+                                                             iter == 0 ? nullptr : raw(checked_.p)});
             // The one device-to-host copy of an iteration, the largest density error, is
             // queued before the pressure-force pass and read while that pass runs. The pass
             // predicts x* for a next iteration in any case (unused after the last one).

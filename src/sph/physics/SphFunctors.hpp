@@ -143,8 +143,9 @@ struct ComputeNonPressureAcceleration
 /// pressure is at a free surface (truncated support), which no pressure can or should fix.
 /// Boundary particles get pressure but do not decide convergence: their compression shows
 /// in the densities of the fluid next to them, which do.
-/// The update reads the pressure of the last iteration from pPrevious and writes the new
-/// one to pv.p: the last one is kept, since it made the forces this prediction checks.
+/// The update reads the pressure of the last iteration from pPrevious (none, p = 0, in the
+/// first) and writes the new one to pv.p: the last one is kept, since it made the forces
+/// this prediction checks.
 struct PredictDensityAndUpdatePressure
 {
     ParticleView pv;
@@ -152,7 +153,7 @@ struct PredictDensityAndUpdatePressure
     CellGrid grid;
     SphConstants k;
     float delta;
-    const float* pPrevious; ///< Pa
+    const float* pPrevious; ///< Pa; nullptr in the first iteration
 
     PCISPH_HD void operator()(int i) const
     {
@@ -160,7 +161,7 @@ struct PredictDensityAndUpdatePressure
         const float base = fluid ? k.m * k.W0 : pv.rhoBase[i];
         const float rhoStar = densitySum(i, pv.xPred, nb, grid, k, base);
         const float e = rhoStar - k.rho0;
-        float p = pPrevious[i] + delta * e;
+        float p = (pPrevious ? pPrevious[i] : 0.f) + delta * e;
         p = p > 0.f ? p : 0.f;
         pv.p[i] = p;
         const float invRho = 1.f / pv.rho[i];
