@@ -153,10 +153,9 @@ public:
             }
         });
         timed(2, [&] {
-            // The compression at the start of the step, read at its end (no wait here; the
-            // passes that write err_ again are queued after this reduction).
-            thrust::transform(Backend::policy(), first(), fluidEnd(), err_.begin(),
-                              FluidCompressionOf{raw(rho_), raw(type_), k_.rho0});
+            // The compression at the start of the step, which the list pass left in err_,
+            // read at the step's end (no wait here; the passes that write err_ again are
+            // queued after this reduction).
             startErrMax_.start(raw(err_), nFluid());
         });
         timed(3, [&] {
@@ -587,14 +586,15 @@ private:
 
     /// Builds the list; an overflow (detected on the device: a count above max_n - 1) grows
     /// max_n and rebuilds. Returns whether it grew. Also sets the neighbour statistics.
-    /// With withDensity, the same pass sets rho_i, 1 / rho_i and rhoWall (ListDensity) and
-    /// counts the fluid particles inside a wall (lastInWall_).
+    /// With withDensity, the same pass sets rho_i, 1 / rho_i, rhoWall and the compression in
+    /// err_ (ListDensity) and counts the fluid particles inside a wall (lastInWall_).
     bool buildNeighbourList(bool allBoundaryNeighbours, bool withDensity = false)
     {
         bool grew = false;
         ListDensity density;
         if (withDensity)
-            density = ListDensity{raw(rho_), raw(v_), raw(rhoWall_), raw(rhoBase_), k_.kernel, k_.m, k_.W0};
+            density = ListDensity{raw(rho_), raw(v_), raw(rhoWall_), raw(rhoBase_), k_.kernel, k_.m, k_.W0, raw(err_),
+                                  k_.rho0};
         for (;;)
         {
             thrust::for_each(Backend::policy(), first(), last(),

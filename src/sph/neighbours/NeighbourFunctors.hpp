@@ -82,7 +82,8 @@ struct MarkKeyBegins
 /// density for boundary particles (§5.4), over the neighbours it finds, in the list's order,
 /// since it has every |x_ij| in hand: the step needs no separate density pass. 1 / rho_i goes
 /// into the spare w of the velocity, where the viscous pass reads it with v_j in one load;
-/// for fluid particles, the part of rho_i from boundary neighbours goes to rhoWall.
+/// for fluid particles, the part of rho_i from boundary neighbours goes to rhoWall, and
+/// their compression at the start of the step to `compression`.
 struct ListDensity
 {
     float* rho = nullptr;           ///< rho_i, kg/m3; nullptr: no density
@@ -92,6 +93,9 @@ struct ListDensity
     SmoothingKernel kernel;
     float m = 0;
     float W0 = 0;
+    /// fluid: (rho_i - rho0) / rho0 where positive, else 0; boundary: 0
+    float* compression = nullptr;
+    float rho0 = 0; ///< kg/m3
 };
 
 struct BuildNeighbourList
@@ -201,6 +205,8 @@ struct BuildNeighbourList
             density.rho[i] = rho;
             density.v[i].w = 1.f / rho;
             density.rhoWall[i] = density.m * sumWall;
+            const float e = (rho - density.rho0) / density.rho0;
+            density.compression[i] = fluid && e > 0.f ? e : 0.f;
         }
     }
 };

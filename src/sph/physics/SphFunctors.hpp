@@ -263,20 +263,6 @@ struct Integrate
     }
 };
 
-/// max(rho_i - rho0, 0) / rho0 of fluid particles (zero for boundary particles).
-struct FluidCompressionOf
-{
-    const float* rho;
-    const int* type;
-    float rho0;
-
-    PCISPH_HD float operator()(int i) const
-    {
-        const float e = (rho[i] - rho0) / rho0;
-        return (type[i] == fluidType && e > 0.f) ? e : 0.f;
-    }
-};
-
 /// After a step: largest fluid speed and acceleration (all forces, and the non-pressure
 /// part alone), non-finite fluid particles, fluid particles that left the domain. Boundary
 /// particles never move; their p and rho* follow the fluid's.
