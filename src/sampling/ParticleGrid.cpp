@@ -1,10 +1,10 @@
 // ParticleGrid: counting sort of one particle type into cells.
 #include "sampling/ParticleGrid.hpp"
+#include "sampling/UnionFind.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 
 namespace pcisph {
@@ -102,13 +102,7 @@ std::vector<std::size_t> ParticleGrid::bodies(double link) const
     if (sorted_.empty()) return {};
     if (!(cell_ * std::sqrt(3.0) <= link)) return {};
     const std::size_t nCells = cellStart_.size() - 1;
-    // Disjoint sets of cells, with path halving.
-    std::vector<std::size_t> parent(nCells);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](std::size_t c) {
-        while (parent[c] != c) c = parent[c] = parent[parent[c]];
-        return c;
-    };
+    UnionFind cells(nCells);
     const long reach = long(std::ceil(link / cell_));
     const double link2 = link * link;
     auto linked = [&](std::size_t a, std::size_t b) {
@@ -135,14 +129,13 @@ std::vector<std::size_t> ParticleGrid::bodies(double link) const
                             if (ii < 0 || jj < 0 || ii >= dims_[0] || jj >= dims_[1] || kk >= dims_[2]) continue;
                             const std::size_t b = std::size_t((kk * dims_[1] + jj) * dims_[0] + ii);
                             if (cellStart_[b] == cellStart_[b + 1]) continue;
-                            const std::size_t ra = find(a), rb = find(b);
-                            if (ra == rb || !linked(a, b)) continue;
-                            parent[std::max(ra, rb)] = std::min(ra, rb);
+                            if (cells.find(a) != cells.find(b) && linked(a, b)) cells.unite(a, b);
                         }
             }
+    // A body is named by the first particle of its first cell.
     std::vector<std::size_t> label(sorted_.size());
     for (std::size_t c = 0; c < nCells; ++c)
-        for (std::size_t s = cellStart_[c]; s < cellStart_[c + 1]; ++s) label[s] = find(c);
+        for (std::size_t s = cellStart_[c]; s < cellStart_[c + 1]; ++s) label[s] = sorted_[cellStart_[cells.find(c)]];
     return label;
 }
 

@@ -78,7 +78,8 @@ public:
 
     /// The connected bodies of the binned particles: two are linked when at most `link` (m)
     /// apart, and a body is everything linked to each other through a chain of links.
-    /// Returns per member (members() order) a body label, the same for the whole body;
+    /// Returns per member (members() order) a body label, the same for the whole body: the
+    /// index into the set of one of its particles;
     /// empty when the cells are too large for this (edge above link / sqrt(3)): the caller
     /// then links particle by particle. Any two particles of such a cell are linked, so
     /// bodies grow cell by cell, and a pair of neighbouring cells is tested only until its

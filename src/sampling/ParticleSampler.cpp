@@ -1,11 +1,11 @@
 // ParticleSampler: Shepard-corrected kernel interpolation, the dry test with wall
 // renormalisation, free-surface heights along lines, and the dam-break surge front.
 #include "sampling/ParticleSampler.hpp"
+#include "sampling/UnionFind.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 namespace pcisph {
 
@@ -16,24 +16,6 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 /// The smallest fluid-accessible fraction of a support that wetness divides by: a point
 /// deep inside a wall would otherwise turn a stray fluid particle into "wet".
 constexpr double minFreeFraction = 0.1;
-
-/// Disjoint sets with path halving, for the connected bodies of fluid.
-struct UnionFind
-{
-    std::vector<std::size_t> parent;
-    explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    std::size_t find(std::size_t i)
-    {
-        while (parent[i] != i) i = parent[i] = parent[parent[i]];
-        return i;
-    }
-    void unite(std::size_t a, std::size_t b)
-    {
-        a = find(a);
-        b = find(b);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
-};
 
 Vec3 normalised(Vec3 v) { return v / norm(v); }
 
@@ -263,12 +245,7 @@ SurgeFront ParticleSampler::surgeFront(const SurgeFrontSettings& settings) const
     std::vector<std::size_t> body(ps.size(), std::numeric_limits<std::size_t>::max());
     const std::vector<std::size_t> cellBodies = byBodies.bodies(link);
     if (!cellBodies.empty()) {
-        // A body is named by its first member in members() order, an index into ps.
-        const std::size_t labels = *std::max_element(cellBodies.begin(), cellBodies.end()) + 1;
-        std::vector<std::size_t> first(labels, std::numeric_limits<std::size_t>::max());
-        for (std::size_t m = 0; m < members.size(); ++m)
-            if (first[cellBodies[m]] == std::numeric_limits<std::size_t>::max()) first[cellBodies[m]] = m;
-        for (std::size_t m = 0; m < members.size(); ++m) body[members[m]] = members[first[cellBodies[m]]];
+        for (std::size_t m = 0; m < members.size(); ++m) body[members[m]] = cellBodies[m];
     } else {
         UnionFind bodies(ps.size());
         for (std::size_t i : fluid) {
