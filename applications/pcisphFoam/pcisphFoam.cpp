@@ -264,7 +264,8 @@ int main(int argc, char** argv)
 
             // ---- function objects and writing, with one copy from the device when due:
             // all particles to write; else those around the gauges that are due (all of
-            // them for surgeFront), sampled on a host thread while the next step runs.
+            // them for surgeFront), sampled on a host thread while the next step runs (the
+            // gauges' copy completes there too).
             const long index = runTime.timeIndex();
             const bool write = runTime.writeTime();
             const bool sample = functions.due(index, runTime.value(), write);
@@ -278,13 +279,15 @@ int main(int argc, char** argv)
                     functions.execute(particles, index, runTime.value(), write);
                 } else {
                     if (functions.dueRegion(index, runTime.value(), write, gaugeBoxes)) {
+                        // The copy completes on the sampling thread: no wait here.
                         gaugeRegion.clear();
                         for (const Box& b : gaugeBoxes) gaugeRegion.emplace_back(b.lo, b.hi);
-                        solver->downloadWithin(gaugeRegion, sampled);
+                        functions.executeInBackground(solver->downloadWithinLater(gaugeRegion), index,
+                                                      runTime.value(), write);
                     } else {
                         solver->download(sampled); // surgeFront needs every particle
+                        functions.executeInBackground(sampled, index, runTime.value(), write);
                     }
-                    functions.executeInBackground(sampled, index, runTime.value(), write);
                 }
             }
             sampleSeconds += seconds(t0);

@@ -16,4 +16,8 @@ if(PCISPH_HAVE_CUDA)
   # IEEE-rounded.
   target_compile_options(pcisphBackendCuda PRIVATE
     $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -prec-div=false>)
+  if(NOT PCISPH_CUDA_LOG_LANES MATCHES "^[0-5]$")
+    message(FATAL_ERROR "PCISPH_CUDA_LOG_LANES must be 0 to 5 (1 to 32 threads a particle), not '${PCISPH_CUDA_LOG_LANES}'")
+  endif()
+  target_compile_definitions(pcisphBackendCuda PRIVATE PCISPH_CUDA_LOG_LANES=${PCISPH_CUDA_LOG_LANES})
 endif()

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,6 +61,11 @@ public:
     /// before handed over, so the caller's buffer is reused rather than reallocated. Waits
     /// for the evaluation before and throws its error (a row that could not be written).
     void executeInBackground(ParticleSet& particles, long timeIndex, double time, bool writeTime);
+    /// The same with the set filled on that thread by `fill` first: a copy from the device
+    /// that completes there (ParticleSolver::downloadWithinLater), so that the loop does
+    /// not wait for it. Not called when nothing is due.
+    void executeInBackground(const std::function<void(ParticleSet&)>& fill, long timeIndex, double time,
+                             bool writeTime);
     /// Waits for the evaluation in the background, if any; throws its error.
     void finish();
     /// Evaluates every function object whatever its writeControl (sampleGauges on written

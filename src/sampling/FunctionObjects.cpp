@@ -453,6 +453,20 @@ void FunctionObjectList::executeInBackground(ParticleSet& particles, long timeIn
     });
 }
 
+void FunctionObjectList::executeInBackground(const std::function<void(ParticleSet&)>& fill, long timeIndex,
+                                             double time, bool writeTime)
+{
+    if (!worker_) worker_ = std::make_unique<Worker>();
+    worker_->wait();
+    std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
+    if (due.empty()) return;
+    worker_->submit([fill, set = &worker_->set(), context = context_, due = std::move(due), time] {
+        fill(*set);
+        const ParticleSampler sampler(*set, context, regionOf(due));
+        for (FunctionObject* o : due) o->write(sampler, time);
+    });
+}
+
 void FunctionObjectList::finish()
 {
     if (worker_) worker_->wait();

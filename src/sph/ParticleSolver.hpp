@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -116,6 +117,21 @@ public:
     /// too many) copies everything, as download().
     virtual void downloadWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes,
                                 ParticleSet& out) const = 0;
+
+    /// A copy that finishes later: calling it waits for the copy (not for work queued after
+    /// it) and fills the set; it may be called on another host thread while the solver
+    /// steps on.
+    using PendingParticles = std::function<void(ParticleSet&)>;
+    /// downloadWithin started behind the work queued so far, without waiting for it: the
+    /// loop goes on with the next step while the copy is made and, on another thread,
+    /// completed. The pending copy holds until the second call after it (a solver stages
+    /// two); one not yet completed then is overwritten. This default copies at once.
+    virtual PendingParticles downloadWithinLater(const std::vector<std::pair<Vec3, Vec3>>& boxes)
+    {
+        auto copy = std::make_shared<ParticleSet>();
+        downloadWithin(boxes, *copy);
+        return [copy](ParticleSet& out) { std::swap(out, *copy); };
+    }
 
     /// The particles the last step removed, as they were when it removed them: those that
     /// left the domain, and the fluid particles found inside a wall (empty when none). Only

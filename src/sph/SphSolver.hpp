@@ -38,6 +38,7 @@
 #include <thrust/functional.h>
 #include <thrust/gather.h>
 #include <thrust/iterator/counting_iterator.h>
+#include <thrust/iterator/transform_iterator.h>
 #include <thrust/reduce.h>
 #include <thrust/scan.h>
 #include <thrust/sort.h>
@@ -110,7 +111,7 @@ public:
         m_ = calibratedMass(s_, proto_);
         c0_ = soundSpeedOf(s_, initial);
         k_ = makeConstants(s_, m_, c0_, proto_);
-        width_ = initialListWidth(proto_);
+        width_ = listWidth(initialListWidth(proto_));
         upload(initial);
 
         // Boundary base density, once, from all boundary neighbours (paper §5.4).
@@ -123,8 +124,7 @@ public:
         // The state at the start time: densities, accelerations, speeds for stableDeltaT.
         buildNeighbourList(false, true);
         thrust::copy(Backend::policy(), rho_.begin(), rho_.begin() + n_, rhoPred_.begin());
-        thrust::for_each(Backend::policy(), first(), fluidEnd(),
-                         ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_});
+        Backend::forEachParticle(0, nFluid(), ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_});
         thrust::fill(Backend::policy(), aPressure_.begin(), aPressure_.end(), Real4{0, 0, 0, 0});
         const StepStats st = stepStats();
         maxSpeed_ = std::sqrt(double(st.maxSpeed2));
@@ -162,8 +162,8 @@ public:
             // PCISPH's first prediction x*, v* (F^p = 0) comes out of the same pass (the
             // boundary particles' x* is where they are, set by reorder).
             const float predictDt = s_.solver == "PCISPH" ? float(dt) : 0.f;
-            thrust::for_each(Backend::policy(), first(), fluidEnd(),
-                             ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_, predictDt});
+            Backend::forEachParticle(0, nFluid(),
+                                     ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_, predictDt});
         });
         timed(4, [&] {
             if (s_.solver == "PCISPH") pcisphIterations(dt, r);
@@ -212,14 +212,7 @@ public:
             download(out);
             return;
         }
-        RegionBoxes region;
-        region.count = int(boxes.size());
-        for (int b = 0; b < region.count; ++b)
-        {
-            const auto& [lo, hi] = boxes[std::size_t(b)];
-            region.lo[b] = makeReal4(float(lo.x), float(lo.y), s_.dimension == 3 ? float(lo.z) : -1.f);
-            region.hi[b] = makeReal4(float(hi.x), float(hi.y), s_.dimension == 3 ? float(hi.z) : 1.f);
-        }
+        const RegionBoxes region = regionOf(boxes);
         // Select on the device, pack the selected particles into one array, copy that:
         // two synchronisations whatever the number of arrays.
         if (regionIndex_.size() < std::size_t(n_)) regionIndex_.resize(std::size_t(n_));
@@ -234,6 +227,26 @@ public:
         std::vector<SampledParticle> packed(m);
         thrust::copy(regionPacked_.begin(), regionPacked_.begin() + std::ptrdiff_t(m), packed.begin());
         toParticleSet(packed, out);
+    }
+
+    PendingParticles downloadWithinLater(const std::vector<std::pair<Vec3, Vec3>>& boxes) override
+    {
+        if (boxes.empty() || boxes.size() > RegionBoxes::capacity) return ParticleSolver::downloadWithinLater(boxes);
+        // Selected and packed on the device straight into host memory (pinned on the GPU),
+        // in the particles' order, behind an event: no synchronisation here. Two stagings
+        // take turns, so the one the sampling thread still reads is not overwritten.
+        HostStaging& st = staging_[nextStaging_];
+        nextStaging_ = 1 - nextStaging_;
+        st.particles.reserve(std::size_t(n_));
+        Backend::selectFlagged(thrust::make_transform_iterator(thrust::counting_iterator<int>(0),
+                                                               PackSampledParticle{view(), raw(id_)}),
+                               thrust::make_transform_iterator(raw(x_), InsideRegion{regionOf(boxes)}), n_,
+                               st.particles.data(), st.count.data());
+        st.ready.record();
+        return [this, &st](ParticleSet& out) {
+            st.ready.wait();
+            toParticleSet(st.particles.data(), std::size_t(st.count.data()[0]), out);
+        };
     }
 
     void removedInLastStep(ParticleSet& leftDomain, ParticleSet& enteredWalls) const override
@@ -340,15 +353,15 @@ public:
         for (int i = 0; i < n_; ++i)
         {
             out[i].first = id[i];
-            const std::size_t b = nb.base(i);
-            for (int s = 1; s <= list[b]; ++s) out[i].second.push_back(id[list[b + std::size_t(s) * NeighbourView::tile]]);
+            const NeighbourView host{nb.width, list.data(), nb.logLanes};
+            for (int s = 1; s <= host.count(i); ++s) out[i].second.push_back(id[list[host.slot(i, s)]]);
         }
         return out;
     }
     int neighbourListWidth() const override { return width_; }
     void setNeighbourListWidth(int width) override
     {
-        width_ = std::max(2, width);
+        width_ = listWidth(std::max(2, width));
         list_ = Vec<int>(NeighbourView::words(std::size_t(capacity_), width_));
     }
     bool neighbourListGrew() const override { return lastGrew_; }
@@ -462,7 +475,9 @@ private:
         return pv;
     }
 
-    NeighbourView neighbours() { return NeighbourView{width_, raw(list_)}; }
+    NeighbourView neighbours() { return NeighbourView{width_, raw(list_), Backend::logLanesPerParticle}; }
+    /// A list width of at least `slots` slots that the backend's lanes can read.
+    static int listWidth(int slots) { return NeighbourView::widthFor(slots, 1 << Backend::logLanesPerParticle); }
 
     /// Hash, radix sort by cell key (all fluid, then all boundary, each by cell), reorder the
     /// particle arrays, and the table of where each cell key starts. Returns the number of
@@ -597,9 +612,9 @@ private:
                                   k_.rho0};
         for (;;)
         {
-            thrust::for_each(Backend::policy(), first(), last(),
-                             BuildNeighbourList{grid_, raw(x_), raw(type_), raw(keyBegin_),
-                                                neighbours(), k_.support2, allBoundaryNeighbours, density});
+            Backend::forEachParticle(0, n_,
+                                     BuildNeighbourList{grid_, raw(x_), raw(type_), raw(keyBegin_), neighbours(),
+                                                        k_.support2, allBoundaryNeighbours, density});
             const NeighbourStats st = thrust::transform_reduce(
                 Backend::policy(), first(), last(),
                 NeighbourStatsOf{neighbours(), raw(type_), withDensity ? raw(rhoWall_) : nullptr, k_.inWallDensity},
@@ -612,7 +627,7 @@ private:
                 lastMaxNeighbours_ = st.maxFluid;
                 break;
             }
-            width_ = int(std::ceil(1.25 * st.maxAll)) + 1;
+            width_ = listWidth(int(std::ceil(1.25 * st.maxAll)) + 1);
             list_ = Vec<int>(NeighbourView::words(std::size_t(capacity_), width_));
             grew = true;
         }
@@ -630,7 +645,6 @@ private:
     /// next until no step converges.
     void pcisphIterations(double dt, StepReport& r)
     {
-        auto pol = Backend::policy();
         if (dt != deltaDt_)
         {
             delta_ = pcisphDeltaOf(proto_, m_, s_.rho0, dt);
@@ -648,16 +662,16 @@ private:
         while (more)
         {
             p_.swap(checked_.p); // the first iteration starts from p = 0
-            thrust::for_each(pol, first(), last(),
-                             PredictDensityAndUpdatePressure{view(), neighbours(), grid_, k_, float(delta_),
-                                                             iter == 0 ? nullptr : raw(checked_.p)});
+            Backend::forEachParticle(0, n_,
+                                     PredictDensityAndUpdatePressure{view(), neighbours(), grid_, k_, float(delta_),
+                                                                     iter == 0 ? nullptr : raw(checked_.p)});
             // The one device-to-host copy of an iteration, the largest density error, is
             // queued before the pressure-force pass and read while that pass runs. The pass
             // predicts x* for a next iteration in any case (unused after the last one).
             errMax_.start(raw(err_), nFluid());
             aPressure_.swap(checked_.aPressure);
-            thrust::for_each(pol, first(), fluidEnd(),
-                             ComputePressureAcceleration{view(), neighbours(), grid_, k_, float(dt)});
+            Backend::forEachParticle(0, nFluid(),
+                                     ComputePressureAcceleration{view(), neighbours(), grid_, k_, float(dt)});
             maxErr = errMax_.value();
             ++iter;
             more = (maxErr > eta || iter < s_.minIterations) && iter < s_.maxIterations;
@@ -711,7 +725,7 @@ private:
             thrust::reduce(pol, err_.begin(), err_.begin() + nFluid(), 0.f, thrust::maximum<float>());
         r.converged = true;
         r.iterations = 0;
-        thrust::for_each(pol, first(), fluidEnd(), ComputePressureAcceleration{view(), neighbours(), grid_, k_});
+        Backend::forEachParticle(0, nFluid(), ComputePressureAcceleration{view(), neighbours(), grid_, k_});
     }
 
     StepStats stepStats()
@@ -761,14 +775,32 @@ private:
         out.type[i] = type;
         out.id[i] = id;
     }
-    void toParticleSet(const std::vector<SampledParticle>& packed, ParticleSet& out) const
+    void toParticleSet(const SampledParticle* packed, std::size_t m, ParticleSet& out) const
     {
-        prepare(out, packed.size());
-        for (std::size_t k = 0; k < packed.size(); ++k)
+        prepare(out, m);
+        for (std::size_t k = 0; k < m; ++k)
         {
             const SampledParticle& q = packed[k];
             put(out, k, q.x, q.v, q.p, q.rho, q.type, q.id);
         }
+    }
+    void toParticleSet(const std::vector<SampledParticle>& packed, ParticleSet& out) const
+    {
+        toParticleSet(packed.data(), packed.size(), out);
+    }
+
+    /// The boxes (lo, hi) as the device tests them; in 2D every z is inside.
+    RegionBoxes regionOf(const std::vector<std::pair<Vec3, Vec3>>& boxes) const
+    {
+        RegionBoxes region;
+        region.count = int(boxes.size());
+        for (int b = 0; b < region.count; ++b)
+        {
+            const auto& [lo, hi] = boxes[std::size_t(b)];
+            region.lo[b] = makeReal4(float(lo.x), float(lo.y), s_.dimension == 3 ? float(lo.z) : -1.f);
+            region.hi[b] = makeReal4(float(hi.x), float(hi.y), s_.dimension == 3 ? float(hi.z) : 1.f);
+        }
+        return region;
     }
     void toParticleSet(const HostCopy& h, ParticleSet& out) const
     {
@@ -845,6 +877,15 @@ private:
     // Scratch of downloadWithin (function objects every step): grown once, reused.
     mutable Vec<int> regionIndex_;
     mutable Vec<SampledParticle> regionPacked_;
+    /// downloadWithinLater's two stagings in host memory, used in turn.
+    struct HostStaging
+    {
+        typename Backend::template HostArray<SampledParticle> particles;
+        typename Backend::template HostArray<int> count{1};
+        typename Backend::Event ready;
+    };
+    std::array<HostStaging, 2> staging_;
+    int nextStaging_ = 0;
     ParticleSet removed_, removedInWall_; // removedInLastStep
     int savedN_ = 0;
     std::size_t savedBoundary_ = 0;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "LatticeCases.hpp"
 #include "PostProcessingFile.hpp"
@@ -139,16 +140,28 @@ BOOST_AUTO_TEST_CASE(rows_sampled_beside_the_steps_equal_rows_sampled_in_the_loo
         gauges { type probes; fields (p U rho); probeLocations ((0.37 0.1 0) (0.5 0 0)); }
         heights { type interfaceHeight; locations ((0.37 0.1 0) (0.81 0 0)); }
     )";
+    TempCase filled; // the set filled on the sampling thread, as a copy from the device is
     FunctionObjectList a(controlDict(gauges), inLoop.dir, "0", c);
     FunctionObjectList b(controlDict(gauges), beside.dir, "0", c);
+    FunctionObjectList e(controlDict(gauges), filled.dir, "0", c);
     ParticleSet buffer;
+    std::vector<std::thread::id> fillThreads;
     for (long step = 1; step <= 12; ++step) {
         const ParticleSet layer = restingLayer(c, 1.0, 0.2 + 0.01 * double(step)); // rising water
         a.execute(layer, step, 0.1 * double(step), false);
         buffer = layer; // the caller's buffer, refilled each step as pcisphFoam's is
         b.executeInBackground(buffer, step, 0.1 * double(step), false);
+        e.executeInBackground(
+            [layer, &fillThreads](ParticleSet& out) {
+                fillThreads.push_back(std::this_thread::get_id()); // one job at a time
+                out = layer;
+            },
+            step, 0.1 * double(step), false);
     }
     b.finish();
+    e.finish();
+    BOOST_TEST(fillThreads.size() == 12u);
+    BOOST_TEST((fillThreads.front() != std::this_thread::get_id()));
     auto text = [](const fs::path& f) {
         std::ifstream in(f);
         std::stringstream s;
@@ -160,6 +173,7 @@ BOOST_AUTO_TEST_CASE(rows_sampled_beside_the_steps_equal_rows_sampled_in_the_loo
         BOOST_TEST_CONTEXT(name)
         {
             BOOST_TEST(text(beside.file(name, object)) == text(inLoop.file(name, object)));
+            BOOST_TEST(text(filled.file(name, object)) == text(inLoop.file(name, object)));
             BOOST_TEST(PostProcessingFile::read(beside.file(name, object)).rows.size() == 12u);
         }
     }

@@ -1,6 +1,6 @@
 // Neighbour search against an O(N^2) brute force: random and lattice sets in 2D and 3D,
 // periodic wrap, boundary particles skipping boundary neighbours, and an overflowing list
-// that must regrow instead of dropping neighbours.
+// that must regrow instead of dropping neighbours; the list's layout for any number of lanes.
 #define BOOST_TEST_MODULE sphNeighbours
 #include "SphTestSupport.hpp"
 
@@ -10,6 +10,7 @@
 #include <set>
 
 #include "sph/SolverInspection.hpp"
+#include "sph/physics/ParticleView.hpp"
 
 using namespace pcisph;
 using namespace pcisph::test;
@@ -205,4 +206,55 @@ BOOST_AUTO_TEST_CASE(overflowingListRegrows)
     BOOST_TEST(r.maxNeighbours == 57); // self included
     const StepReport r2 = solver->step(1e-4);
     BOOST_TEST(!r2.neighbourListGrew);
+}
+
+// The list's layout for every number of lanes a backend may use: each slot of each particle
+// has its own word inside words(), and the slots one lane walks (laneSlots) are exactly the
+// slots lane, lane + lanes, ... up to the count, in order, without slot 0.
+BOOST_AUTO_TEST_CASE(everyLaneLayoutGivesEachSlotItsOwnWord)
+{
+    const int particles = 70; // two full tiles and a partial one for every lane count
+    for (int logLanes = 0; logLanes <= 5; ++logLanes)
+    {
+        const int lanes = 1 << logLanes;
+        const int width = NeighbourView::widthFor(13, lanes);
+        BOOST_TEST(width % lanes == 0);
+        BOOST_TEST(width >= 13);
+        std::vector<int> words(NeighbourView::words(particles, width), -1);
+        NeighbourView nb{width, words.data(), logLanes};
+        for (int i = 0; i < particles; ++i)
+            for (int s = 0; s < width; ++s)
+            {
+                const std::size_t w = nb.slot(i, s);
+                BOOST_TEST_REQUIRE(w < words.size());
+                BOOST_TEST_REQUIRE(words[w] == -1); // no two slots share a word
+                words[w] = s == 0 ? i % width : 1000 * i + s;
+            }
+        // Lanes that share a particle read consecutive words for the same row.
+        BOOST_TEST(nb.slot(5, 2 * lanes + lanes - 1) == nb.slot(5, 2 * lanes) + std::size_t(lanes - 1));
+        for (int i = 0; i < particles; ++i)
+        {
+            const int count = nb.count(i);
+            std::vector<int> seen;
+            for (int lane = 0; lane < lanes; ++lane)
+            {
+                struct Lane
+                {
+                    int r;
+                    int rank() const { return r; }
+                };
+                const LaneSlots ls = laneSlots(nb, i, Lane{lane});
+                for (int row = ls.first; row <= ls.last; ++row)
+                {
+                    const int s = ls.at(row) - 1000 * i;
+                    BOOST_TEST(s % lanes == lane);
+                    seen.push_back(s);
+                }
+            }
+            std::sort(seen.begin(), seen.end());
+            std::vector<int> expected(static_cast<std::size_t>(count));
+            for (int s = 1; s <= count; ++s) expected[std::size_t(s - 1)] = s;
+            BOOST_TEST(seen == expected, "particle " << i << ", " << lanes << " lanes");
+        }
+    }
 }

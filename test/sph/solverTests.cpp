@@ -361,6 +361,43 @@ BOOST_AUTO_TEST_CASE(downloadWithinCopiesExactlyTheParticlesInTheBoxes)
     BOOST_TEST(everything.size() == all.size());
 }
 
+BOOST_AUTO_TEST_CASE(aCopyCompletedLaterHoldsTheStateWhenItWasStarted)
+{
+    // downloadWithinLater: the gauges' copy that pcisphFoam completes on its sampling thread
+    // while the solver steps on. Two are staged: each holds the particles of its own step.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    auto solver = makeParticleSolver(backendUnderTest(), s, tank2D(dp, 12, 10));
+    const std::vector<std::pair<Vec3, Vec3>> boxes{{{0.0, 0.0, -1}, {0.06, 0.2, 1}}};
+    std::vector<ParticleSet> now(2);
+    std::vector<ParticleSolver::PendingParticles> later;
+    for (int k = 0; k < 2; ++k) {
+        for (int i = 0; i < 3; ++i) solver->step(1e-3);
+        solver->downloadWithin(boxes, now[std::size_t(k)]);
+        later.push_back(solver->downloadWithinLater(boxes));
+    }
+    for (int i = 0; i < 3; ++i) solver->step(1e-3); // the particles move on meanwhile
+    for (int k = 0; k < 2; ++k) {
+        ParticleSet completed;
+        later[std::size_t(k)](completed);
+        const ParticleSet& expected = now[std::size_t(k)];
+        BOOST_TEST_REQUIRE(completed.size() == expected.size());
+        BOOST_TEST(!completed.empty());
+        BOOST_TEST(completed.dimension == 2);
+        for (std::size_t i = 0; i < completed.size(); ++i) {
+            BOOST_TEST(completed.id[i] == expected.id[i]); // the same particles, in the same order
+            BOOST_TEST(completed.y[i] == expected.y[i]);
+            BOOST_TEST(completed.uy[i] == expected.uy[i]);
+            BOOST_TEST(completed.p[i] == expected.p[i]);
+        }
+    }
+    ParticleSet moved;
+    solver->downloadWithin(boxes, moved);
+    bool differs = moved.size() != now[1].size();
+    for (std::size_t i = 0; !differs && i < moved.size(); ++i) differs = moved.y[i] != now[1].y[i];
+    BOOST_TEST(differs); // so the copies above are not simply the current state
+}
+
 BOOST_AUTO_TEST_CASE(stableDeltaTFollowsTheCriteria)
 {
     const double dp = 0.01;

@@ -3,19 +3,21 @@
 // allocates nothing; CUDA events for phase timers.
 #pragma once
 
-#include <cstdlib>
-#include <stdexcept>
-
+#include <algorithm>
 #include <cstddef>
+#include <cstdlib>
 #include <map>
 #include <stdexcept>
 #include <string>
 
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_reduce.cuh>
+#include <cub/device/device_select.cuh>
 #include <cuda_runtime.h>
 #include <thrust/system/cuda/execution_policy.h>
 #include <thrust/system/cuda/vector.h>
+
+#include "sph/physics/ParticleView.hpp"
 
 namespace pcisph {
 
@@ -66,8 +68,62 @@ private:
     std::map<char*, std::ptrdiff_t> used_;
 };
 
+#ifndef PCISPH_CUDA_LOG_LANES
+#define PCISPH_CUDA_LOG_LANES 3
+#endif
+
+/// The G = 2^logG threads of a warp that share one particle's neighbour passes (the lanes of
+/// SphFunctors): the sums and ballots of SingleLane, over the group. Loads of neighbouring
+/// slots are loads of neighbouring particles (the list is in cell order), so a warp's loads
+/// of neighbours touch a few cache lines instead of one or more for each of its threads.
+template <int G> struct WarpLanes
+{
+    static constexpr int size = G;
+    int lane;      ///< 0 .. G - 1
+    int firstLane; ///< the group's first lane in the warp
+    unsigned mask; ///< the group's lanes in the warp
+
+    __device__ int rank() const { return lane; }
+    __device__ float sum(float v) const
+    {
+#pragma unroll
+        for (int o = G / 2; o > 0; o /= 2) v += __shfl_xor_sync(mask, v, o, G);
+        return v;
+    }
+    __device__ Real4 sum(Real4 v) const { return Real4{sum(v.x), sum(v.y), sum(v.z), 0.f}; }
+    __device__ unsigned ballot(bool b) const { return (__ballot_sync(mask, b) & mask) >> firstLane; }
+    __device__ unsigned lanesBelow() const { return (1u << lane) - 1u; }
+};
+
+/// f(i, lanes) for i in [begin, end), G threads a particle.
+template <int G, class Function>
+__global__ void __launch_bounds__(256) forEachParticleKernel(int begin, int end, Function f)
+{
+    const long long t = (long long)blockIdx.x * blockDim.x + threadIdx.x;
+    const int i = begin + int(t / G);
+    if (i >= end) return; // the whole group: begin + t / G is the same for its lanes
+    const int lane = int(threadIdx.x) % G;
+    const int firstLane = int(threadIdx.x) % 32 - lane;
+    const unsigned mask = G == 32 ? 0xffffffffu : ((1u << G) - 1u) << firstLane;
+    f(i, WarpLanes<G>{lane, firstLane, mask});
+}
+
 struct CudaBackend
 {
+    /// Threads that share a particle's neighbour passes: 2^logLanesPerParticle (8 unless
+    /// built otherwise, PCISPH_CUDA_LOG_LANES).
+    static constexpr int logLanesPerParticle = PCISPH_CUDA_LOG_LANES;
+
+    /// f(i, lanes) for each particle i in [begin, end), on the stream of policy().
+    template <class Function> static void forEachParticle(int begin, int end, Function f)
+    {
+        if (end <= begin) return;
+        constexpr int G = 1 << logLanesPerParticle;
+        constexpr int block = 256;
+        const long long threads = (long long)(end - begin) * G;
+        forEachParticleKernel<G><<<unsigned((threads + block - 1) / block), block>>>(begin, end, f);
+    }
+
     template <class T> using Vector = thrust::cuda::vector<T>;
 
     static CachingDeviceAllocator& allocator()
@@ -120,6 +176,64 @@ struct CudaBackend
         if (cudaGetDevice(&device) != cudaSuccess || cudaGetDeviceProperties(&prop, device) != cudaSuccess)
             return "cuda";
         return std::string("cuda (") + prop.name + ")";
+    }
+
+    /// Pinned host memory the device writes into directly (mapped, as all pinned memory is
+    /// with unified addressing): a kernel's results reach the host without a copy that the
+    /// host would have to queue after it.
+    template <class T> class HostArray
+    {
+    public:
+        HostArray() = default;
+        explicit HostArray(std::size_t n) { reserve(n); }
+        ~HostArray() { cudaFreeHost(data_); }
+        HostArray(const HostArray&) = delete;
+        HostArray& operator=(const HostArray&) = delete;
+        /// Room for n elements; the contents are not kept when it grows.
+        void reserve(std::size_t n)
+        {
+            if (n <= size_ && data_) return;
+            cudaFreeHost(data_);
+            data_ = nullptr;
+            size_ = 0;
+            void* p = nullptr;
+            cudaCheck(cudaHostAlloc(&p, std::max<std::size_t>(n, 1) * sizeof(T), cudaHostAllocMapped),
+                      "cudaHostAlloc of a host staging array");
+            data_ = static_cast<T*>(p);
+            size_ = n;
+        }
+        T* data() { return data_; }
+
+    private:
+        T* data_ = nullptr;
+        std::size_t size_ = 0;
+    };
+
+    /// Marks the work queued so far; wait() blocks until that work is done (any thread).
+    class Event
+    {
+    public:
+        Event() { cudaCheck(cudaEventCreateWithFlags(&event_, cudaEventDisableTiming), "cudaEventCreate"); }
+        ~Event() { cudaEventDestroy(event_); }
+        Event(const Event&) = delete;
+        Event& operator=(const Event&) = delete;
+        void record() { cudaCheck(cudaEventRecord(event_), "cudaEventRecord"); }
+        void wait() { cudaCheck(cudaEventSynchronize(event_), "waiting for a copy from the device"); }
+
+    private:
+        cudaEvent_t event_{};
+    };
+
+    /// out[0 .. *count) = the in[i] with flags[i] true, i in [0, n), in order, queued on the
+    /// device (CUB's select); out and count may be host memory (HostArray). No wait.
+    template <class In, class Flags, class T> static void selectFlagged(In in, Flags flags, int n, T* out, int* count)
+    {
+        std::size_t bytes = 0;
+        cudaCheck(cub::DeviceSelect::Flagged(nullptr, bytes, in, flags, out, count, n), "cub::DeviceSelect::Flagged");
+        char* temp = allocator().allocate(std::ptrdiff_t(bytes));
+        const cudaError_t e = cub::DeviceSelect::Flagged(temp, bytes, in, flags, out, count, n);
+        allocator().deallocate(temp, bytes); // the next use is queued behind this one
+        cudaCheck(e, "cub::DeviceSelect::Flagged");
     }
 
     /// The largest of n floats >= 0, reduced on the device and copied to pinned host memory

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include <omp.h>
 #include <thrust/copy.h>
@@ -14,6 +15,8 @@
 #include <thrust/sort.h>
 #include <thrust/system/omp/execution_policy.h>
 #include <thrust/system/omp/vector.h>
+
+#include "sph/physics/ParticleView.hpp"
 
 namespace pcisph {
 
@@ -44,6 +47,15 @@ struct OmpBackend
     template <class T> using Vector = thrust::omp::vector<T>;
 
     static OmpPolicy policy() { return OmpPolicy{}; }
+
+    /// One thread reads a particle's neighbour list (the neighbour passes' lanes).
+    static constexpr int logLanesPerParticle = 0;
+    /// f(i, SingleLane{}) for each particle i in [begin, end), handed out as for_each does.
+    template <class Function> static void forEachParticle(int begin, int end, Function f)
+    {
+#pragma omp parallel for schedule(dynamic, 512)
+        for (int i = begin; i < end; ++i) f(i, SingleLane{});
+    }
     static void synchronize() {}
     /// Errors on the CPU are exceptions already: nothing to check after a phase.
     static void checkPhase(const char*) {}
@@ -61,6 +73,39 @@ struct OmpBackend
         thrust::copy(thrust::omp::par, keysIn, keysIn + n, keysOut);
         thrust::copy(thrust::omp::par, valuesIn, valuesIn + n, valuesOut);
         thrust::stable_sort_by_key(thrust::omp::par, keysOut, keysOut + n, valuesOut);
+    }
+
+    /// Host memory the device writes into (CudaBackend: pinned): here any memory.
+    template <class T> class HostArray
+    {
+    public:
+        HostArray() = default;
+        explicit HostArray(std::size_t n) : data_(n) {}
+        /// Room for n elements; the contents are not kept when it grows.
+        void reserve(std::size_t n)
+        {
+            if (data_.size() < n) data_.resize(n);
+        }
+        T* data() { return data_.data(); }
+
+    private:
+        std::vector<T> data_;
+    };
+
+    /// Marks the work queued so far (CudaBackend: a CUDA event); the CPU's work is done
+    /// when it is queued.
+    struct Event
+    {
+        void record() {}
+        void wait() {}
+    };
+
+    /// out[0 .. *count) = the in[i] with flags[i] true, i in [0, n), in order; out and count
+    /// in host memory (HostArray).
+    template <class In, class Flags, class T> static void selectFlagged(In in, Flags flags, int n, T* out, int* count)
+    {
+        T* end = thrust::copy_if(thrust::omp::par, in, in + n, flags, out, [](bool f) { return f; });
+        *count = int(end - out);
     }
 
     /// The largest of n floats >= 0 (the CUDA backend overlaps it with later work; here

@@ -50,29 +50,86 @@ struct ParticleView
     int* type = nullptr;       ///< fluidType | boundaryType
 };
 
-/// The neighbour list: the paper's layout (entry k of particle i next to entry k of particle
-/// i + 1, so that neighbouring threads read neighbouring words) taken in tiles of 32
-/// particles: tile t = i / 32 holds width rows of 32 entries, row k for entry k of its
-/// particles. The count is in row 0, entries are 1-based; width = max_n, counting row 0.
-/// Within a tile the rows are consecutive, so the entries a warp writes while building the
-/// list land in one block of memory (the untiled layout spreads them n words apart).
+/// The neighbour list: slot 0 of a particle holds its count, slots 1..count its neighbours;
+/// width = max_n slots a particle, counting slot 0, a multiple of the lanes. The list of one
+/// particle is read (and built) by `lanes` threads together (a power of two up to 32; one on
+/// the CPU): lane l takes slots l, l + lanes, l + 2 lanes, ... The layout puts what one warp
+/// reads at once side by side: tiles of 32 / lanes particles, each tile width / lanes rows
+/// of 32 words, row c holding slots c lanes .. c lanes + lanes - 1 of each of its particles.
+/// With one lane this is the paper's layout (slot k of particle i next to slot k of i + 1)
+/// taken 32 particles at a time: the words a warp writes while building the list land in
+/// one block of memory (the untiled layout spreads them n words apart).
 struct NeighbourView
 {
-    static constexpr int tile = 32;
+    static constexpr int tileWords = 32;
     int width = 0;
     int* list = nullptr;
+    int logLanes = 0; ///< lanes = 2^logLanes
 
-    /// Where particle i's row 0 is; entry k is at base(i) + k * tile.
-    PCISPH_HD std::size_t base(int i) const
+    PCISPH_HD int lanes() const { return 1 << logLanes; }
+    /// Where lane `lane` of particle i finds its first slot (slot `lane`); its next slots
+    /// follow tileWords words apart.
+    PCISPH_HD std::size_t laneBase(int i, int lane) const
     {
-        return std::size_t(i / tile) * std::size_t(width) * tile + std::size_t(i % tile);
+        const int logTile = 5 - logLanes; // particles a tile
+        return (std::size_t(i >> logTile) * std::size_t(width) << logTile) +
+               (std::size_t(i & ((1 << logTile) - 1)) << logLanes) + std::size_t(lane);
     }
-    /// Words a list of `capacity` particles needs.
+    PCISPH_HD int count(int i) const { return list[laneBase(i, 0)]; }
+    /// Where slot s of particle i is.
+    PCISPH_HD std::size_t slot(int i, int s) const
+    {
+        return laneBase(i, s & ((1 << logLanes) - 1)) + std::size_t(s >> logLanes) * tileWords;
+    }
+    /// Words a list of `capacity` particles needs (any lanes).
     static std::size_t words(std::size_t capacity, int width)
     {
-        return (capacity + tile - 1) / tile * tile * std::size_t(width);
+        return (capacity + tileWords - 1) / tileWords * tileWords * std::size_t(width);
     }
+    /// The width of at least `slots` slots that `lanes` lanes can read.
+    static int widthFor(int slots, int lanes) { return (slots + lanes - 1) / lanes * lanes; }
 };
+
+/// The slots one lane takes of particle i's list: j = at(row) for row = first .. last, in order.
+struct LaneSlots
+{
+    const int* __restrict__ base;
+    int first;
+    int last;
+    PCISPH_HD int at(int r) const { return base[r * NeighbourView::tileWords]; }
+};
+
+template <class Lanes> PCISPH_HD LaneSlots laneSlots(const NeighbourView& nb, int i, const Lanes& lanes)
+{
+    const int lane = lanes.rank();
+    const int count = nb.count(i);
+    // Slot row * lanes + lane for row = first .. last; lane 0 skips slot 0 (the count).
+    return LaneSlots{nb.list + nb.laneBase(i, lane), lane == 0 ? 1 : 0,
+                     count >= lane ? (count - lane) >> nb.logLanes : -1};
+}
+
+/// The lanes of a particle on the CPU: one thread, whose sums and ballots are its own.
+/// (CudaBackend's WarpLanes are the same interface for several threads of a warp.)
+struct SingleLane
+{
+    static constexpr int size = 1;
+    PCISPH_HD int rank() const { return 0; }
+    PCISPH_HD float sum(float v) const { return v; }
+    PCISPH_HD Real4 sum(Real4 v) const { return v; }
+    /// Bit l set where lane l's b is true.
+    PCISPH_HD unsigned ballot(bool b) const { return b ? 1u : 0u; }
+    /// The bits of the lanes before this one.
+    PCISPH_HD unsigned lanesBelow() const { return 0u; }
+};
+
+PCISPH_HD inline int popCount(unsigned m)
+{
+#if defined(__CUDA_ARCH__)
+    return __popc(m);
+#else
+    return __builtin_popcount(m);
+#endif
+}
 
 /// Constants of the physics, single precision.
 struct SphConstants

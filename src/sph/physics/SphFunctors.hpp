@@ -1,6 +1,9 @@
 // The per-particle physics of PCISPH and WCSPH (physics.md: paper eqs. 1-2, Solenthaler &
 // Pajarola 2009, Morris 1997, Monaghan 1992, Tait), written once for the host and device.
-// Each functor handles one particle i and loops over its neighbour list.
+// Each functor handles one particle i and loops over its neighbour list. The functors
+// called with (i, lanes) share that loop among the backend's lanes of particle i (one
+// thread on the CPU, a few threads of a warp on the GPU: CudaBackend::WarpLanes): each lane
+// sums over its slots of the list, lanes.sum adds the lanes' sums, and lane 0 writes.
 #pragma once
 
 #include "sph/physics/ParticleView.hpp"
@@ -8,26 +11,27 @@
 namespace pcisph {
 
 /// rho_i = sum_j m W(|P_i - P_j|) over the list, plus the self term m W(0) for fluid and
-/// the precomputed boundary-only density for boundary particles (paper §5.4).
-PCISPH_HD inline float densitySum(int i, const Real4* __restrict__ P, const NeighbourView& nb,
-                                  const CellGrid& grid, const SphConstants& k, float base)
+/// the precomputed boundary-only density for boundary particles (paper §5.4); every lane
+/// gets the sum.
+template <class Lanes>
+PCISPH_HD float densitySum(int i, const Lanes& lanes, const Real4* __restrict__ P, const NeighbourView& nb,
+                           const CellGrid& grid, const SphConstants& k, float base)
 {
-    const int* __restrict__ list = nb.list + nb.base(i);
+    const LaneSlots slots = laneSlots(nb, i, lanes);
     const Real4 Pi = P[i];
-    const int count = list[0];
     const float sum = withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
         using L = decltype(loop);
         float w = 0.f;
         PCISPH_UNROLL_NEIGHBOURS
-        for (int s = 1; s <= count; ++s)
+        for (int row = slots.first; row <= slots.last; ++row)
         {
-            const int j = list[s * NeighbourView::tile];
+            const int j = slots.at(row);
             const Real4 d = grid.separation<L::periodic>(Pi, P[j]);
             w += k.kernel.W<L::kernel>(sqrtf(dot(d, d)));
         }
         return w;
     });
-    return base + k.m * sum;
+    return base + k.m * lanes.sum(sum);
 }
 
 /// The base density of boundary particles from the list with all boundary neighbours
@@ -49,10 +53,9 @@ struct ComputeBoundaryBaseDensity
         // Only boundary neighbours count: the fluid contribution is added every step.
         const Real4 xi = pv.x[i];
         float sum = k.W0;
-        const int* list = nb.list + nb.base(i);
-        for (int s = 1; s <= list[0]; ++s)
+        for (int s = 1; s <= nb.count(i); ++s)
         {
-            const int j = list[s * NeighbourView::tile];
+            const int j = nb.list[nb.slot(i, s)];
             if (pv.type[j] == fluidType) continue;
             const Real4 d = grid.separation(xi, pv.x[j]);
             sum += k.kernel.W(sqrtf(dot(d, d)));
@@ -73,11 +76,11 @@ struct ComputeNonPressureAcceleration
     SphConstants k;
     float predictDt = 0.f;
 
-    PCISPH_HD void operator()(int i) const
+    template <class Lanes> PCISPH_HD void operator()(int i, const Lanes& lanes) const
     {
         if (pv.type[i] != fluidType)
         {
-            pv.aOther[i] = Real4{0, 0, 0, 0};
+            if (lanes.rank() == 0) pv.aOther[i] = Real4{0, 0, 0, 0};
             return;
         }
         const Real4* __restrict__ x = pv.x;
@@ -86,15 +89,14 @@ struct ComputeNonPressureAcceleration
         Real4 a = k.bodyAcc;
         if (k.viscosity != ViscosityModel::none)
         {
-            const int* __restrict__ list = nb.list + nb.base(i);
-            const int count = list[0];
+            const LaneSlots slots = laneSlots(nb, i, lanes);
             const Real4 visc = withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
             using L = decltype(loop);
             Real4 sum{0, 0, 0, 0};
             PCISPH_UNROLL_NEIGHBOURS
-            for (int s = 1; s <= count; ++s)
+            for (int row = slots.first; row <= slots.last; ++row)
             {
-                const int j = list[s * NeighbourView::tile];
+                const int j = slots.at(row);
                 const Real4 d = grid.separation<L::periodic>(xi, x[j]);
                 const float r2 = dot(d, d);
                 if (r2 <= 0.f) continue;
@@ -129,8 +131,9 @@ struct ComputeNonPressureAcceleration
             }
             return sum;
             });
-            a += visc;
+            a += lanes.sum(visc);
         }
+        if (lanes.rank() != 0) return;
         pv.aOther[i] = a;
         if (predictDt > 0.f) pv.xPred[i] = xi + predictDt * (vi + predictDt * a);
     }
@@ -155,11 +158,12 @@ struct PredictDensityAndUpdatePressure
     float delta;
     const float* pPrevious; ///< Pa; nullptr in the first iteration
 
-    PCISPH_HD void operator()(int i) const
+    template <class Lanes> PCISPH_HD void operator()(int i, const Lanes& lanes) const
     {
         const bool fluid = pv.type[i] == fluidType;
         const float base = fluid ? k.m * k.W0 : pv.rhoBase[i];
-        const float rhoStar = densitySum(i, pv.xPred, nb, grid, k, base);
+        const float rhoStar = densitySum(i, lanes, pv.xPred, nb, grid, k, base);
+        if (lanes.rank() != 0) return;
         const float e = rhoStar - k.rho0;
         float p = (pPrevious ? pPrevious[i] : 0.f) + delta * e;
         p = p > 0.f ? p : 0.f;
@@ -205,11 +209,11 @@ struct ComputePressureAcceleration
     SphConstants k;
     float predictDt = 0.f;
 
-    PCISPH_HD void operator()(int i) const
+    template <class Lanes> PCISPH_HD void operator()(int i, const Lanes& lanes) const
     {
         if (pv.type[i] != fluidType)
         {
-            pv.aPressure[i] = Real4{0, 0, 0, 0};
+            if (lanes.rank() == 0) pv.aPressure[i] = Real4{0, 0, 0, 0};
             return;
         }
         const Real4* __restrict__ x = pv.x;
@@ -217,15 +221,14 @@ struct ComputePressureAcceleration
         const Real4 xi = x[i];
         const PressureTerm ti = pt[i];
         // (p_i + p_j) / (rho_i rho_j) = (p_i / rho_i) (1 / rho_j) + (p_j / rho_j) (1 / rho_i)
-        const int* __restrict__ list = nb.list + nb.base(i);
-        const int count = list[0];
-        const Real4 a = withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
+        const LaneSlots slots = laneSlots(nb, i, lanes);
+        const Real4 partial = withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
         using L = decltype(loop);
         Real4 sum{0, 0, 0, 0};
         PCISPH_UNROLL_NEIGHBOURS
-        for (int s = 1; s <= count; ++s)
+        for (int row = slots.first; row <= slots.last; ++row)
         {
-            const int j = list[s * NeighbourView::tile];
+            const int j = slots.at(row);
             const Real4 d = grid.separation<L::periodic>(xi, x[j]);
             const float r2 = dot(d, d);
             if (r2 <= 0.f) continue;
@@ -237,6 +240,8 @@ struct ComputePressureAcceleration
         }
         return sum;
         });
+        const Real4 a = lanes.sum(partial);
+        if (lanes.rank() != 0) return;
         pv.aPressure[i] = a;
         if (predictDt > 0.f)
         {
