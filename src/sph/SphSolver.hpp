@@ -359,6 +359,7 @@ public:
         return out;
     }
     int neighbourListWidth() const override { return width_; }
+    int neighbourListLanes() const override { return 1 << Backend::logLanesPerParticle; }
     void setNeighbourListWidth(int width) override
     {
         width_ = listWidth(std::max(2, width));
@@ -612,9 +613,9 @@ private:
                                   k_.rho0};
         for (;;)
         {
-            Backend::forEachParticle(0, n_,
-                                     BuildNeighbourList{grid_, raw(x_), raw(type_), raw(keyBegin_), neighbours(),
-                                                        k_.support2, allBoundaryNeighbours, density});
+            Backend::template forEachParticle<Backend::logLanesOfListBuild>(
+                0, n_, BuildNeighbourList{grid_, raw(x_), raw(type_), raw(keyBegin_), neighbours(), k_.support2,
+                                          allBoundaryNeighbours, density});
             const NeighbourStats st = thrust::transform_reduce(
                 Backend::policy(), first(), last(),
                 NeighbourStatsOf{neighbours(), raw(type_), withDensity ? raw(rhoWall_) : nullptr, k_.inWallDensity},

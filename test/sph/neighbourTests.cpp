@@ -110,7 +110,8 @@ BOOST_AUTO_TEST_CASE(randomSets2Dand3D)
 BOOST_AUTO_TEST_CASE(latticeSetsHaveTheLatticeCounts)
 {
     // An interior lattice particle with hByDp = 1.15 has 20 neighbours in 2D and 56 in 3D
-    // (physics.md); the default list width is 1.5 x that plus the count slot.
+    // (physics.md); the default list width is 1.5 x that plus the count slot, rounded up to
+    // a multiple of the threads that read a list together.
     for (int dim : {2, 3})
     {
         const double dp = 0.01;
@@ -122,7 +123,8 @@ BOOST_AUTO_TEST_CASE(latticeSetsHaveTheLatticeCounts)
         auto solver = makeParticleSolver(backendUnderTest(), s, ps);
         compareWithBruteForce(*solver, s);
         auto* inspect = dynamic_cast<SolverInspection*>(solver.get());
-        BOOST_TEST(inspect->neighbourListWidth() == (dim == 2 ? 31 : 85));
+        BOOST_TEST(inspect->neighbourListWidth() ==
+                   NeighbourView::widthFor(dim == 2 ? 31 : 85, inspect->neighbourListLanes()));
         const auto lists = inspect->neighbourLists();
         std::size_t maxCount = 0;
         for (const auto& l : lists) maxCount = std::max(maxCount, l.second.size());

@@ -69,7 +69,7 @@ private:
 };
 
 #ifndef PCISPH_CUDA_LOG_LANES
-#define PCISPH_CUDA_LOG_LANES 3
+#define PCISPH_CUDA_LOG_LANES 2
 #endif
 
 /// The G = 2^logG threads of a warp that share one particle's neighbour passes (the lanes of
@@ -110,15 +110,19 @@ __global__ void __launch_bounds__(256) forEachParticleKernel(int begin, int end,
 
 struct CudaBackend
 {
-    /// Threads that share a particle's neighbour passes: 2^logLanesPerParticle (8 unless
-    /// built otherwise, PCISPH_CUDA_LOG_LANES).
+    /// Threads that share a particle's passes over its neighbour list: 2^logLanesPerParticle
+    /// (4 unless built otherwise, PCISPH_CUDA_LOG_LANES). The list build scans its
+    /// candidates with one thread a particle (logLanesOfListBuild): on an H100 at dp 0.01 it
+    /// took 0.77 ms a step so, 1.21 ms with 4 lanes and 1.27 with 8.
     static constexpr int logLanesPerParticle = PCISPH_CUDA_LOG_LANES;
+    static constexpr int logLanesOfListBuild = 0;
 
-    /// f(i, lanes) for each particle i in [begin, end), on the stream of policy().
-    template <class Function> static void forEachParticle(int begin, int end, Function f)
+    /// f(i, lanes) for each particle i in [begin, end), 2^logLanes threads a particle, on the
+    /// stream of policy().
+    template <int logLanes = logLanesPerParticle, class Function> static void forEachParticle(int begin, int end, Function f)
     {
         if (end <= begin) return;
-        constexpr int G = 1 << logLanesPerParticle;
+        constexpr int G = 1 << logLanes;
         constexpr int block = 256;
         const long long threads = (long long)(end - begin) * G;
         forEachParticleKernel<G><<<unsigned((threads + block - 1) / block), block>>>(begin, end, f);
