@@ -15,7 +15,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(PCISPH_ENABLE_CUDA "Build the CUDA backend when nvcc is found" ON)
 set(PCISPH_CUDA_ARCHITECTURES 90 CACHE STRING "CUDA architectures of the CUDA backend")
-set(PCISPH_CUDA_LOG_LANES 2 CACHE STRING
+set(PCISPH_CUDA_LOG_LANES 1 CACHE STRING
     "The CUDA backend's threads per particle in the neighbour passes: 2^this (0 to 5)")
 option(BUILD_TESTING "Build the tests" ON)
 

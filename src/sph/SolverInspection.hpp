@@ -19,7 +19,7 @@ public:
     virtual std::vector<std::pair<std::int64_t, std::vector<std::int64_t>>> neighbourLists() = 0;
     /// max_n, the count slot included: a multiple of neighbourListLanes().
     virtual int neighbourListWidth() const = 0;
-    /// The threads that read one particle's list together (one on the CPU).
+    /// The lanes of the list's layout (NeighbourView): one on both backends.
     virtual int neighbourListLanes() const = 0;
     /// Sets max_n (e.g. too small, to test the regrowth); at least 2.
     virtual void setNeighbourListWidth(int width) = 0;

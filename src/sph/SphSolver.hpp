@@ -359,7 +359,7 @@ public:
         return out;
     }
     int neighbourListWidth() const override { return width_; }
-    int neighbourListLanes() const override { return 1 << Backend::logLanesPerParticle; }
+    int neighbourListLanes() const override { return 1 << Backend::logLanesOfListLayout; }
     void setNeighbourListWidth(int width) override
     {
         width_ = listWidth(std::max(2, width));
@@ -476,9 +476,11 @@ private:
         return pv;
     }
 
-    NeighbourView neighbours() { return NeighbourView{width_, raw(list_), Backend::logLanesPerParticle}; }
-    /// A list width of at least `slots` slots that the backend's lanes can read.
-    static int listWidth(int slots) { return NeighbourView::widthFor(slots, 1 << Backend::logLanesPerParticle); }
+    static_assert(Backend::logLanesPerParticle >= Backend::logLanesOfListLayout,
+                  "the lanes that read a list are a multiple of the layout's lanes");
+    NeighbourView neighbours() { return NeighbourView{width_, raw(list_), Backend::logLanesOfListLayout}; }
+    /// A list width of at least `slots` slots in the backend's layout.
+    static int listWidth(int slots) { return NeighbourView::widthFor(slots, 1 << Backend::logLanesOfListLayout); }
 
     /// Hash, radix sort by cell key (all fluid, then all boundary, each by cell), reorder the
     /// particle arrays, and the table of where each cell key starts. Returns the number of

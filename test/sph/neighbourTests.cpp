@@ -211,8 +211,9 @@ BOOST_AUTO_TEST_CASE(overflowingListRegrows)
 }
 
 // The list's layout for every number of lanes a backend may use: each slot of each particle
-// has its own word inside words(), and the slots one lane walks (laneSlots) are exactly the
-// slots lane, lane + lanes, ... up to the count, in order, without slot 0.
+// has its own word inside words(), and the slots one lane of any multiple of them walks
+// (laneSlots) are exactly the slots lane, lane + readers, ... up to the count, in order,
+// without slot 0.
 BOOST_AUTO_TEST_CASE(everyLaneLayoutGivesEachSlotItsOwnWord)
 {
     const int particles = 70; // two full tiles and a partial one for every lane count
@@ -234,29 +235,30 @@ BOOST_AUTO_TEST_CASE(everyLaneLayoutGivesEachSlotItsOwnWord)
             }
         // Lanes that share a particle read consecutive words for the same row.
         BOOST_TEST(nb.slot(5, 2 * lanes + lanes - 1) == nb.slot(5, 2 * lanes) + std::size_t(lanes - 1));
-        for (int i = 0; i < particles; ++i)
+        struct Lane
         {
-            const int count = nb.count(i);
-            std::vector<int> seen;
-            for (int lane = 0; lane < lanes; ++lane)
+            int r;
+            int size;
+            int rank() const { return r; }
+        };
+        for (int i = 0; i < particles; ++i)
+            for (int readers = lanes; readers <= 32; readers *= 2)
             {
-                struct Lane
+                std::vector<int> seen;
+                for (int lane = 0; lane < readers; ++lane)
                 {
-                    int r;
-                    int rank() const { return r; }
-                };
-                const LaneSlots ls = laneSlots(nb, i, Lane{lane});
-                for (int row = ls.first; row <= ls.last; ++row)
-                {
-                    const int s = ls.at(row) - 1000 * i;
-                    BOOST_TEST(s % lanes == lane);
-                    seen.push_back(s);
+                    const LaneSlots ls = laneSlots(nb, i, Lane{lane, readers});
+                    for (int row = ls.first; row <= ls.last; ++row)
+                    {
+                        const int s = ls.at(row) - 1000 * i;
+                        BOOST_TEST(s % readers == lane);
+                        seen.push_back(s);
+                    }
                 }
+                std::sort(seen.begin(), seen.end());
+                std::vector<int> expected(static_cast<std::size_t>(nb.count(i)));
+                for (std::size_t k = 0; k < expected.size(); ++k) expected[k] = int(k) + 1;
+                BOOST_TEST(seen == expected, "particle " << i << ", " << lanes << " lanes, " << readers << " readers");
             }
-            std::sort(seen.begin(), seen.end());
-            std::vector<int> expected(static_cast<std::size_t>(count));
-            for (int s = 1; s <= count; ++s) expected[std::size_t(s - 1)] = s;
-            BOOST_TEST(seen == expected, "particle " << i << ", " << lanes << " lanes");
-        }
     }
 }

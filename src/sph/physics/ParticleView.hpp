@@ -94,18 +94,26 @@ struct NeighbourView
 struct LaneSlots
 {
     const int* __restrict__ base;
+    int stride; ///< words from one of the lane's slots to its next
     int first;
     int last;
-    PCISPH_HD int at(int r) const { return base[r * NeighbourView::tileWords]; }
+    PCISPH_HD int at(int r) const { return base[r * stride]; }
 };
 
+/// Lane l of `lanes.size` lanes (a multiple of the layout's lanes) takes slots l, l + size,
+/// l + 2 size, ... of particle i, the count (slot 0) left out. With the one-lane layout and
+/// 4 lanes, a warp's 8 particles read 4 rows of 8 consecutive words at a time: 4 sectors
+/// of 32 bytes, as 32 threads reading one row each do.
 template <class Lanes> PCISPH_HD LaneSlots laneSlots(const NeighbourView& nb, int i, const Lanes& lanes)
 {
     const int lane = lanes.rank();
+    const int size = lanes.size;
     const int count = nb.count(i);
-    // Slot row * lanes + lane for row = first .. last; lane 0 skips slot 0 (the count).
-    return LaneSlots{nb.list + nb.laneBase(i, lane), lane == 0 ? 1 : 0,
-                     count >= lane ? (count - lane) >> nb.logLanes : -1};
+    const int layoutMask = (1 << nb.logLanes) - 1;
+    return LaneSlots{nb.list + nb.laneBase(i, lane & layoutMask) +
+                         std::size_t(lane >> nb.logLanes) * NeighbourView::tileWords,
+                     (size >> nb.logLanes) * NeighbourView::tileWords, lane == 0 ? 1 : 0,
+                     count >= lane ? (count - lane) / size : -1};
 }
 
 /// The lanes of a particle on the CPU: one thread, whose sums and ballots are its own.
