@@ -102,10 +102,20 @@ __global__ void __launch_bounds__(256) forEachParticleKernel(int begin, int end,
     const long long t = (long long)blockIdx.x * blockDim.x + threadIdx.x;
     const int i = begin + int(t / G);
     if (i >= end) return; // the whole group: begin + t / G is the same for its lanes
-    const int lane = int(threadIdx.x) % G;
-    const int firstLane = int(threadIdx.x) % 32 - lane;
-    const unsigned mask = G == 32 ? 0xffffffffu : ((1u << G) - 1u) << firstLane;
-    f(i, WarpLanes<G>{lane, firstLane, mask});
+    if constexpr (G == 1)
+    {
+        // One thread a particle: no shuffles, no ballots (a ballot of one lane in a loop
+        // whose length differs between the threads of a warp serialises them: the list
+        // build took 2.45 ms a step so on an H100 at dp 0.01, 0.77 as one plain thread).
+        f(i, SingleLane{});
+    }
+    else
+    {
+        const int lane = int(threadIdx.x) % G;
+        const int firstLane = int(threadIdx.x) % 32 - lane;
+        const unsigned mask = G == 32 ? 0xffffffffu : ((1u << G) - 1u) << firstLane;
+        f(i, WarpLanes<G>{lane, firstLane, mask});
+    }
 }
 
 struct CudaBackend
