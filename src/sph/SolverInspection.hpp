@@ -17,10 +17,8 @@ public:
     /// regrowth) and returns, for every particle, its id and the ids of its neighbours
     /// (self excluded; boundary particles list fluid neighbours only), in list order.
     virtual std::vector<std::pair<std::int64_t, std::vector<std::int64_t>>> neighbourLists() = 0;
-    /// max_n, the count slot included: a multiple of neighbourListLanes().
+    /// max_n, the count slot included.
     virtual int neighbourListWidth() const = 0;
-    /// The lanes of the list's layout (NeighbourView): one on both backends.
-    virtual int neighbourListLanes() const = 0;
     /// Sets max_n (e.g. too small, to test the regrowth); at least 2.
     virtual void setNeighbourListWidth(int width) = 0;
     /// Whether the last neighbour-list build had to grow the list.

@@ -111,7 +111,7 @@ public:
         m_ = calibratedMass(s_, proto_);
         c0_ = soundSpeedOf(s_, initial);
         k_ = makeConstants(s_, m_, c0_, proto_);
-        width_ = listWidth(initialListWidth(proto_));
+        width_ = initialListWidth(proto_);
         upload(initial);
 
         // Boundary base density, once, from all boundary neighbours (paper §5.4).
@@ -353,16 +353,15 @@ public:
         for (int i = 0; i < n_; ++i)
         {
             out[i].first = id[i];
-            const NeighbourView host{nb.width, list.data(), nb.logLanes};
+            const NeighbourView host{nb.width, list.data()};
             for (int s = 1; s <= host.count(i); ++s) out[i].second.push_back(id[list[host.slot(i, s)]]);
         }
         return out;
     }
     int neighbourListWidth() const override { return width_; }
-    int neighbourListLanes() const override { return 1 << Backend::logLanesOfListLayout; }
     void setNeighbourListWidth(int width) override
     {
-        width_ = listWidth(std::max(2, width));
+        width_ = std::max(2, width);
         list_ = Vec<int>(NeighbourView::words(std::size_t(capacity_), width_));
     }
     bool neighbourListGrew() const override { return lastGrew_; }
@@ -476,11 +475,7 @@ private:
         return pv;
     }
 
-    static_assert(Backend::logLanesPerParticle >= Backend::logLanesOfListLayout,
-                  "the lanes that read a list are a multiple of the layout's lanes");
-    NeighbourView neighbours() { return NeighbourView{width_, raw(list_), Backend::logLanesOfListLayout}; }
-    /// A list width of at least `slots` slots in the backend's layout.
-    static int listWidth(int slots) { return NeighbourView::widthFor(slots, 1 << Backend::logLanesOfListLayout); }
+    NeighbourView neighbours() { return NeighbourView{width_, raw(list_)}; }
 
     /// Hash, radix sort by cell key (all fluid, then all boundary, each by cell), reorder the
     /// particle arrays, and the table of where each cell key starts. Returns the number of
@@ -630,7 +625,7 @@ private:
                 lastMaxNeighbours_ = st.maxFluid;
                 break;
             }
-            width_ = listWidth(int(std::ceil(1.25 * st.maxAll)) + 1);
+            width_ = int(std::ceil(1.25 * st.maxAll)) + 1;
             list_ = Vec<int>(NeighbourView::words(std::size_t(capacity_), width_));
             grew = true;
         }

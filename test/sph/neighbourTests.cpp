@@ -1,6 +1,6 @@
 // Neighbour search against an O(N^2) brute force: random and lattice sets in 2D and 3D,
 // periodic wrap, boundary particles skipping boundary neighbours, and an overflowing list
-// that must regrow instead of dropping neighbours; the list's layout for any number of lanes.
+// that must regrow instead of dropping neighbours; the list's layout and the slots each lane reads.
 #define BOOST_TEST_MODULE sphNeighbours
 #include "SphTestSupport.hpp"
 
@@ -110,8 +110,7 @@ BOOST_AUTO_TEST_CASE(randomSets2Dand3D)
 BOOST_AUTO_TEST_CASE(latticeSetsHaveTheLatticeCounts)
 {
     // An interior lattice particle with hByDp = 1.15 has 20 neighbours in 2D and 56 in 3D
-    // (physics.md); the default list width is 1.5 x that plus the count slot, rounded up to
-    // a multiple of the threads that read a list together.
+    // (physics.md); the default list width is 1.5 x that plus the count slot.
     for (int dim : {2, 3})
     {
         const double dp = 0.01;
@@ -123,8 +122,7 @@ BOOST_AUTO_TEST_CASE(latticeSetsHaveTheLatticeCounts)
         auto solver = makeParticleSolver(backendUnderTest(), s, ps);
         compareWithBruteForce(*solver, s);
         auto* inspect = dynamic_cast<SolverInspection*>(solver.get());
-        BOOST_TEST(inspect->neighbourListWidth() ==
-                   NeighbourView::widthFor(dim == 2 ? 31 : 85, inspect->neighbourListLanes()));
+        BOOST_TEST(inspect->neighbourListWidth() == (dim == 2 ? 31 : 85));
         const auto lists = inspect->neighbourLists();
         std::size_t maxCount = 0;
         for (const auto& l : lists) maxCount = std::max(maxCount, l.second.size());
@@ -210,55 +208,47 @@ BOOST_AUTO_TEST_CASE(overflowingListRegrows)
     BOOST_TEST(!r2.neighbourListGrew);
 }
 
-// The list's layout for every number of lanes a backend may use: each slot of each particle
-// has its own word inside words(), and the slots one lane of any multiple of them walks
-// (laneSlots) are exactly the slots lane, lane + readers, ... up to the count, in order,
-// without slot 0.
-BOOST_AUTO_TEST_CASE(everyLaneLayoutGivesEachSlotItsOwnWord)
+// The list's layout: each slot of each particle has its own word inside words(), and the
+// slots one lane of any number of lanes walks (laneSlots) are exactly the slots lane,
+// lane + lanes, ... up to the count, in order, without slot 0.
+BOOST_AUTO_TEST_CASE(everySlotHasItsOwnWordAndEachLaneWalksItsSlots)
 {
-    const int particles = 70; // two full tiles and a partial one for every lane count
-    for (int logLanes = 0; logLanes <= 5; ++logLanes)
-    {
-        const int lanes = 1 << logLanes;
-        const int width = NeighbourView::widthFor(13, lanes);
-        BOOST_TEST(width % lanes == 0);
-        BOOST_TEST(width >= 13);
-        std::vector<int> words(NeighbourView::words(particles, width), -1);
-        NeighbourView nb{width, words.data(), logLanes};
-        for (int i = 0; i < particles; ++i)
-            for (int s = 0; s < width; ++s)
-            {
-                const std::size_t w = nb.slot(i, s);
-                BOOST_TEST_REQUIRE(w < words.size());
-                BOOST_TEST_REQUIRE(words[w] == -1); // no two slots share a word
-                words[w] = s == 0 ? i % width : 1000 * i + s;
-            }
-        // Lanes that share a particle read consecutive words for the same row.
-        BOOST_TEST(nb.slot(5, 2 * lanes + lanes - 1) == nb.slot(5, 2 * lanes) + std::size_t(lanes - 1));
-        struct Lane
+    const int particles = 70; // two full tiles and a partial one
+    const int width = 13;
+    std::vector<int> words(NeighbourView::words(particles, width), -1);
+    NeighbourView nb{width, words.data()};
+    for (int i = 0; i < particles; ++i)
+        for (int s = 0; s < width; ++s)
         {
-            int r;
-            int size;
-            int rank() const { return r; }
-        };
-        for (int i = 0; i < particles; ++i)
-            for (int readers = lanes; readers <= 32; readers *= 2)
+            const std::size_t w = nb.slot(i, s);
+            BOOST_TEST_REQUIRE(w < words.size());
+            BOOST_TEST_REQUIRE(words[w] == -1); // no two slots share a word
+            words[w] = s == 0 ? i % width : 1000 * i + s;
+        }
+    BOOST_TEST(nb.slot(33, 2) == nb.slot(32, 2) + 1); // neighbouring particles, neighbouring words
+    struct Lane
+    {
+        int r;
+        int size;
+        int rank() const { return r; }
+    };
+    for (int i = 0; i < particles; ++i)
+        for (int lanes = 1; lanes <= 32; lanes *= 2)
+        {
+            std::vector<int> seen;
+            for (int lane = 0; lane < lanes; ++lane)
             {
-                std::vector<int> seen;
-                for (int lane = 0; lane < readers; ++lane)
+                const LaneSlots ls = laneSlots(nb, i, Lane{lane, lanes});
+                for (int row = ls.first; row <= ls.last; ++row)
                 {
-                    const LaneSlots ls = laneSlots(nb, i, Lane{lane, readers});
-                    for (int row = ls.first; row <= ls.last; ++row)
-                    {
-                        const int s = ls.at(row) - 1000 * i;
-                        BOOST_TEST(s % readers == lane);
-                        seen.push_back(s);
-                    }
+                    const int s = ls.at(row) - 1000 * i;
+                    BOOST_TEST(s % lanes == lane);
+                    seen.push_back(s);
                 }
-                std::sort(seen.begin(), seen.end());
-                std::vector<int> expected(static_cast<std::size_t>(nb.count(i)));
-                for (std::size_t k = 0; k < expected.size(); ++k) expected[k] = int(k) + 1;
-                BOOST_TEST(seen == expected, "particle " << i << ", " << lanes << " lanes, " << readers << " readers");
             }
-    }
+            std::sort(seen.begin(), seen.end());
+            std::vector<int> expected(static_cast<std::size_t>(nb.count(i)));
+            for (std::size_t k = 0; k < expected.size(); ++k) expected[k] = int(k) + 1;
+            BOOST_TEST(seen == expected, "particle " << i << ", " << lanes << " lanes");
+        }
 }

@@ -122,13 +122,12 @@ struct CudaBackend
 {
     /// Threads that share a particle's passes over its neighbour list: 2^logLanesPerParticle
     /// (2 unless built otherwise, PCISPH_CUDA_LOG_LANES). The list build scans its
-    /// candidates with one thread a particle (logLanesOfListBuild) and writes the one-lane
-    /// layout (logLanesOfListLayout), whose rows the lanes read as whole sectors. On an H100
+    /// candidates with one thread a particle (logLanesOfListBuild) into the paper's layout
+    /// (NeighbourView), whose rows the lanes read as whole sectors. On an H100
     /// at dp 0.01: the build 0.77 ms a step so, 1.21 ms with 4 lanes and 1.27 with 8; an
     /// iteration 0.30-0.31 ms with 2 or 4 lanes, 0.36 with 8, 0.54 with 16, 0.41 with one.
     static constexpr int logLanesPerParticle = PCISPH_CUDA_LOG_LANES;
     static constexpr int logLanesOfListBuild = 0;
-    static constexpr int logLanesOfListLayout = 0;
 
     /// f(i, lanes) for each particle i in [begin, end), 2^logLanes threads a particle, on the
     /// stream of policy().

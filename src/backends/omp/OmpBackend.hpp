@@ -52,7 +52,6 @@ struct OmpBackend
     /// builds it.
     static constexpr int logLanesPerParticle = 0;
     static constexpr int logLanesOfListBuild = 0;
-    static constexpr int logLanesOfListLayout = 0;
     /// f(i, SingleLane{}) for each particle i in [begin, end), handed out as for_each does.
     template <int logLanes = 0, class Function> static void forEachParticle(int begin, int end, Function f)
     {

@@ -215,7 +215,7 @@ struct BuildNeighbourList
             sumWall = lanes.sum(sumWall);
         }
         if (lane != 0) return;
-        list[nb.laneBase(i, 0)] = count;
+        list[nb.base(i)] = count;
         if (withDensity)
         {
             const float base = fluid ? density.m * density.W0 : density.rhoBase[i];

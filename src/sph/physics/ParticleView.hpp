@@ -50,44 +50,30 @@ struct ParticleView
     int* type = nullptr;       ///< fluidType | boundaryType
 };
 
-/// The neighbour list: slot 0 of a particle holds its count, slots 1..count its neighbours;
-/// width = max_n slots a particle, counting slot 0, a multiple of the lanes. The list of one
-/// particle is read (and built) by `lanes` threads together (a power of two up to 32; one on
-/// the CPU): lane l takes slots l, l + lanes, l + 2 lanes, ... The layout puts what one warp
-/// reads at once side by side: tiles of 32 / lanes particles, each tile width / lanes rows
-/// of 32 words, row c holding slots c lanes .. c lanes + lanes - 1 of each of its particles.
-/// With one lane this is the paper's layout (slot k of particle i next to slot k of i + 1)
-/// taken 32 particles at a time: the words a warp writes while building the list land in
-/// one block of memory (the untiled layout spreads them n words apart).
+/// The neighbour list: the paper's layout (slot k of particle i next to slot k of particle
+/// i + 1, so that neighbouring threads read neighbouring words) taken in tiles of 32
+/// particles: tile t = i / 32 holds width rows of 32 words, row k for slot k of its
+/// particles. The count is in slot 0, neighbours in slots 1..count; width = max_n, counting
+/// slot 0. Within a tile the rows are consecutive, so the words a warp writes while building
+/// the list land in one block of memory (the untiled layout spreads them n words apart).
 struct NeighbourView
 {
-    static constexpr int tileWords = 32;
+    static constexpr int tile = 32;
     int width = 0;
     int* list = nullptr;
-    int logLanes = 0; ///< lanes = 2^logLanes
 
-    PCISPH_HD int lanes() const { return 1 << logLanes; }
-    /// Where lane `lane` of particle i finds its first slot (slot `lane`); its next slots
-    /// follow tileWords words apart.
-    PCISPH_HD std::size_t laneBase(int i, int lane) const
+    /// Where particle i's slot 0 is; slot k is at base(i) + k * tile.
+    PCISPH_HD std::size_t base(int i) const
     {
-        const int logTile = 5 - logLanes; // particles a tile
-        return (std::size_t(i >> logTile) * std::size_t(width) << logTile) +
-               (std::size_t(i & ((1 << logTile) - 1)) << logLanes) + std::size_t(lane);
+        return std::size_t(i / tile) * std::size_t(width) * tile + std::size_t(i % tile);
     }
-    PCISPH_HD int count(int i) const { return list[laneBase(i, 0)]; }
-    /// Where slot s of particle i is.
-    PCISPH_HD std::size_t slot(int i, int s) const
-    {
-        return laneBase(i, s & ((1 << logLanes) - 1)) + std::size_t(s >> logLanes) * tileWords;
-    }
-    /// Words a list of `capacity` particles needs (any lanes).
+    PCISPH_HD int count(int i) const { return list[base(i)]; }
+    PCISPH_HD std::size_t slot(int i, int s) const { return base(i) + std::size_t(s) * tile; }
+    /// Words a list of `capacity` particles needs.
     static std::size_t words(std::size_t capacity, int width)
     {
-        return (capacity + tileWords - 1) / tileWords * tileWords * std::size_t(width);
+        return (capacity + tile - 1) / tile * tile * std::size_t(width);
     }
-    /// The width of at least `slots` slots that `lanes` lanes can read.
-    static int widthFor(int slots, int lanes) { return (slots + lanes - 1) / lanes * lanes; }
 };
 
 /// The slots one lane takes of particle i's list: j = at(row) for row = first .. last, in order.
@@ -100,19 +86,16 @@ struct LaneSlots
     PCISPH_HD int at(int r) const { return base[r * stride]; }
 };
 
-/// Lane l of `lanes.size` lanes (a multiple of the layout's lanes) takes slots l, l + size,
-/// l + 2 size, ... of particle i, the count (slot 0) left out. With the one-lane layout and
-/// 4 lanes, a warp's 8 particles read 4 rows of 8 consecutive words at a time: 4 sectors
-/// of 32 bytes, as 32 threads reading one row each do.
+/// Lane l of `lanes.size` lanes takes slots l, l + size, l + 2 size, ... of particle i, the
+/// count (slot 0) left out. With 2 or 4 lanes, the 32 / size particles of a warp read size
+/// rows of 32 / size consecutive words at a time: whole 32-byte sectors, as 32 threads
+/// reading one row each do.
 template <class Lanes> PCISPH_HD LaneSlots laneSlots(const NeighbourView& nb, int i, const Lanes& lanes)
 {
     const int lane = lanes.rank();
     const int size = lanes.size;
     const int count = nb.count(i);
-    const int layoutMask = (1 << nb.logLanes) - 1;
-    return LaneSlots{nb.list + nb.laneBase(i, lane & layoutMask) +
-                         std::size_t(lane >> nb.logLanes) * NeighbourView::tileWords,
-                     (size >> nb.logLanes) * NeighbourView::tileWords, lane == 0 ? 1 : 0,
+    return LaneSlots{nb.list + nb.slot(i, lane), size * NeighbourView::tile, lane == 0 ? 1 : 0,
                      count >= lane ? (count - lane) / size : -1};
 }
 
