@@ -76,6 +76,9 @@ public:
     double nextSampleTime(double time) const;
 
 private:
+    /// Both executeInBackground: `fill` fills the set on the sampling thread, or here first.
+    void executeInBackground(const std::function<void(ParticleSet&)>& fill, long timeIndex, double time,
+                             bool writeTime, bool fillOnWorker);
     /// The objects due at a step, their time control told that they ran.
     std::vector<FunctionObject*> takeDue(long timeIndex, double time, bool writeTime);
 

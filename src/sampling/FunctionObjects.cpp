@@ -440,28 +440,31 @@ void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, d
 void FunctionObjectList::executeInBackground(ParticleSet& particles, long timeIndex, double time,
                                              bool writeTime)
 {
-    if (!worker_) worker_ = std::make_unique<Worker>();
-    worker_->wait();
-    std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
-    if (due.empty()) return;
-    std::swap(particles, worker_->set());
-    // The job holds what it reads by value or by stable pointer (the objects and the set
-    // live on the heap), so the list may be moved meanwhile.
-    worker_->submit([set = &worker_->set(), context = context_, due = std::move(due), time] {
-        const ParticleSampler sampler(*set, context, regionOf(due));
-        for (FunctionObject* o : due) o->write(sampler, time);
-    });
+    // The caller's set is swapped with the one the job before read, which is then free.
+    executeInBackground([&particles](ParticleSet& set) { std::swap(particles, set); }, timeIndex, time, writeTime,
+                        false);
 }
 
 void FunctionObjectList::executeInBackground(const std::function<void(ParticleSet&)>& fill, long timeIndex,
                                              double time, bool writeTime)
 {
+    executeInBackground(fill, timeIndex, time, writeTime, true);
+}
+
+void FunctionObjectList::executeInBackground(const std::function<void(ParticleSet&)>& fill, long timeIndex,
+                                             double time, bool writeTime, bool fillOnWorker)
+{
     if (!worker_) worker_ = std::make_unique<Worker>();
     worker_->wait();
     std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
     if (due.empty()) return;
-    worker_->submit([fill, set = &worker_->set(), context = context_, due = std::move(due), time] {
-        fill(*set);
+    ParticleSet* set = &worker_->set();
+    if (!fillOnWorker) fill(*set);
+    // The job holds what it reads by value or by stable pointer (the objects and the set
+    // live on the heap), so the list may be moved meanwhile.
+    worker_->submit([fill = fillOnWorker ? fill : std::function<void(ParticleSet&)>(), set, context = context_,
+                     due = std::move(due), time] {
+        if (fill) fill(*set);
         const ParticleSampler sampler(*set, context, regionOf(due));
         for (FunctionObject* o : due) o->write(sampler, time);
     });

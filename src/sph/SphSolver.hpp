@@ -212,37 +212,21 @@ public:
             download(out);
             return;
         }
-        const RegionBoxes region = regionOf(boxes);
-        // Select on the device, pack the selected particles into one array, copy that:
-        // two synchronisations whatever the number of arrays.
-        if (regionIndex_.size() < std::size_t(n_)) regionIndex_.resize(std::size_t(n_));
-        const auto end = thrust::copy_if(Backend::policy(), thrust::counting_iterator<int>(0),
-                                         thrust::counting_iterator<int>(n_), x_.begin(),
-                                         regionIndex_.begin(), InsideRegion{region});
-        const std::size_t m = std::size_t(end - regionIndex_.begin());
-        if (regionPacked_.size() < m) regionPacked_.resize(m);
-        auto* self = const_cast<SphSolver*>(this); // view() hands out the arrays read here
-        thrust::transform(Backend::policy(), regionIndex_.begin(), regionIndex_.begin() + std::ptrdiff_t(m),
-                          regionPacked_.begin(), PackSampledParticle{self->view(), raw(self->id_)});
-        std::vector<SampledParticle> packed(m);
-        thrust::copy(regionPacked_.begin(), regionPacked_.begin() + std::ptrdiff_t(m), packed.begin());
-        toParticleSet(packed, out);
+        // Staged as downloadWithinLater's copies are, in a staging of its own (so that the
+        // pending ones stay), and completed at once.
+        auto* self = const_cast<SphSolver*>(this); // view() and the staging change
+        HostStaging& st = self->stageWithin(boxes, self->staging_[2]);
+        st.ready.wait();
+        toParticleSet(st.particles.data(), std::size_t(st.count.data()[0]), out);
     }
 
     PendingParticles downloadWithinLater(const std::vector<std::pair<Vec3, Vec3>>& boxes) override
     {
         if (boxes.empty() || boxes.size() > RegionBoxes::capacity) return ParticleSolver::downloadWithinLater(boxes);
-        // Selected and packed on the device straight into host memory (pinned on the GPU),
-        // in the particles' order, behind an event: no synchronisation here. Two stagings
-        // take turns, so the one the sampling thread still reads is not overwritten.
-        HostStaging& st = staging_[nextStaging_];
+        // No synchronisation here. Two stagings take turns, so the one the sampling thread
+        // still reads is not overwritten.
+        HostStaging& st = stageWithin(boxes, staging_[nextStaging_]);
         nextStaging_ = 1 - nextStaging_;
-        st.particles.reserve(std::size_t(n_));
-        Backend::selectFlagged(thrust::make_transform_iterator(thrust::counting_iterator<int>(0),
-                                                               PackSampledParticle{view(), raw(id_)}),
-                               thrust::make_transform_iterator(raw(x_), InsideRegion{regionOf(boxes)}), n_,
-                               st.particles.data(), st.count.data());
-        st.ready.record();
         return [this, &st](ParticleSet& out) {
             st.ready.wait();
             toParticleSet(st.particles.data(), std::size_t(st.count.data()[0]), out);
@@ -873,17 +857,31 @@ private:
 
     State saved_;
     // Scratch of downloadWithin (function objects every step): grown once, reused.
-    mutable Vec<int> regionIndex_;
     mutable Vec<SampledParticle> regionPacked_;
-    /// downloadWithinLater's two stagings in host memory, used in turn.
+    /// Stagings in host memory: downloadWithinLater's two, used in turn, and downloadWithin's.
     struct HostStaging
     {
         typename Backend::template HostArray<SampledParticle> particles;
         typename Backend::template HostArray<int> count{1};
         typename Backend::Event ready;
     };
-    std::array<HostStaging, 2> staging_;
+    std::array<HostStaging, 3> staging_;
     int nextStaging_ = 0;
+
+    /// HostStaging st: the particles inside the boxes, selected and packed on the device
+    /// straight into host memory (pinned on the GPU), in the particles' order, behind its
+    /// event; queued, not waited for.
+    HostStaging& stageWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes, HostStaging& st)
+    {
+        st.particles.reserve(std::size_t(n_));
+        Backend::selectFlagged(thrust::make_transform_iterator(thrust::counting_iterator<int>(0),
+                                                               PackSampledParticle{view(), raw(id_)}),
+                               thrust::make_transform_iterator(raw(x_), InsideRegion{regionOf(boxes)}), n_,
+                               st.particles.data(), st.count.data());
+        st.ready.record();
+        return st;
+    }
+
     ParticleSet removed_, removedInWall_; // removedInLastStep
     int savedN_ = 0;
     std::size_t savedBoundary_ = 0;
