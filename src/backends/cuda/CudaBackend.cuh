@@ -73,14 +73,13 @@ private:
 #endif
 
 /// The G = 2^logG threads of a warp that share one particle's neighbour passes (the lanes of
-/// SphFunctors): the sums and ballots of SingleLane, over the group. Loads of neighbouring
+/// SphFunctors): the sums of SingleLane, over the group. Loads of neighbouring
 /// slots are loads of neighbouring particles (the list is in cell order), so a warp's loads
 /// of neighbours touch a few cache lines instead of one or more for each of its threads.
 template <int G> struct WarpLanes
 {
     static constexpr int size = G;
     int lane;      ///< 0 .. G - 1
-    int firstLane; ///< the group's first lane in the warp
     unsigned mask; ///< the group's lanes in the warp
 
     __device__ int rank() const { return lane; }
@@ -91,8 +90,6 @@ template <int G> struct WarpLanes
         return v;
     }
     __device__ Real4 sum(Real4 v) const { return Real4{sum(v.x), sum(v.y), sum(v.z), 0.f}; }
-    __device__ unsigned ballot(bool b) const { return (__ballot_sync(mask, b) & mask) >> firstLane; }
-    __device__ unsigned lanesBelow() const { return (1u << lane) - 1u; }
 };
 
 /// f(i, lanes) for i in [begin, end), G threads a particle.
@@ -104,37 +101,30 @@ __global__ void __launch_bounds__(256) forEachParticleKernel(int begin, int end,
     if (i >= end) return; // the whole group: begin + t / G is the same for its lanes
     if constexpr (G == 1)
     {
-        // One thread a particle: no shuffles, no ballots (a ballot of one lane in a loop
-        // whose length differs between the threads of a warp serialises them: the list
-        // build took 2.45 ms a step so on an H100 at dp 0.01, 0.77 as one plain thread).
-        f(i, SingleLane{});
+        f(i, SingleLane{}); // one thread a particle: no shuffles
     }
     else
     {
         const int lane = int(threadIdx.x) % G;
         const int firstLane = int(threadIdx.x) % 32 - lane;
         const unsigned mask = G == 32 ? 0xffffffffu : ((1u << G) - 1u) << firstLane;
-        f(i, WarpLanes<G>{lane, firstLane, mask});
+        f(i, WarpLanes<G>{lane, mask});
     }
 }
 
 struct CudaBackend
 {
     /// Threads that share a particle's passes over its neighbour list: 2^logLanesPerParticle
-    /// (2 unless built otherwise, PCISPH_CUDA_LOG_LANES). The list build scans its
-    /// candidates with one thread a particle (logLanesOfListBuild) into the paper's layout
-    /// (NeighbourView), whose rows the lanes read as whole sectors. On an H100
-    /// at dp 0.01: the build 0.77 ms a step so, 1.21 ms with 4 lanes and 1.27 with 8; an
-    /// iteration 0.30-0.31 ms with 2 or 4 lanes, 0.36 with 8, 0.54 with 16, 0.41 with one.
+    /// (2 unless built otherwise, PCISPH_CUDA_LOG_LANES); they read the paper's layout
+    /// (NeighbourView) a row's whole sectors at a time. On an H100 at dp 0.01 an iteration
+    /// took 0.30-0.32 ms with 2 or 4 lanes, 0.36 with 8, 0.54 with 16, 0.41 with one.
     static constexpr int logLanesPerParticle = PCISPH_CUDA_LOG_LANES;
-    static constexpr int logLanesOfListBuild = 0;
 
-    /// f(i, lanes) for each particle i in [begin, end), 2^logLanes threads a particle, on the
-    /// stream of policy().
-    template <int logLanes = logLanesPerParticle, class Function> static void forEachParticle(int begin, int end, Function f)
+    /// f(i, lanes) for each particle i in [begin, end), on the stream of policy().
+    template <class Function> static void forEachParticle(int begin, int end, Function f)
     {
         if (end <= begin) return;
-        constexpr int G = 1 << logLanes;
+        constexpr int G = 1 << logLanesPerParticle;
         constexpr int block = 256;
         const long long threads = (long long)(end - begin) * G;
         forEachParticleKernel<G><<<unsigned((threads + block - 1) / block), block>>>(begin, end, f);

@@ -48,12 +48,10 @@ struct OmpBackend
 
     static OmpPolicy policy() { return OmpPolicy{}; }
 
-    /// One thread reads a particle's neighbour list (the neighbour passes' lanes), and one
-    /// builds it.
+    /// One thread reads a particle's neighbour list (the list passes' lanes).
     static constexpr int logLanesPerParticle = 0;
-    static constexpr int logLanesOfListBuild = 0;
     /// f(i, SingleLane{}) for each particle i in [begin, end), handed out as for_each does.
-    template <int logLanes = 0, class Function> static void forEachParticle(int begin, int end, Function f)
+    template <class Function> static void forEachParticle(int begin, int end, Function f)
     {
 #pragma omp parallel for schedule(dynamic, 512)
         for (int i = begin; i < end; ++i) f(i, SingleLane{});

@@ -76,9 +76,7 @@ struct MarkKeyBegins
 /// row's nearer cell faces), and not at all when that distance is beyond the support: in
 /// 3D, about 250 candidates a particle instead of the 330 of 27 cells. A list that would overflow
 /// keeps counting: slot 0 then holds the true count, larger than width - 1, and the caller
-/// regrows the list. The lanes of particle i take the candidates of a range `lanes` at a
-/// time, each its own (consecutive particles: neighbouring loads); a ballot gives each kept
-/// one its slot, so the list holds the neighbours in the candidates' order whatever the lanes.
+/// regrows the list.
 /// With density.rho set, the same pass also sums the density at the current positions
 /// (paper eq. 2), rho_i = sum_j m W_ij, self included for fluid particles and the base
 /// density for boundary particles (§5.4), over the neighbours it finds, in the list's order,
@@ -111,18 +109,16 @@ struct BuildNeighbourList
     bool allBoundaryNeighbours;
     ListDensity density;
 
-    template <class Lanes> PCISPH_HD void operator()(int i, const Lanes& lanes) const
+    PCISPH_HD void operator()(int i) const
     {
-        withLoopTraits(density.kernel.type, grid.anyPeriodic(),
-                       [&](auto loop) { build<decltype(loop)>(i, lanes); });
+        withLoopTraits(density.kernel.type, grid.anyPeriodic(), [&](auto loop) { build<decltype(loop)>(i); });
     }
 
-    template <class L, class Lanes> PCISPH_HD void build(int i, const Lanes& lanes) const
+    template <class L> PCISPH_HD void build(int i) const
     {
         const Real4* __restrict__ xs = x;
         const int* __restrict__ begin = keyBegin;
-        int* __restrict__ list = nb.list;
-        const int lane = lanes.rank();
+        int* __restrict__ list = nb.list + nb.base(i);
         const Real4 xi = xs[i];
         const bool fluidOnly = type[i] != fluidType && !allBoundaryNeighbours;
         const int c[3] = {grid.coord(xi.x, 0), grid.coord(xi.y, 1), grid.coord(xi.z, 2)};
@@ -145,23 +141,16 @@ struct BuildNeighbourList
         float sumW = 0.f, sumWall = 0.f;
         const bool fluid = type[i] == fluidType;
         // wall: the range holds boundary particles (cellKeyOf), whose W goes to rhoWall too.
-        // count: the same in every lane (each adds the ballot's kept candidates).
         auto scan = [&](int jBegin, int jEnd, bool wall) {
-            for (int j0 = jBegin; j0 < jEnd; j0 += Lanes::size)
+            for (int j = jBegin; j < jEnd; ++j)
             {
-                const int j = j0 + lane;
-                float r2 = support2;
-                if (j < jEnd && j != i)
+                if (j == i) continue;
+                const Real4 d = grid.separation<L::periodic>(xi, xs[j]);
+                const float r2 = dot(d, d);
+                if (r2 < support2)
                 {
-                    const Real4 d = grid.separation<L::periodic>(xi, xs[j]);
-                    r2 = dot(d, d);
-                }
-                const bool keep = r2 < support2;
-                const unsigned kept = lanes.ballot(keep);
-                if (keep)
-                {
-                    const int s = count + 1 + popCount(kept & lanes.lanesBelow());
-                    if (s <= capacity) list[nb.slot(i, s)] = j;
+                    ++count;
+                    if (count <= capacity) list[count * NeighbourView::tile] = j;
                     if (withDensity)
                     {
                         const float w = density.kernel.W<L::kernel>(sqrtf(r2));
@@ -169,7 +158,6 @@ struct BuildNeighbourList
                         if (wall) sumWall += w;
                     }
                 }
-                count += popCount(kept);
             }
         };
         // Cells hLo..hHi of one row (consecutive hashes): their fluid, then their boundary.
@@ -209,13 +197,7 @@ struct BuildNeighbourList
                 }
             }
         }
-        if (withDensity)
-        {
-            sumW = lanes.sum(sumW);
-            sumWall = lanes.sum(sumWall);
-        }
-        if (lane != 0) return;
-        list[nb.base(i)] = count;
+        list[0] = count;
         if (withDensity)
         {
             const float base = fluid ? density.m * density.W0 : density.rhoBase[i];
@@ -249,7 +231,7 @@ struct NeighbourStatsOf
 
     PCISPH_HD NeighbourStats operator()(int i) const
     {
-        const int c = nb.count(i);
+        const int c = nb.list[nb.base(i)];
         NeighbourStats s;
         s.maxAll = c;
         if (type[i] == fluidType)

@@ -99,7 +99,7 @@ template <class Lanes> PCISPH_HD LaneSlots laneSlots(const NeighbourView& nb, in
                      count >= lane ? (count - lane) / size : -1};
 }
 
-/// The lanes of a particle on the CPU: one thread, whose sums and ballots are its own.
+/// The lanes of a particle on the CPU: one thread, whose sums are its own.
 /// (CudaBackend's WarpLanes are the same interface for several threads of a warp.)
 struct SingleLane
 {
@@ -107,20 +107,8 @@ struct SingleLane
     PCISPH_HD int rank() const { return 0; }
     PCISPH_HD float sum(float v) const { return v; }
     PCISPH_HD Real4 sum(Real4 v) const { return v; }
-    /// Bit l set where lane l's b is true.
-    PCISPH_HD unsigned ballot(bool b) const { return b ? 1u : 0u; }
-    /// The bits of the lanes before this one.
-    PCISPH_HD unsigned lanesBelow() const { return 0u; }
 };
 
-PCISPH_HD inline int popCount(unsigned m)
-{
-#if defined(__CUDA_ARCH__)
-    return __popc(m);
-#else
-    return __builtin_popcount(m);
-#endif
-}
 
 /// Constants of the physics, single precision.
 struct SphConstants
