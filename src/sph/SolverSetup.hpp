@@ -261,8 +261,12 @@ inline void checkSettings(const SphSettings& s, const ParticleSet& ps)
         fluid += ps.type[i] == fluidType;
     }
     if (fluid == 0) throw InputError("the particle set has no fluid particles");
-    if (ps.size() > std::size_t(std::numeric_limits<int>::max() / 128))
-        throw InputError("too many particles for one solver");
+    // 32-bit particle indices, with room for the sums of counts that index arithmetic makes
+    // (67,108,863 particles; about 560 bytes each on the device).
+    const std::size_t maxParticles = std::size_t(std::numeric_limits<int>::max() / 32);
+    if (ps.size() > maxParticles)
+        throw InputError("the particle set has " + std::to_string(ps.size()) + " particles; one solver takes at most " +
+                         std::to_string(maxParticles) + " (a larger dp)");
 }
 
 } // namespace pcisph
