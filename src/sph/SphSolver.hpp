@@ -53,23 +53,20 @@
 
 namespace pcisph {
 
-/// Up to `capacity` axis-aligned boxes (lo, hi), passed by value to the device.
-struct RegionBoxes
-{
-    static constexpr std::size_t capacity = 32;
-    int count = 0;
-    Real4 lo[capacity], hi[capacity];
-};
-
-/// Whether a position lies in one of the boxes.
+/// Whether a position lies in one of `count` axis-aligned boxes lo[b] .. hi[b], held in
+/// device memory. (Boxes held by value made every thread of the selection copy them to its
+/// local memory, 1 kB a thread: 0.5 ms of a 2.7 ms step at 1.2M particles on an H100,
+/// doc/performance.md, change 21.)
 struct InsideRegion
 {
-    RegionBoxes region;
+    const Real4* lo;
+    const Real4* hi;
+    int count;
     PCISPH_HD bool operator()(const Real4& x) const
     {
-        for (int b = 0; b < region.count; ++b)
-            if (x.x >= region.lo[b].x && x.x <= region.hi[b].x && x.y >= region.lo[b].y &&
-                x.y <= region.hi[b].y && x.z >= region.lo[b].z && x.z <= region.hi[b].z)
+        for (int b = 0; b < count; ++b)
+            if (x.x >= lo[b].x && x.x <= hi[b].x && x.y >= lo[b].y && x.y <= hi[b].y && x.z >= lo[b].z &&
+                x.z <= hi[b].z)
                 return true;
         return false;
     }
@@ -91,6 +88,25 @@ struct PackSampledParticle
     PCISPH_HD SampledParticle operator()(int i) const
     {
         return SampledParticle{pv.x[i], pv.v[i], pv.p[i], pv.rhoPred[i], pv.type[i], id[i]};
+    }
+};
+
+/// Packs the particles that a selection of indices names, index[k] for k < *count (the
+/// selection's count, in device memory); the first thread also copies the count to
+/// hostCount (host memory that the device writes).
+struct PackSelected
+{
+    ParticleView pv;
+    const long long* id;
+    const int* index;
+    const int* count;
+    SampledParticle* out;
+    int* hostCount;
+    PCISPH_HD void operator()(int k, SingleLane) const
+    {
+        const int m = *count;
+        if (k == 0) *hostCount = m;
+        if (k < m) out[k] = PackSampledParticle{pv, id}(index[k]);
     }
 };
 
@@ -193,22 +209,16 @@ public:
 
     void download(ParticleSet& out) const override
     {
-        const_cast<SphSolver*>(this)->clearInactiveBoundary();
-        Backend::synchronize();
-        HostCopy h;
-        h.resize(std::size_t(n_));
-        thrust::copy(x_.begin(), x_.begin() + n_, h.x.begin());
-        thrust::copy(v_.begin(), v_.begin() + n_, h.v.begin());
-        thrust::copy(p_.begin(), p_.begin() + n_, h.p.begin());
-        thrust::copy(rhoPred_.begin(), rhoPred_.begin() + n_, h.rho.begin());
-        thrust::copy(type_.begin(), type_.begin() + n_, h.type.begin());
-        thrust::copy(id_.begin(), id_.begin() + n_, h.id.begin());
-        toParticleSet(h, out);
+        // Packed on the device into a staging of its own and copied to pinned host memory
+        // in one transfer: at 1.2M particles, one copy of 56 bytes a particle instead of six
+        // copies into pageable memory.
+        auto* self = const_cast<SphSolver*>(this); // view() and the staging change
+        self->stageAll(self->staging_[2]).completeInto(out, *this);
     }
 
     void downloadWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes, ParticleSet& out) const override
     {
-        if (boxes.empty() || boxes.size() > RegionBoxes::capacity)
+        if (boxes.empty())
         {
             download(out);
             return;
@@ -221,7 +231,7 @@ public:
 
     PendingParticles downloadWithinLater(const std::vector<std::pair<Vec3, Vec3>>& boxes) override
     {
-        if (boxes.empty() || boxes.size() > RegionBoxes::capacity) return ParticleSolver::downloadWithinLater(boxes);
+        if (boxes.empty()) return ParticleSolver::downloadWithinLater(boxes);
         // No synchronisation here. Two stagings take turns, so the one the sampling thread
         // still reads is not overwritten.
         HostStaging& st = stageWithin(boxes, staging_[nextStaging_]);
@@ -259,21 +269,41 @@ public:
         return dt;
     }
 
+    /// The state before a step, for restoreState. Copying all of it took 0.09 ms of a 2.2 ms
+    /// step at 1.2M particles (H100). When the step begins with the fluid's reorder (the
+    /// usual case), that reorder leaves the fluid's positions, velocities and ids as they
+    /// were in its scratch arrays, which nothing else writes: only the step's outputs
+    /// (p, rho, rho*) are copied here, and the rest only if a restore or a second reorder
+    /// within the step needs it (keepSavedState).
     void saveState() override
     {
         if (saved_.x.size() != x_.size()) saved_.allocate(x_.size());
-        forEachStateArray([&](auto& a, auto& b) {
-            thrust::copy(Backend::policy(), a.begin(), a.begin() + n_, b.begin());
-        });
         savedN_ = n_;
         savedBoundary_ = nBoundary_;
         savedMax_ = {maxSpeed_, maxAcc_, maxOtherAcc_};
         hasSaved_ = true;
+        const bool fluidReorderNext = boundaryInPlace_ && !pendingRemoval_ && lastInWall_ == 0;
+        if (fluidReorderNext)
+        {
+            auto save = [&](auto& a, auto& b) { thrust::copy(Backend::policy(), a.begin(), a.begin() + n_, b.begin()); };
+            save(p_, saved_.p);
+            save(rho_, saved_.rho);
+            save(rhoPred_, saved_.rhoPred);
+            savedIn_ = SavedIn::nextFluidReorder;
+        }
+        else
+        {
+            forEachStateArray([&](auto& a, auto& b) {
+                thrust::copy(Backend::policy(), a.begin(), a.begin() + n_, b.begin());
+            });
+            savedIn_ = SavedIn::copy;
+        }
     }
 
     void restoreState() override
     {
         if (!hasSaved_) return;
+        keepSavedState();
         n_ = savedN_;
         nBoundary_ = savedBoundary_;
         boundaryInPlace_ = false; // the saved arrays are in the order of their time
@@ -366,6 +396,27 @@ private:
             id.resize(n);
         }
     };
+
+    /// Where saveState's state is: all of it in saved_ (copy); its outputs there and the
+    /// rest still live, to be left in the scratch arrays by the next fluid reorder
+    /// (nextFluidReorder); its outputs there and the rest in the scratch arrays (scratch).
+    enum class SavedIn { copy, nextFluidReorder, scratch };
+
+    /// Makes saved_ hold the whole saved state, before anything overwrites where it is.
+    void keepSavedState()
+    {
+        if (!hasSaved_ || savedIn_ == SavedIn::copy) return;
+        auto pol = Backend::policy();
+        const int n = savedN_;
+        const bool inScratch = savedIn_ == SavedIn::scratch;
+        // The fluid reorder permutes x, v and id only: type and rhoBase are as saved.
+        thrust::copy(pol, (inScratch ? scratch4_ : x_).begin(), (inScratch ? scratch4_ : x_).begin() + n, saved_.x.begin());
+        thrust::copy(pol, (inScratch ? scratchV_ : v_).begin(), (inScratch ? scratchV_ : v_).begin() + n, saved_.v.begin());
+        thrust::copy(pol, (inScratch ? scratchL_ : id_).begin(), (inScratch ? scratchL_ : id_).begin() + n, saved_.id.begin());
+        thrust::copy(pol, type_.begin(), type_.begin() + n, saved_.type.begin());
+        thrust::copy(pol, rhoBase_.begin(), rhoBase_.begin() + n, saved_.rhoBase.begin());
+        savedIn_ = SavedIn::copy;
+    }
 
     /// Applies fn(solverArray, savedArray) to each array of the travelling state.
     template <class F> void forEachStateArray(F&& fn)
@@ -481,6 +532,7 @@ private:
     /// the live one (so that swapping them keeps it), the fluid's part of the key table.
     void reorderFluid()
     {
+        if (savedIn_ == SavedIn::scratch) keepSavedState(); // the gathers below overwrite it
         auto pol = Backend::policy();
         const int nF = nFluid();
         thrust::for_each(pol, first(), fluidEnd(),
@@ -493,6 +545,7 @@ private:
         gather(x_, scratch4_);
         gather(v_, scratchV_);
         gather(id_, scratchL_);
+        if (savedIn_ == SavedIn::nextFluidReorder) savedIn_ = SavedIn::scratch; // the arrays before the gathers
         // keyBegin[totalCells] is the first boundary particle, nF: it ends the fluid's scan.
         const auto cells = std::ptrdiff_t(grid_.totalCells());
         thrust::fill(pol, keyBegin_.begin(), keyBegin_.begin() + cells, n_);
@@ -503,6 +556,7 @@ private:
 
     int reorderAll(bool keepOutputs, bool inWallRemoval)
     {
+        keepSavedState(); // the gathers below overwrite the scratch arrays
         auto pol = Backend::policy();
         thrust::for_each(pol, first(), last(),
                          ComputeCellKey{grid_, raw(x_), raw(type_), raw(keyScratch_), raw(scratchI_), inWallRemoval,
@@ -726,23 +780,6 @@ private:
                                         StepStats{}, CombineStepStats{});
     }
 
-    /// The particle arrays as copied from the backend, before conversion to a ParticleSet.
-    struct HostCopy
-    {
-        std::vector<Real4> x, v;
-        std::vector<float> p, rho;
-        std::vector<int> type;
-        std::vector<long long> id;
-        void resize(std::size_t n)
-        {
-            x.resize(n);
-            v.resize(n);
-            p.resize(n);
-            rho.resize(n);
-            type.resize(n);
-            id.resize(n);
-        }
-    };
     /// out sized for n particles of this case (its dimension, dp, h).
     void prepare(ParticleSet& out, std::size_t n) const
     {
@@ -781,23 +818,26 @@ private:
         toParticleSet(packed.data(), packed.size(), out);
     }
 
-    /// The boxes (lo, hi) as the device tests them; in 2D every z is inside.
-    RegionBoxes regionOf(const std::vector<std::pair<Vec3, Vec3>>& boxes) const
+    /// The boxes (lo, hi) as the device tests them (in 2D every z is inside), copied to the
+    /// device when they differ from the last ones (gauges keep theirs from step to step).
+    InsideRegion regionOf(const std::vector<std::pair<Vec3, Vec3>>& boxes)
     {
-        RegionBoxes region;
-        region.count = int(boxes.size());
-        for (int b = 0; b < region.count; ++b)
+        std::vector<Real4> loHi(2 * boxes.size());
+        for (std::size_t b = 0; b < boxes.size(); ++b)
         {
-            const auto& [lo, hi] = boxes[std::size_t(b)];
-            region.lo[b] = makeReal4(float(lo.x), float(lo.y), s_.dimension == 3 ? float(lo.z) : -1.f);
-            region.hi[b] = makeReal4(float(hi.x), float(hi.y), s_.dimension == 3 ? float(hi.z) : 1.f);
+            const auto& [lo, hi] = boxes[b];
+            loHi[b] = makeReal4(float(lo.x), float(lo.y), s_.dimension == 3 ? float(lo.z) : -1.f);
+            loHi[boxes.size() + b] = makeReal4(float(hi.x), float(hi.y), s_.dimension == 3 ? float(hi.z) : 1.f);
         }
-        return region;
-    }
-    void toParticleSet(const HostCopy& h, ParticleSet& out) const
-    {
-        prepare(out, h.x.size());
-        for (std::size_t i = 0; i < h.x.size(); ++i) put(out, i, h.x[i], h.v[i], h.p[i], h.rho[i], h.type[i], h.id[i]);
+        auto same = [](const Real4& a, const Real4& b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
+        if (loHi.size() != regionHost_.size() || !std::equal(loHi.begin(), loHi.end(), regionHost_.begin(), same))
+        {
+            regionDevice_.resize(loHi.size());
+            thrust::copy(loHi.begin(), loHi.end(), regionDevice_.begin()); // after the queued work reads the old
+            regionHost_ = loHi;
+        }
+        const Real4* lo = raw(regionDevice_);
+        return InsideRegion{lo, lo + boxes.size(), int(boxes.size())};
     }
 
     /// Runs one phase of a step, timed when phase timing is on; an error of the backend
@@ -896,6 +936,11 @@ private:
             solver.toParticleSet(particles.data(), n, out);
         }
     };
+    /// The boxes of the last selection: lo then hi, on the host and on the device.
+    std::vector<Real4> regionHost_;
+    Vec<Real4> regionDevice_;
+    /// stageWithin's selection: the indices of the particles inside the boxes, their count.
+    Vec<int> selectedIndex_, selectedCount_{1};
     /// downloadWithinLater's two stagings, used in turn, and downloadWithin's.
     std::array<HostStaging, 3> staging_;
     int nextStaging_ = 0;
@@ -905,17 +950,35 @@ private:
     HostStaging& stageWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes, HostStaging& st)
     {
         if (st.selected.size() < std::size_t(n_)) st.selected.resize(std::size_t(n_));
+        if (selectedIndex_.size() < std::size_t(n_)) selectedIndex_.resize(std::size_t(n_));
         clearInactiveBoundary();
         st.particles.reserve(std::size_t(n_));
-        Backend::selectFlagged(thrust::make_transform_iterator(thrust::counting_iterator<int>(0),
-                                                               PackSampledParticle{view(), raw(id_)}),
-                               thrust::make_transform_iterator(raw(x_), InsideRegion{regionOf(boxes)}), n_,
-                               raw(st.selected), st.count.data());
+        // The indices first, then only their particles packed: CUB's select of the packed
+        // particles themselves (56 bytes an item, each made for every particle) took 0.55 ms
+        // of a 2.8 ms step at 1.2M particles (H100, doc/performance.md, change 21).
+        Backend::selectFlagged(thrust::counting_iterator<int>(0),
+                               thrust::make_transform_iterator(raw(x_), regionOf(boxes)), n_,
+                               raw(selectedIndex_), raw(selectedCount_));
+        Backend::forEachParticleOnOneLane(0, n_, PackSelected{view(), raw(id_), raw(selectedIndex_), raw(selectedCount_),
+                                                              raw(st.selected), st.count.data()});
+        st.ready.record();
+        return st;
+    }
+
+    /// HostStaging st: every particle, packed in the particles' order, behind its event.
+    HostStaging& stageAll(HostStaging& st)
+    {
+        if (st.selected.size() < std::size_t(n_)) st.selected.resize(std::size_t(n_));
+        clearInactiveBoundary();
+        st.particles.reserve(std::size_t(n_));
+        thrust::transform(Backend::policy(), first(), last(), st.selected.begin(), PackSampledParticle{view(), raw(id_)});
+        st.count.data()[0] = n_;
         st.ready.record();
         return st;
     }
 
     ParticleSet removed_, removedInWall_; // removedInLastStep
+    SavedIn savedIn_ = SavedIn::copy;
     int savedN_ = 0;
     std::size_t savedBoundary_ = 0;
     std::array<double, 3> savedMax_{0, 0, 0};

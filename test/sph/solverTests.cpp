@@ -317,6 +317,54 @@ BOOST_AUTO_TEST_CASE(restoreStateUndoesSteps)
     BOOST_TEST(before.p == after.p);
 }
 
+BOOST_AUTO_TEST_CASE(restoreStateUndoesOneStepAlsoOneThatRemovedParticles)
+{
+    // The state before a step is kept partly where the step's own reorder leaves it; a
+    // restore after one step, also one that removed a particle (which reorders all
+    // particles again), gives back that state exactly, boundary included, and a second
+    // restore gives it again.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    s.domainGiven = true;
+    s.domainMin = {-0.1, -0.1, 0};
+    s.domainMax = {0.2, 0.2, 0};
+    for (const bool removal : {false, true})
+    {
+        ParticleSet ps = tank2D(dp, 8, 8);
+        if (removal) ps.push_back({0.19, 0.15, 0}, {6, 0, 0}, 0, 1000, ParticleType::fluid, 5000); // out in the 2nd step
+        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+        solver->step(1e-3);
+        ParticleSet before;
+        solver->download(before);
+        for (int attempt = 0; attempt < 2; ++attempt)
+        {
+            solver->saveState();
+            const StepReport r = solver->step(1e-3);
+            BOOST_TEST(r.removedParticles == (removal ? 1 : 0));
+            solver->restoreState();
+            ParticleSet after;
+            solver->download(after);
+            BOOST_TEST(after.size() == before.size());
+            BOOST_TEST(before.id == after.id);
+            BOOST_TEST(before.x == after.x);
+            BOOST_TEST(before.uy == after.uy);
+            BOOST_TEST(before.p == after.p);
+            BOOST_TEST(before.rho == after.rho);
+            BOOST_TEST(before.type == after.type);
+        }
+        // A retry after a restore takes the same step as the first try.
+        solver->saveState();
+        const StepReport again = solver->step(1e-3);
+        BOOST_TEST(again.removedParticles == (removal ? 1 : 0));
+        solver->restoreState();
+        solver->restoreState();
+        ParticleSet twice;
+        solver->download(twice);
+        BOOST_TEST(before.x == twice.x);
+        BOOST_TEST(before.id == twice.id);
+    }
+}
+
 BOOST_AUTO_TEST_CASE(stepsThatSortTheFluidAloneEqualStepsThatSortEverything)
 {
     // A step sorts and moves only the fluid: the boundary keeps its place from the last full
