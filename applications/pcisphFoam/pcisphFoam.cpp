@@ -145,6 +145,7 @@ void logStep(const TimeControl& runTime, const SphSettings& settings, const Part
 
 int main(int argc, char** argv)
 {
+    const auto started = std::chrono::steady_clock::now();
     return runApplication("pcisphFoam", [&]() -> int {
         ArgList args("pcisphFoam", "PCISPH free-surface particle solver", usage);
         args.addOption("backend", "cpu|cuda", "the backend (default: cuda when present, else cpu)");
@@ -241,6 +242,7 @@ int main(int argc, char** argv)
         };
 
         // ---- the time loop
+        const double startSeconds = seconds(started);
         std::cout << "Starting time loop\n\n";
         while (runTime.running()) {
             if (runTime.readIfModified())
@@ -320,7 +322,8 @@ int main(int argc, char** argv)
         }
         if (steps > 0) {
             std::ostringstream summary;
-            summary << std::setprecision(4) << "Wall time: steps " << stepSeconds << " s (" << steps
+            summary << std::setprecision(4) << "Wall time: " << seconds(started) << " s in all: start "
+                    << startSeconds << " s, steps " << stepSeconds << " s (" << steps
                     << " steps, " << 1e3 * stepSeconds / double(steps) << " ms each), function objects "
                     << sampleSeconds << " s, writing " << writeSeconds << " s\n";
             const std::size_t lost = guardedStep.fluidLost(), inWalls = guardedStep.fluidInWalls();
