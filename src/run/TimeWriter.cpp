@@ -2,12 +2,14 @@
 // lists only them.
 #include "run/TimeWriter.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 #include <system_error>
 
@@ -82,8 +84,14 @@ std::string withSystemReason(std::string what)
 
 std::string TimeWriter::stagingName(const std::string& timeName) { return stagingPrefix + timeName; }
 
-TimeWriter::TimeWriter(const fs::path& caseDir, const std::string& startTimeName, double startTime)
-    : caseDir_(caseDir)
+int TimeWriter::defaultConcurrentWrites()
+{
+    return std::clamp(int(std::thread::hardware_concurrency()) / 4, 1, 4);
+}
+
+TimeWriter::TimeWriter(const fs::path& caseDir, const std::string& startTimeName, double startTime,
+                       int maxConcurrentWrites)
+    : caseDir_(caseDir), maxConcurrentWrites_(std::max(1, maxConcurrentWrites))
 {
     // Leftovers of a run that was killed while writing: never a complete time.
     std::error_code ec;
@@ -132,6 +140,86 @@ TimeWriter::TimeWriter(const fs::path& caseDir, const std::string& startTimeName
 void TimeWriter::write(const std::string& timeName, double time, const ParticleSet& particles,
                        const std::vector<fs::path>& purge)
 {
+    const std::uint64_t sequence = enter(timeName, purge);
+    if (std::exception_ptr error = perform(sequence, timeName, time, particles, purge, false))
+        std::rethrow_exception(error);
+}
+
+std::uint64_t TimeWriter::enter(const std::string& timeName, const std::vector<fs::path>& purge)
+{
+    Pending entry{0, timeName, {}};
+    for (const fs::path& old : purge) {
+        const std::string name = old.filename().string();
+        if (name != timeName && old.parent_path() == caseDir_) entry.purged.push_back(name);
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    entry.sequence = submitted_;
+    pending_.push_back(std::move(entry));
+    return submitted_++;
+}
+
+std::exception_ptr TimeWriter::perform(std::uint64_t sequence, const std::string& timeName, double time,
+                                       const ParticleSet& particles, const std::vector<fs::path>& purge,
+                                       bool background)
+{
+    std::exception_ptr error;
+    try {
+        {
+            // A time directory that an earlier write still writes or purges is this one's
+            // only after that write: the two would share the staging folder, or the purge
+            // would rename the folder away under this write's file.
+            std::unique_lock<std::mutex> lock(mutex_);
+            changed_.wait(lock, [&] {
+                for (const Pending& p : pending_) {
+                    if (p.sequence >= sequence) break;
+                    if (p.timeName == timeName ||
+                        std::find(p.purged.begin(), p.purged.end(), timeName) != p.purged.end())
+                        return false;
+                }
+                return true;
+            });
+        }
+        writeFile(timeName, particles);
+    } catch (...) {
+        error = std::current_exception();
+    }
+
+    // Published in the order of the calls: the series lists complete files in time order,
+    // and a purge comes after every earlier write is over. A failed write takes its turn
+    // too, so that the writes after it are not left waiting.
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return done_ == sequence; });
+    if (!error) {
+        lock.unlock(); // the turn is this write's alone; the caller may submit meanwhile
+        try {
+            publish(timeName, time, purge);
+        } catch (...) {
+            error = std::current_exception();
+        }
+        lock.lock();
+    }
+    if (error && background) {
+        if (!firstError_) {
+            firstError_ = error;
+        } else {
+            try {
+                std::rethrow_exception(error);
+            } catch (const std::exception& e) {
+                std::cerr << "--> warning: " << e.what() << '\n';
+            } catch (...) {
+            }
+        }
+        error = nullptr;
+    }
+    pending_.erase(pending_.begin()); // this write: every earlier one is over
+    ++done_;
+    lock.unlock();
+    changed_.notify_all();
+    return error;
+}
+
+void TimeWriter::writeFile(const std::string& timeName, const ParticleSet& particles)
+{
     const fs::path dir = caseDir_ / timeName;
     const fs::path file = dir / "particles.vtu";
     std::error_code ec;
@@ -170,7 +258,11 @@ void TimeWriter::write(const std::string& timeName, double time, const ParticleS
         }
     }
     syncToDisk(caseDir_, true);
+}
 
+void TimeWriter::publish(const std::string& timeName, double time, const std::vector<fs::path>& purge)
+{
+    std::error_code ec;
     // The series lists the new time, and no longer the purged ones, before they go.
     series_.add(timeName, time);
     std::vector<fs::path> doomed;
@@ -195,34 +287,86 @@ void TimeWriter::write(const std::string& timeName, double time, const ParticleS
     }
 }
 
+namespace {
+
+/// What a background write owns: the caller's particles stay with it until it is over.
+struct BackgroundJob
+{
+    std::string timeName;
+    double time;
+    ParticleSet particles;
+    std::vector<fs::path> purge;
+};
+
+} // namespace
+
 void TimeWriter::writeInBackground(std::string timeName, double time, ParticleSet particles,
                                    std::vector<fs::path> purge)
 {
-    finishWrites();
-    background_ = std::thread([this, timeName = std::move(timeName), time, particles = std::move(particles),
-                               purge = std::move(purge)] {
-        try {
-            write(timeName, time, particles, purge);
-        } catch (...) {
-            backgroundError_ = std::current_exception();
-        }
-    });
+    joinThreads(false);
+    bool failed;
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait(lock, [&] {
+            return firstError_ || submitted_ - done_ < std::uint64_t(maxConcurrentWrites_);
+        });
+        failed = bool(firstError_);
+    }
+    // The run stops: the writes in flight finish first, so that series() is what is on disk.
+    if (failed) finishWrites();
+
+    auto job = std::make_shared<BackgroundJob>(
+        BackgroundJob{std::move(timeName), time, std::move(particles), std::move(purge)});
+    const std::uint64_t sequence = enter(job->timeName, job->purge);
+    auto run = [this, sequence, job] {
+        perform(sequence, job->timeName, job->time, job->particles, job->purge, true);
+    };
+    std::thread thread;
+    try {
+        thread = std::thread(run);
+    } catch (const std::system_error&) {
+        run(); // no thread to be had: written now, in its turn
+        return;
+    }
+    try {
+        threads_.emplace_back(sequence, std::move(thread));
+    } catch (...) {
+        thread.join();
+        throw;
+    }
+}
+
+void TimeWriter::joinThreads(bool all)
+{
+    std::uint64_t done;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        done = done_;
+    }
+    while (!threads_.empty() && (all || threads_.front().first < done)) {
+        threads_.front().second.join();
+        threads_.pop_front();
+    }
 }
 
 void TimeWriter::finishWrites()
 {
-    if (background_.joinable()) background_.join();
-    if (backgroundError_) {
-        std::exception_ptr e = backgroundError_;
-        backgroundError_ = nullptr;
-        std::rethrow_exception(e);
+    joinThreads(true);
+    std::exception_ptr error;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        std::swap(error, firstError_);
     }
+    if (error) std::rethrow_exception(error);
 }
 
 TimeWriter::~TimeWriter()
 {
-    // A run that stops on an error elsewhere still finishes the file it is writing.
-    if (background_.joinable()) background_.join();
+    // A run that stops on an error elsewhere still finishes the files it is writing.
+    try {
+        joinThreads(true);
+    } catch (...) {
+    }
 }
 
 } // namespace pcisph

@@ -3,10 +3,15 @@
 // complete time directories and a series that lists only complete files.
 #pragma once
 
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
 #include <exception>
 #include <filesystem>
+#include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/particles/ParticleSet.hpp"
@@ -22,8 +27,15 @@ public:
     /// of processes that are gone), and rewrites the series: the times after the start are
     /// dropped (the run computes them again), so are entries whose file is missing; the
     /// start is listed. Throws std::runtime_error naming the path when the series cannot be
-    /// written.
-    TimeWriter(const std::filesystem::path& caseDir, const std::string& startTimeName, double startTime);
+    /// written. `maxConcurrentWrites` bounds writeInBackground's writes in flight (values
+    /// below 1 count as 1: each write then waits for the one before).
+    TimeWriter(const std::filesystem::path& caseDir, const std::string& startTimeName, double startTime,
+               int maxConcurrentWrites = defaultConcurrentWrites());
+
+    /// A quarter of the host's hardware threads, 1 to 4: each write takes a core to encode
+    /// (zlib) and the solver keeps the others; more than 4 only adds memory (a copy of the
+    /// particles each) once the disk is the limit.
+    static int defaultConcurrentWrites();
 
     /// Writes <timeName>/particles.vtu and lists it in the series, then deletes the time
     /// directories of `purge` (purgeWrite), never `timeName` itself. A new time directory is
@@ -31,18 +43,38 @@ public:
     /// place; an existing one gets its file replaced by a rename. A purged time leaves the
     /// series before its folder goes. On failure (disk full, unwritable case) throws
     /// std::runtime_error naming the path that could not be written; the earlier times and
-    /// the series stay as they were.
+    /// the series stay as they were. Called while background writes are in flight, it runs
+    /// after them in the order of the calls, as writeInBackground's writes do (and does not
+    /// throw their errors: finishWrites() does).
     void write(const std::string& timeName, double time, const ParticleSet& particles,
                const std::vector<std::filesystem::path>& purge = {});
 
     /// write() on a host thread of its own, so that the solver goes on meanwhile (encoding
-    /// and flushing a million-particle file takes about a second). Waits first for the
-    /// write before, and throws its error if it failed: a failed write stops the run at
-    /// the next write or at finishWrites(), with what it wrote before intact.
+    /// and flushing a million-particle file takes about a second, longer than the solver
+    /// may take between two writes). Up to maxConcurrentWrites writes are in flight at once;
+    /// each holds its own copy of the particles (about 50 MB per million). Waits only when
+    /// that many are in flight, for the oldest. Throws the error of a write that failed
+    /// (the oldest such), after waiting for the writes still in flight and without starting
+    /// this one: a failed write stops the run at the next write or at finishWrites(), with
+    /// what it wrote before intact.
+    ///
+    /// Writes in flight encode and flush their files at the same time, but each lists its
+    /// time in the series and purges its `purge` strictly in the order of the calls, one at
+    /// a time: the series only ever lists complete files and grows in time order, and a
+    /// purge never removes a folder that an earlier write has not finished. Two writes of
+    /// one time directory never overlap: the later one starts its file when the earlier one
+    /// has published (it then replaces that file in place), and so does a write of a time
+    /// that an earlier write in flight purges (it writes the time anew after the purge).
+    /// A failed write lists nothing and purges nothing; the writes after it still publish
+    /// (their files are complete), and its error is the one thrown.
     void writeInBackground(std::string timeName, double time, ParticleSet particles,
                            std::vector<std::filesystem::path> purge = {});
-    /// Waits for the background write, if any; throws its error.
+    /// Waits for all the background writes; throws the error of the oldest one that failed
+    /// (the others' errors go to std::cerr). After it returns or throws, no write is in
+    /// flight and series() is what is on disk.
     void finishWrites();
+    /// Waits for the background writes in flight (a run that stops on an error elsewhere
+    /// still finishes the files it is writing); their errors are dropped, never thrown.
     ~TimeWriter();
     TimeWriter(const TimeWriter&) = delete;
     TimeWriter& operator=(const TimeWriter&) = delete;
@@ -57,11 +89,40 @@ public:
     static std::string stagingName(const std::string& timeName);
 
 private:
+    /// A write, from its call to its publication (or its failure).
+    struct Pending
+    {
+        std::uint64_t sequence;
+        std::string timeName;
+        std::vector<std::string> purged; ///< the time names its purge list removes
+    };
+    /// Registers a write and returns its sequence number (under mutex_).
+    std::uint64_t enter(const std::string& timeName, const std::vector<std::filesystem::path>& purge);
+    /// The write of sequence number `sequence`: its file once no earlier write in flight
+    /// touches the same time directory, then, at its turn, the series and the purge. Returns
+    /// its error; a background write's error is kept in firstError_ at its turn instead.
+    std::exception_ptr perform(std::uint64_t sequence, const std::string& timeName, double time,
+                               const ParticleSet& particles, const std::vector<std::filesystem::path>& purge,
+                               bool background);
+    /// The file of a write: <timeName>/particles.vtu complete on disk (concurrent).
+    void writeFile(const std::string& timeName, const ParticleSet& particles);
+    /// The series and the purge of a write (one at a time, in order).
+    void publish(const std::string& timeName, double time, const std::vector<std::filesystem::path>& purge);
+    /// Joins the background threads; with `all` false only those that have finished.
+    void joinThreads(bool all);
+
     std::filesystem::path caseDir_;
-    ParticleSeries series_;
+    int maxConcurrentWrites_;
+    ParticleSeries series_; ///< touched only by the write whose turn it is
     std::vector<std::string> tidied_;
-    std::thread background_;
-    std::exception_ptr backgroundError_;
+
+    std::mutex mutex_;                ///< guards what follows, except threads_
+    std::condition_variable changed_; ///< a write finished, or published
+    std::uint64_t submitted_ = 0;     ///< sequence number of the next write
+    std::uint64_t done_ = 0;          ///< writes before this sequence number are over
+    std::vector<Pending> pending_;    ///< the writes not over yet, in order
+    std::exception_ptr firstError_;   ///< of the oldest failed background write not yet thrown
+    std::deque<std::pair<std::uint64_t, std::thread>> threads_; ///< the caller's thread only
 };
 
 } // namespace pcisph
