@@ -62,49 +62,82 @@ namespace {
 
 // ---- VTK's messages -----------------------------------------------------------------------
 
-/// An output window that keeps VTK's messages instead of printing them: a reader failure
-/// becomes one InputError of ours, not a screen of VTK text followed by it.
+/// The errors VTK reports on this thread while a VtkMessageCapture of it lives (null: none).
+thread_local std::string* capturedErrors = nullptr;
+
+/// An output window that keeps VTK's messages instead of printing them: a reader or writer
+/// failure becomes one error of ours, not a screen of VTK text followed by it. One window
+/// serves every thread: each thread's messages go to its own capture, so that several
+/// files are written at once (TimeWriter); a thread without a capture gets the window
+/// that was there before. (The window's message type is one member for all threads, so the
+/// kinds of message are told apart by the call, not by it.)
 class CapturingOutputWindow : public vtkOutputWindow
 {
 public:
     static CapturingOutputWindow* New();
     vtkTypeMacro(CapturingOutputWindow, vtkOutputWindow);
 
-    void DisplayText(const char* text) override
+    vtkOutputWindow* previous = nullptr;
+
+    void DisplayErrorText(const char* text) override
     {
         if (!text) return;
-        (GetCurrentMessageType() == MESSAGE_TYPE_ERROR ? errors_ : others_) += text;
+        if (capturedErrors) *capturedErrors += text;
+        else if (previous) previous->DisplayErrorText(text);
     }
-    /// The error messages (warnings are kept apart: a file VTK merely warns about is read).
-    const std::string& errors() const { return errors_; }
+    // Warnings and other text: dropped while captured (a file VTK merely warns about is fine).
+    void DisplayText(const char* text) override { forward(text, &vtkOutputWindow::DisplayText); }
+    void DisplayWarningText(const char* text) override { forward(text, &vtkOutputWindow::DisplayWarningText); }
+    void DisplayGenericWarningText(const char* text) override
+    {
+        forward(text, &vtkOutputWindow::DisplayGenericWarningText);
+    }
+    void DisplayDebugText(const char* text) override { forward(text, &vtkOutputWindow::DisplayDebugText); }
 
 private:
-    std::string errors_, others_;
+    void forward(const char* text, void (vtkOutputWindow::*display)(const char*))
+    {
+        if (text && !capturedErrors && previous) (previous->*display)(text);
+    }
 };
 vtkStandardNewMacro(CapturingOutputWindow);
 
-/// Serialises the captures: the output window is one per process, so two threads reading or
-/// writing at once would otherwise restore each other's (deleted) windows.
-std::mutex vtkMessageMutex;
-
-/// Installs a CapturingOutputWindow for its lifetime and restores the previous one. VTK 9
-/// also logs each error through vtkLogger straight to stderr; that is switched off meanwhile.
+/// Routes this thread's VTK messages to itself for its lifetime. The first capture of the
+/// process installs the shared window (and turns off vtkLogger's copies of errors on
+/// stderr); the last one puts back what was there. The lock is held only for that, not
+/// while VTK reads or writes.
 class VtkMessageCapture
 {
 public:
-    VtkMessageCapture()
-        : lock_(vtkMessageMutex), previous_(vtkOutputWindow::GetInstance()),
-          stderrVerbosity_(vtkLogger::GetCurrentVerbosityCutoff())
+    VtkMessageCapture() : outer_(capturedErrors)
     {
-        previous_->Register(nullptr);
-        vtkOutputWindow::SetInstance(window_);
-        vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+        {
+            std::lock_guard<std::mutex> lock(mutex());
+            State& s = state();
+            if (s.captures++ == 0) {
+                s.previous = vtkOutputWindow::GetInstance();
+                s.previous->Register(nullptr); // SetInstance releases the window it replaces
+                s.window = vtkSmartPointer<CapturingOutputWindow>::New();
+                s.window->previous = s.previous;
+                vtkOutputWindow::SetInstance(s.window);
+                s.stderrVerbosity = vtkLogger::GetCurrentVerbosityCutoff();
+                vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+            }
+        }
+        capturedErrors = &errors_;
     }
     ~VtkMessageCapture()
     {
-        vtkLogger::SetStderrVerbosity(stderrVerbosity_);
-        vtkOutputWindow::SetInstance(previous_);
-        previous_->UnRegister(nullptr);
+        capturedErrors = outer_;
+        std::lock_guard<std::mutex> lock(mutex());
+        State& s = state();
+        if (--s.captures == 0) {
+            vtkLogger::SetStderrVerbosity(s.stderrVerbosity);
+            vtkOutputWindow::SetInstance(s.previous);
+            s.previous->UnRegister(nullptr);
+            s.previous = nullptr;
+            s.window = nullptr;
+        }
     }
     VtkMessageCapture(const VtkMessageCapture&) = delete;
     VtkMessageCapture& operator=(const VtkMessageCapture&) = delete;
@@ -113,7 +146,7 @@ public:
     /// request dumps: "Error opening output file ...; Error code "Is a directory"".
     std::string messages() const
     {
-        std::istringstream in(window_->errors());
+        std::istringstream in(errors_);
         std::string line, all;
         while (std::getline(in, line)) {
             // VTK's format: "ERROR: In .../vtkXMLReader.cxx, line 123\nvtkXML...(0x..): text"
@@ -128,13 +161,28 @@ public:
         }
         return all;
     }
-    bool anyError() const { return !window_->errors().empty(); }
+    bool anyError() const { return !errors_.empty(); }
 
 private:
-    std::lock_guard<std::mutex> lock_;
-    vtkOutputWindow* previous_;
-    vtkLogger::Verbosity stderrVerbosity_;
-    vtkNew<CapturingOutputWindow> window_;
+    struct State
+    {
+        int captures = 0;
+        vtkOutputWindow* previous = nullptr;
+        vtkSmartPointer<CapturingOutputWindow> window;
+        vtkLogger::Verbosity stderrVerbosity = vtkLogger::VERBOSITY_OFF;
+    };
+    static std::mutex& mutex()
+    {
+        static std::mutex m;
+        return m;
+    }
+    static State& state()
+    {
+        static State s;
+        return s;
+    }
+    std::string errors_;
+    std::string* outer_; // a capture further out on this thread, restored after this one
 };
 
 // ---- atomic replacement -------------------------------------------------------------------
