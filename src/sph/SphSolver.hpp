@@ -54,9 +54,9 @@
 namespace pcisph {
 
 /// Whether a position lies in one of `count` axis-aligned boxes lo[b] .. hi[b], held in
-/// device memory. (Boxes held by value made every thread of the selection copy them to its
-/// local memory, 1 kB a thread: 0.5 ms of a 2.7 ms step at 1.2M particles on an H100,
-/// doc/performance.md, change 21.)
+/// device memory. (Boxes held by value, 1 kB in the functor that every thread of the
+/// selection holds, made the selection cost 0.45 ms of a 2.7 ms step at 1.2M particles on
+/// an H100: doc/performance.md, change 22.)
 struct InsideRegion
 {
     const Real4* lo;
@@ -953,9 +953,9 @@ private:
         if (selectedIndex_.size() < std::size_t(n_)) selectedIndex_.resize(std::size_t(n_));
         clearInactiveBoundary();
         st.particles.reserve(std::size_t(n_));
-        // The indices first, then only their particles packed: CUB's select of the packed
-        // particles themselves (56 bytes an item, each made for every particle) took 0.55 ms
-        // of a 2.8 ms step at 1.2M particles (H100, doc/performance.md, change 21).
+        // The indices first, then only their particles packed: a select of the packed
+        // particles themselves made the 56-byte item of every particle (0.07 ms a step at
+        // 1.2M particles on an H100, doc/performance.md, change 22).
         Backend::selectFlagged(thrust::counting_iterator<int>(0),
                                thrust::make_transform_iterator(raw(x_), regionOf(boxes)), n_,
                                raw(selectedIndex_), raw(selectedCount_));
