@@ -406,15 +406,16 @@ private:
     void keepSavedState()
     {
         if (!hasSaved_ || savedIn_ == SavedIn::copy) return;
-        auto pol = Backend::policy();
-        const int n = savedN_;
         const bool inScratch = savedIn_ == SavedIn::scratch;
+        auto keep = [&](const auto& from, auto& saved) {
+            thrust::copy(Backend::policy(), from.begin(), from.begin() + savedN_, saved.begin());
+        };
         // The fluid reorder permutes x, v and id only: type and rhoBase are as saved.
-        thrust::copy(pol, (inScratch ? scratch4_ : x_).begin(), (inScratch ? scratch4_ : x_).begin() + n, saved_.x.begin());
-        thrust::copy(pol, (inScratch ? scratchV_ : v_).begin(), (inScratch ? scratchV_ : v_).begin() + n, saved_.v.begin());
-        thrust::copy(pol, (inScratch ? scratchL_ : id_).begin(), (inScratch ? scratchL_ : id_).begin() + n, saved_.id.begin());
-        thrust::copy(pol, type_.begin(), type_.begin() + n, saved_.type.begin());
-        thrust::copy(pol, rhoBase_.begin(), rhoBase_.begin() + n, saved_.rhoBase.begin());
+        keep(inScratch ? scratch4_ : x_, saved_.x);
+        keep(inScratch ? scratchV_ : v_, saved_.v);
+        keep(inScratch ? scratchL_ : id_, saved_.id);
+        keep(type_, saved_.type);
+        keep(rhoBase_, saved_.rhoBase);
         savedIn_ = SavedIn::copy;
     }
 
@@ -945,14 +946,21 @@ private:
     std::array<HostStaging, 3> staging_;
     int nextStaging_ = 0;
 
+    /// Room in st for every particle, and the outputs of the boundary particles that the
+    /// correction skipped set (clearInactiveBoundary), before a staging.
+    void prepareStaging(HostStaging& st)
+    {
+        if (st.selected.size() < std::size_t(n_)) st.selected.resize(std::size_t(n_));
+        st.particles.reserve(std::size_t(n_));
+        clearInactiveBoundary();
+    }
+
     /// HostStaging st: the particles inside the boxes, selected and packed on the device
     /// in the particles' order, behind its event; queued, not waited for.
     HostStaging& stageWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes, HostStaging& st)
     {
-        if (st.selected.size() < std::size_t(n_)) st.selected.resize(std::size_t(n_));
+        prepareStaging(st);
         if (selectedIndex_.size() < std::size_t(n_)) selectedIndex_.resize(std::size_t(n_));
-        clearInactiveBoundary();
-        st.particles.reserve(std::size_t(n_));
         // The indices first, then only their particles packed: a select of the packed
         // particles themselves made the 56-byte item of every particle (0.07 ms a step at
         // 1.2M particles on an H100, doc/performance.md, change 22).
@@ -968,9 +976,7 @@ private:
     /// HostStaging st: every particle, packed in the particles' order, behind its event.
     HostStaging& stageAll(HostStaging& st)
     {
-        if (st.selected.size() < std::size_t(n_)) st.selected.resize(std::size_t(n_));
-        clearInactiveBoundary();
-        st.particles.reserve(std::size_t(n_));
+        prepareStaging(st);
         thrust::transform(Backend::policy(), first(), last(), st.selected.begin(), PackSampledParticle{view(), raw(id_)});
         st.count.data()[0] = n_;
         st.ready.record();
