@@ -81,13 +81,19 @@ struct SampledParticle
     long long id;
 };
 
+/// Particle i packed. With skipped.list set (PCISPH), a boundary particle with no fluid
+/// neighbours, which the correction skipped, shows p = 0 and its density rho: its p and
+/// rho* were left as they were.
 struct PackSampledParticle
 {
     ParticleView pv;
     const long long* id;
+    NeighbourView skipped;
     PCISPH_HD SampledParticle operator()(int i) const
     {
-        return SampledParticle{pv.x[i], pv.v[i], pv.p[i], pv.rhoPred[i], pv.type[i], id[i]};
+        const bool wasSkipped = skipped.list != nullptr && pv.type[i] != fluidType && skipped.count(i) == 0;
+        return SampledParticle{pv.x[i], pv.v[i], wasSkipped ? 0.f : pv.p[i], wasSkipped ? pv.rho[i] : pv.rhoPred[i],
+                               pv.type[i], id[i]};
     }
 };
 
@@ -96,8 +102,7 @@ struct PackSampledParticle
 /// hostCount (host memory that the device writes).
 struct PackSelected
 {
-    ParticleView pv;
-    const long long* id;
+    PackSampledParticle pack;
     const int* index;
     const int* count;
     SampledParticle* out;
@@ -106,7 +111,7 @@ struct PackSelected
     {
         const int m = *count;
         if (k == 0) *hostCount = m;
-        if (k < m) out[k] = PackSampledParticle{pv, id}(index[k]);
+        if (k < m) out[k] = pack(index[k]);
     }
 };
 
@@ -621,7 +626,7 @@ private:
         const std::size_t m = std::size_t(n_ - nValid);
         if (removedPacked_.size() < m) removedPacked_.resize(m);
         thrust::transform(Backend::policy(), index_.begin() + nValid, index_.begin() + n_,
-                          removedPacked_.begin(), PackSampledParticle{view(), raw(id_)});
+                          removedPacked_.begin(), packer());
         std::vector<SampledParticle> packed(m);
         thrust::copy(removedPacked_.begin(), removedPacked_.begin() + std::ptrdiff_t(m), packed.begin());
         const auto wallEnd = packed.begin() + nInWall;
@@ -912,11 +917,10 @@ private:
     State saved_;
     // Scratch of keepRemoved (the particles a step removes, packed): grown once, reused.
     Vec<SampledParticle> removedPacked_;
-    /// p = 0 and rho* = rho for the boundary particles the PCISPH correction skipped.
-    void clearInactiveBoundary()
+    /// Packs particles as the outputs show them (PackSampledParticle).
+    PackSampledParticle packer()
     {
-        if (nBoundary_ == 0 || s_.solver != "PCISPH") return;
-        thrust::for_each(Backend::policy(), fluidEnd(), last(), ClearInactiveBoundary{view(), neighbours()});
+        return PackSampledParticle{view(), raw(id_), s_.solver == "PCISPH" ? neighbours() : NeighbourView{}};
     }
 
     /// The particles inside some boxes: selected and packed on the device, then copied to
@@ -946,13 +950,11 @@ private:
     std::array<HostStaging, 3> staging_;
     int nextStaging_ = 0;
 
-    /// Room in st for every particle, and the outputs of the boundary particles that the
-    /// correction skipped set (clearInactiveBoundary), before a staging.
+    /// Room in st for every particle.
     void prepareStaging(HostStaging& st)
     {
         if (st.selected.size() < std::size_t(n_)) st.selected.resize(std::size_t(n_));
         st.particles.reserve(std::size_t(n_));
-        clearInactiveBoundary();
     }
 
     /// HostStaging st: the particles inside the boxes, selected and packed on the device
@@ -967,7 +969,7 @@ private:
         Backend::selectFlagged(thrust::counting_iterator<int>(0),
                                thrust::make_transform_iterator(raw(x_), regionOf(boxes)), n_,
                                raw(selectedIndex_), raw(selectedCount_));
-        Backend::forEachParticleOnOneLane(0, n_, PackSelected{view(), raw(id_), raw(selectedIndex_), raw(selectedCount_),
+        Backend::forEachParticleOnOneLane(0, n_, PackSelected{packer(), raw(selectedIndex_), raw(selectedCount_),
                                                               raw(st.selected), st.count.data()});
         st.ready.record();
         return st;
@@ -977,7 +979,7 @@ private:
     HostStaging& stageAll(HostStaging& st)
     {
         prepareStaging(st);
-        thrust::transform(Backend::policy(), first(), last(), st.selected.begin(), PackSampledParticle{view(), raw(id_)});
+        thrust::transform(Backend::policy(), first(), last(), st.selected.begin(), packer());
         st.count.data()[0] = n_;
         st.ready.record();
         return st;

@@ -152,7 +152,7 @@ struct ComputeNonPressureAcceleration
 /// Called for k in [0, nFluid + the active boundary particles): the fluid particles, then
 /// the boundary particles with fluid neighbours (activeBoundary, in order). The others are
 /// in no fluid particle's list, so nothing reads their pressure; the outputs show it as 0
-/// (ClearInactiveBoundary).
+/// (PackSampledParticle).
 struct PredictDensityAndUpdatePressure
 {
     ParticleView pv;
@@ -180,21 +180,6 @@ struct PredictDensityAndUpdatePressure
         pv.rhoPred[i] = rhoStar;
         const float measure = p > 0.f ? fabsf(e) : (e > 0.f ? e : 0.f);
         pv.err[i] = fluid ? measure / k.rho0 : 0.f;
-    }
-};
-
-/// Boundary particles without fluid neighbours, which the PCISPH correction skips: no
-/// pressure, and their density (the base density) as the predicted one, for the outputs.
-struct ClearInactiveBoundary
-{
-    ParticleView pv;
-    NeighbourView nb;
-
-    PCISPH_HD void operator()(int i) const
-    {
-        if (pv.type[i] == fluidType || nb.count(i) > 0) return;
-        pv.p[i] = 0.f;
-        pv.rhoPred[i] = pv.rho[i];
     }
 };
 
