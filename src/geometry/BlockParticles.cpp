@@ -317,11 +317,16 @@ BlockResult generateParticles(const BlockSpec& s)
                 if (s.regions[e].role == RegionRole::fluid && s.regions[e].shape->contains(p, tol))
                     return;
             // Not in a solid nor closer than dp/2 to its surface (a wall face between
-            // boundary particles, say), nor closer than dp/2 to a boundary particle.
+            // boundary particles, say), nor closer than dp to a boundary particle: on the
+            // lattice the fluid next to a wall lies dp from its surface layer, and a node
+            // nearer than that starts compressed (LiuQuartic, h = 1.15 dp, 3D: 2.5% at
+            // 0.95 dp, 11% at 0.8 dp, 30% at dp/2), a whole layer of it where a wall lies off
+            // the lattice. A node further than dp only leaves a gap that closes as the water
+            // settles, at no pressure.
             for (const Region& b : s.regions)
                 if (b.role == RegionRole::boundary && solidClearance(s, b, p) < 0.5 * dp - tol)
                     return;
-            if (boundaryGrid.anyCloserThan(p, 0.5 * dp - tol)) return;
+            if (boundaryGrid.anyCloserThan(p, dp - tol)) return;
             pts.push_back(p);
         });
     }

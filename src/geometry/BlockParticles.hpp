@@ -24,9 +24,10 @@
 // - A boundary particle closer than dp/2 to one of an earlier boundary region is dropped
 //   (where a tank's floor and an obstacle standing on it meet, the floor wins).
 // - A fluid node is dropped when it lies inside any solid, closer than dp/2 to a solid's
-//   surface (a wall plane, an obstacle's face) or closer than dp/2 to any boundary
-//   particle (a node exactly dp/2 away stays); a node inside several fluid regions belongs
-//   to the first of them.
+//   surface (a wall plane, an obstacle's face) or closer than dp to any boundary particle
+//   (a node exactly dp away stays: the lattice's spacing, which a wall off the lattice
+//   would otherwise shorten to as little as dp/2, compressing the fluid there by up to
+//   30% at the start); a node inside several fluid regions belongs to the first of them.
 // - Ids run 0..N-1: fluid first, then boundary; within each, regions in dictionary order;
 //   within a region, lattice order (ascending z, then y, then x).
 #pragma once

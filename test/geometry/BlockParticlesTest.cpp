@@ -174,12 +174,13 @@ BOOST_AUTO_TEST_CASE(offLatticeWallKeepsFluidOffItsPlanes)
     for (const Vec3& p : f) {
         BOOST_TEST(p.y >= 0.1 - 1e-6, "fluid on the floor at " << p);
         BOOST_TEST(p.x >= 0.1 - 1e-6);
-        BOOST_TEST(p.x <= 1.05 - 0.05 + 1e-6);
+        BOOST_TEST(p.x <= 1.05 - 0.1 + 1e-6);
     }
-    // Columns x = 0.1 .. 1.0 (1.0 is dp/2 from the wall and stays), rows 0.1 .. 0.5.
-    BOOST_TEST(f.size() == 10u * 5u);
+    // Columns x = 0.1 .. 0.9, rows 0.1 .. 0.5: the node at x = 1.0, dp/2 from the wall's
+    // surface layer, would start 30% compressed; the gap left is 1.5 dp wide.
+    BOOST_TEST(f.size() == 9u * 5u);
     BOOST_TEST(minSelfDistance(b) > 0.05 + 1e-6);
-    BOOST_TEST(minDistance(f, b) >= 0.05 - 1e-6);
+    BOOST_TEST(minDistance(f, b) >= 0.1 - 1e-6);
 }
 
 BOOST_AUTO_TEST_CASE(offLatticeObstacleFirstLayerOnTheSurface)
@@ -215,9 +216,9 @@ BOOST_AUTO_TEST_CASE(offLatticeObstacleFirstLayerOnTheSurface)
             BOOST_TEST(m < dp, "hole at " << q);
         }
     BOOST_TEST(minSelfDistance(b) >= 0.5 * dp - 1e-6);
-    // No fluid inside the obstacle or closer than dp/2 to a boundary particle.
+    // No fluid inside the obstacle or closer than dp to a boundary particle.
     for (const Vec3& p : f) BOOST_TEST(box->signedDistance(p) >= -1e-6);
-    BOOST_TEST(minDistance(f, b) >= 0.5 * dp - 1e-6);
+    BOOST_TEST(minDistance(f, b) >= dp - 1e-6);
 }
 
 BOOST_AUTO_TEST_CASE(curvedShapesFirstLayerOnTheSurface)
@@ -254,7 +255,7 @@ BOOST_AUTO_TEST_CASE(curvedShapesFirstLayerOnTheSurface)
             }
         BOOST_TEST(minSelfDistance(b) >= 0.5 * dp - 1e-6);
         for (const Vec3& p : f) BOOST_TEST(sphere->signedDistance(p) >= -1e-6);
-        BOOST_TEST(minDistance(f, b) >= 0.5 * dp - 1e-6);
+        BOOST_TEST(minDistance(f, b) >= dp - 1e-6);
     }
 }
 
@@ -262,7 +263,8 @@ BOOST_AUTO_TEST_CASE(cylinderWedgeAndRoundTankLayers)
 {
     // For each shape: every boundary particle in the solid within (layers-1) dp of the
     // surface, the surface covered by first-layer particles (no hole wider than dp), no two
-    // particles closer than dp/2, and no fluid in the solid or closer than dp/2 to it.
+    // particles closer than dp/2, no fluid in the solid or closer than dp/2 to it, and none
+    // closer than dp to a boundary particle.
     const double dp = 0.05;
     struct Case
     {
@@ -306,7 +308,7 @@ BOOST_AUTO_TEST_CASE(cylinderWedgeAndRoundTankLayers)
         }
         BOOST_TEST(minSelfDistance(b) >= 0.5 * dp - 1e-6);
         for (const Vec3& p : f) BOOST_TEST(sign * k.shape->signedDistance(p) <= -0.5 * dp + 1e-6);
-        BOOST_TEST(minDistance(f, b) >= 0.5 * dp - 1e-6);
+        BOOST_TEST(minDistance(f, b) >= dp - 1e-6);
         BOOST_TEST(f.size() > 100u);
     }
 }
@@ -321,7 +323,7 @@ BOOST_AUTO_TEST_CASE(triangleObstacleCutsTheFluid)
     const auto b = positions(r.particles, ParticleType::boundary);
     const auto f = positions(r.particles, ParticleType::fluid);
     for (const Vec3& p : f) BOOST_TEST(tri->signedDistance(p) >= -1e-6);
-    BOOST_TEST(minDistance(f, b) >= 0.5 * s.dp - 1e-6);
+    BOOST_TEST(minDistance(f, b) >= s.dp - 1e-6);
     // The 45-degree face carries particles on it.
     std::size_t onSlope = 0;
     for (const Vec3& p : b) onSlope += std::abs(p.x - p.y - 50) < 1e-6 && p.y > 0.1 && p.y < 4.9;

@@ -44,8 +44,9 @@ Lattice convention:
     at face, face -+ dp, ...; other shapes: lattice nodes within dp/2 of the surface
     projected onto it, plus the lattice nodes in the solid down to (layers-1) dp deep;
   - a boundary particle closer than dp/2 to one of an earlier boundary region is dropped;
-    a fluid node inside a solid or closer than dp/2 to a boundary particle is dropped; a
-    node inside several fluid regions belongs to the first;
+    a fluid node inside a solid or closer than dp to a boundary particle is dropped (a
+    wall off the lattice leaves a gap under dp rather than compressed fluid); a node
+    inside several fluid regions belongs to the first;
   - initialPressure hydrostatic: p = rho0 |g| depth below the region's top along -g; with
     solver WCSPH, rho = rho0 (1 + p/B)^(1/7), B = rho0 c0^2/7, c0 = soundSpeed or
     10 sqrt(2 |g| H) (H the region's height); otherwise p = 0, rho = rho0. Boundary

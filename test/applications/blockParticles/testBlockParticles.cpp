@@ -190,7 +190,7 @@ BOOST_AUTO_TEST_CASE(tutorialGeometries)
         std::size_t fluid;
     };
     for (const Expect& e : {Expect{"damBreak2D", 125 * 125}, Expect{"hydrostaticTank2D", 1250},
-                            Expect{"damBreak3D", 31 * 24 * 13}}) {
+                            Expect{"damBreak3D", 30 * 24 * 13}}) {
         AppCase c("blockParticles-" + e.name);
         fs::copy(tutorials / e.name / "system" / "blockParticlesDict", c.dir / "system" / "blockParticlesDict");
         BOOST_TEST_REQUIRE(c.run("blockParticles") == 0, c.out);
