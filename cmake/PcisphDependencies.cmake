@@ -42,4 +42,5 @@ target_link_libraries(pcisph_thrust_omp INTERFACE OpenMP::OpenMP_CXX)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeometry
   FiltersCore FiltersGeneral FiltersModeling)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options unit_test_framework)
-find_package(ZLIB)
+find_package(ZLIB REQUIRED) # the particle writer deflates its blocks on several threads
+find_package(Threads REQUIRED)

@@ -4,5 +4,4 @@
 # restart must keep from the run's first time, host memory kept for reuse. Host only.
 add_library(pcisphRun TimeWriter.cpp ParticleDiagnostics.cpp GuardedStep.cpp RestartSetup.cpp HostMemory.cpp)
 target_include_directories(pcisphRun PUBLIC ${PROJECT_SOURCE_DIR}/src)
-find_package(Threads REQUIRED)
 target_link_libraries(pcisphRun PUBLIC pcisphSph pcisphIO pcisphCore Threads::Threads PRIVATE pcisph_warnings)

@@ -261,6 +261,27 @@ BOOST_AUTO_TEST_CASE(roundTripKeepsEveryArrayAndFieldExactly)
     BOOST_TEST(read.id[999] == 999LL * 4000000000LL + 7);
 }
 
+BOOST_AUTO_TEST_CASE(blocksDeflatedOnSeveralThreadsReadBackExactly)
+{
+    // 300,000 particles: every point array spans several 1 MB blocks, each deflated in four
+    // chunks on four threads and joined into one zlib stream.
+    const fs::path dir = scratch("threads");
+    const ParticleSet written = sample(300000);
+    writeParticles(dir / "one.vtu", written, 1);
+    writeParticles(dir / "four.vtu", written, 4);
+    checkEqual(written, readParticles(dir / "four.vtu"));
+    // VTK's own reader inflates the joined streams too (rewritten uncompressed by VTK and
+    // read back by ours).
+    rewriteWithVtk(dir / "four.vtu", dir / "vtk.vtu", Layout{"appended raw", vtkXMLWriter::Appended, false, false, true, 1 << 15});
+    checkEqual(written, readParticles(dir / "vtk.vtu"));
+    // Not the single-threaded stream, and hardly larger: each chunk starts with the 32 kB
+    // before it as its dictionary.
+    const auto one = fs::file_size(dir / "one.vtu"), four = fs::file_size(dir / "four.vtu");
+    BOOST_TEST_MESSAGE("1 thread " << one << " bytes, 4 threads " << four);
+    BOOST_TEST(slurp(dir / "one.vtu") != slurp(dir / "four.vtu"));
+    BOOST_TEST(double(four) < 1.01 * double(one));
+}
+
 BOOST_AUTO_TEST_CASE(fileIsAppendedRawCompressedWithVertexCells)
 {
     const fs::path dir = scratch("format");

@@ -12,11 +12,19 @@ import numpy as np
 
 def main():
     writer = sys.argv[1]
+    # 7 particles in one zlib block; 300,000 (arrays of 1.2 to 3.6 MB, several 1 MB blocks)
+    # deflated in chunks on 4 threads, each block still one zlib stream.
+    for n, threads in ((7, 1), (300000, 4)):
+        check(writer, n, threads)
+    print("meshio read points, vertex cells, U p rho type id and TimeValue dp h dimension"
+          " (7 particles, and 300,000 compressed on 4 threads)")
+
+
+def check(writer, n, threads):
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "0.25", "particles.vtu")
-        subprocess.run([writer, path], check=True)
+        subprocess.run([writer, path, str(n), str(threads)], check=True)
         mesh = meshio.read(path)
-        n = 7
         i = np.arange(n)
 
         assert mesh.points.dtype == np.float32, mesh.points.dtype
@@ -40,7 +48,6 @@ def main():
         for key, value in (("TimeValue", 0.25), ("dp", 0.01), ("h", 0.0115), ("dimension", 3)):
             assert key in fd, (key, sorted(fd))
             assert np.asarray(fd[key]).ravel()[0] == value, (key, fd[key])
-    print("meshio read points, vertex cells, U p rho type id and TimeValue dp h dimension")
 
 
 if __name__ == "__main__":

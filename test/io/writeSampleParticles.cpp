@@ -1,8 +1,10 @@
-// Writes a small, known particles.vtu for the meshio test (and, with a count, times the
-// writer and the reader on that many particles).
+// Writes a known particles.vtu for the meshio test: N particles (default 7), deflated on
+// T threads (default 1); with "time", also prints the seconds taken to write and to read
+// them back.
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 
 #include "io/ParticleFile.hpp"
@@ -11,13 +13,15 @@ using namespace pcisph;
 
 int main(int argc, char** argv)
 {
-    if (argc < 2) {
-        std::cerr << "usage: writeSampleParticles FILE [N]\n"
-                     "  writes N (default 7) particles with known values; with N given, prints\n"
-                     "  the seconds taken to write and to read them back\n";
+    if (argc < 2 || argc > 5) {
+        std::cerr << "usage: writeSampleParticles FILE [N [T [time]]]\n"
+                     "  writes N (default 7) particles with known values, compressed on T threads\n"
+                     "  (default 1); with time, prints the seconds taken to write and read them\n";
         return 1;
     }
     const long n = argc > 2 ? std::atol(argv[2]) : 7;
+    const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
+    const bool timed = argc > 4 && std::strcmp(argv[4], "time") == 0;
     ParticleSet s;
     s.time = 0.25;
     s.dp = 0.01;
@@ -31,14 +35,14 @@ int main(int argc, char** argv)
                     1000.0f + float(i), i % 2 ? ParticleType::boundary : ParticleType::fluid,
                     10000000000LL + i);
     try {
-        if (argc <= 2) {
-            writeParticles(argv[1], s);
+        if (!timed) {
+            writeParticles(argv[1], s, threads);
             return 0;
         }
         // Three rounds: the first pays for the process's first touch of its memory.
         for (int round = 0; round < 3; ++round) {
             const auto t0 = std::chrono::steady_clock::now();
-            writeParticles(argv[1], s);
+            writeParticles(argv[1], s, threads);
             const auto t1 = std::chrono::steady_clock::now();
             const ParticleSet back = readParticles(argv[1]);
             const auto t2 = std::chrono::steady_clock::now();
