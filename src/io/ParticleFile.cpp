@@ -1436,12 +1436,13 @@ private:
     int threads_ = 1;
 };
 
-/// Threads for a file's compression: 0 takes up to 4 of the host's.
+/// Threads for a file's compression: 0 takes half the host's, 1 to 8 (the other half for
+/// the solver's own threads and the other files TimeWriter may be writing).
 int compressionThreadsFor(int requested)
 {
     if (requested > 0) return requested;
     const unsigned hw = std::thread::hardware_concurrency();
-    return int(std::clamp<unsigned>(hw, 1, 4));
+    return int(std::clamp<unsigned>(hw / 2, 1, 8));
 }
 
 } // namespace
@@ -1532,9 +1533,10 @@ void writeParticles(const fs::path& file, const ParticleSet& particles, int comp
     compressor->SetCompressionLevel(1);
     writer->SetCompressor(compressor);
     writer->SetHeaderTypeToUInt64(); // blocks of more than 4 GB stay addressable
-    // zlib allocates and clears its state for every block: 1 MB blocks instead of VTK's
-    // 32 kB make that 32 times rarer (a fresh process wrote 1M particles 5x slower).
-    writer->SetBlockSize(std::size_t(1) << 20);
+    // zlib allocates and clears its state for every block: 4 MB blocks instead of VTK's
+    // 32 kB make that 128 times rarer (with 32 kB a fresh process wrote 1M particles 5x
+    // slower), and a block holds 16 chunks of 256 kB for the compressor's threads.
+    writer->SetBlockSize(std::size_t(4) << 20);
     if (small) writer->SetIdTypeToInt32();
     const int ok = writer->Write();
     if (!ok || writer->GetErrorCode() != vtkErrorCode::NoError) {

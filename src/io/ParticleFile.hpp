@@ -15,9 +15,10 @@ namespace pcisph {
 /// naming the path when the disk is full or the folder unwritable (nothing else touched;
 /// an earlier file of that name stays as it was); std::logic_error when the arrays of
 /// `particles` differ in length. TimeValue is particles.time: the caller sets it.
-/// About half a second of one core and 12 MB per million particles (zlib level 1, 1 MB
+/// About half a second of one core and 12 MB per million particles (zlib level 1, 4 MB
 /// blocks), spread over `compressionThreads` threads (each block deflated in chunks of at
-/// least 256 kB; 0: up to 4 of the host's); reading takes about as long as one thread's write.
+/// least 256 kB; 0: half the host's, 1 to 8); reading takes about half as long as one
+/// thread's write.
 void writeParticles(const std::filesystem::path& file, const ParticleSet& particles, int compressionThreads = 0);
 
 /// Reads a particles.vtu; arrays U, p, rho, type, id and field data TimeValue, dp, h,

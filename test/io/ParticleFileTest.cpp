@@ -263,10 +263,10 @@ BOOST_AUTO_TEST_CASE(roundTripKeepsEveryArrayAndFieldExactly)
 
 BOOST_AUTO_TEST_CASE(blocksDeflatedOnSeveralThreadsReadBackExactly)
 {
-    // 300,000 particles: every point array spans several 1 MB blocks, each deflated in four
-    // chunks on four threads and joined into one zlib stream.
+    // 500,000 particles: the points and U span two 4 MB blocks, p and rho one of 2 MB; each
+    // block is deflated in four chunks on four threads and joined into one zlib stream.
     const fs::path dir = scratch("threads");
-    const ParticleSet written = sample(300000);
+    const ParticleSet written = sample(500000);
     writeParticles(dir / "one.vtu", written, 1);
     writeParticles(dir / "four.vtu", written, 4);
     checkEqual(written, readParticles(dir / "four.vtu"));

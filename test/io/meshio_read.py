@@ -12,12 +12,12 @@ import numpy as np
 
 def main():
     writer = sys.argv[1]
-    # 7 particles in one zlib block; 300,000 (arrays of 1.2 to 3.6 MB, several 1 MB blocks)
+    # 7 particles in one zlib block; 500,000 (arrays of 0.5 to 6 MB, in blocks of 4 MB)
     # deflated in chunks on 4 threads, each block still one zlib stream.
-    for n, threads in ((7, 1), (300000, 4)):
+    for n, threads in ((7, 1), (500000, 4)):
         check(writer, n, threads)
     print("meshio read points, vertex cells, U p rho type id and TimeValue dp h dimension"
-          " (7 particles, and 300,000 compressed on 4 threads)")
+          " (7 particles, and 500,000 compressed on 4 threads)")
 
 
 def check(writer, n, threads):
