@@ -17,6 +17,8 @@ IO := $(wildcard $(SRC)/src/io/*.cpp)
 obj = $(patsubst $(SRC)/%.cpp,$(OUT)/obj/%.o,$(1))
 CORE_OBJ := $(call obj,$(CORE))
 IO_OBJ := $(call obj,$(IO))
+# The particle writer deflates with zlib on threads of its own.
+IO_LIBS := $(VTK_LIBS) -lz -pthread
 
 TARGETS := $(OUT)/fuzzDictionary $(OUT)/fuzzDictionaryInclude $(OUT)/fuzzParticleFile \
   $(OUT)/fuzzParticleSeries $(OUT)/writeVtuSeeds
@@ -34,14 +36,14 @@ $(OUT)/fuzzDictionaryInclude: $(OUT)/obj/test/fuzz/FuzzDictionaryInclude.o $(COR
 	$(CXX) $(SANITIZE) -fsanitize=fuzzer $^ -o $@
 
 $(OUT)/fuzzParticleFile: $(OUT)/obj/test/fuzz/FuzzParticleFile.o $(IO_OBJ) $(CORE_OBJ)
-	$(CXX) $(SANITIZE) -fsanitize=fuzzer $^ $(VTK_LIBS) -o $@
+	$(CXX) $(SANITIZE) -fsanitize=fuzzer $^ $(IO_LIBS) -o $@
 
 $(OUT)/fuzzParticleSeries: $(OUT)/obj/test/fuzz/FuzzParticleSeries.o $(IO_OBJ) $(CORE_OBJ)
-	$(CXX) $(SANITIZE) -fsanitize=fuzzer $^ $(VTK_LIBS) -o $@
+	$(CXX) $(SANITIZE) -fsanitize=fuzzer $^ $(IO_LIBS) -o $@
 
 # A plain program (no libFuzzer main) on the same instrumented objects.
 $(OUT)/writeVtuSeeds: $(OUT)/obj/test/fuzz/writeVtuSeeds.o $(IO_OBJ) $(CORE_OBJ)
-	$(CXX) $(SANITIZE) -fsanitize=fuzzer-no-link $^ $(VTK_LIBS) -o $@
+	$(CXX) $(SANITIZE) -fsanitize=fuzzer-no-link $^ $(IO_LIBS) -o $@
 
 .PHONY: all
 -include $(shell find $(OUT)/obj -name '*.d' 2>/dev/null)
