@@ -103,6 +103,25 @@ BOOST_AUTO_TEST_CASE(ours_equal_to_the_experiment_passes_every_row)
     BOOST_TEST(fs::file_size(c.dir / "validation.png") > 10000u);
 }
 
+BOOST_AUTO_TEST_CASE(values_are_also_judged_at_the_tables_two_decimals)
+{
+    Case c;
+    // HT at t_rel 0.71 is 0.904 against the experiment's and Monaghan's 0.90: worse than
+    // Monaghan at full precision, the same at the table's two decimals. SR at t_rel 1.39 is
+    // 2.356 against the paper's 2.34 (experiment 2.25): not closer either way (2.36).
+    std::vector<std::array<double, 3>> rows{{0, 25, 25}};
+    for (const Row& r : table)
+        rows.push_back({r.tAbs, 25 * (r.tAbs == 2.220 ? 2.356 : r.srExp), 25 * (r.tAbs == 1.134 ? 0.904 : r.htExp)});
+    rows.push_back({6, 130, 7});
+    c.writeFront("0", rows);
+    BOOST_TEST(c.report("-tolerance 10") == 0, c.read("log"));
+    const std::string md = c.read("validation.md");
+    BOOST_TEST(md.find("7 of 8 values; not worse than Monaghan: 7 of 8") != std::string::npos, md);
+    BOOST_TEST(md.find("(not met)") != std::string::npos);
+    BOOST_TEST(md.find("At the table's two decimals (ours rounded as its values are): closer than the paper in 7 of 8, "
+                       "not worse than Monaghan in 8 of 8.") != std::string::npos, md);
+}
+
 BOOST_AUTO_TEST_CASE(values_are_interpolated_in_time_and_judged_against_the_paper)
 {
     Case c;
