@@ -1397,8 +1397,20 @@ protected:
             d.adler = adler32(1L, in + offset, uInt(length));
         };
         std::vector<std::thread> helpers;
-        for (std::size_t k = 1; k < chunks.size(); ++k) helpers.emplace_back(deflateChunk, k);
+        std::size_t onThisThread = chunks.size(); // from this chunk on, when a thread cannot start
+        for (std::size_t k = 1; k < chunks.size() && onThisThread == chunks.size(); ++k)
+        {
+            try
+            {
+                helpers.emplace_back(deflateChunk, k);
+            }
+            catch (const std::system_error&)
+            {
+                onThisThread = k;
+            }
+        }
         deflateChunk(0);
+        for (std::size_t k = onThisThread; k < chunks.size(); ++k) deflateChunk(k);
         for (auto& t : helpers) t.join();
 
         size_t n = 0;
