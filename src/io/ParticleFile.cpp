@@ -1324,12 +1324,7 @@ ParticleSet VtuReader::read()
     return s;
 }
 
-
-} // namespace
-
 // ---- zlib on several threads ------------------------------------------------------------------
-
-namespace {
 
 /// VTK's zlib compressor, deflating each block in chunks on several threads, as pigz does:
 /// every chunk but the last ends with a sync flush (an empty stored block, byte-aligned), so
