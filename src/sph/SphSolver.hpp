@@ -713,14 +713,15 @@ private:
         while (more)
         {
             p_.swap(checked_.p); // the first iteration starts from p = 0
-            Backend::forEachParticle(0, nFluid() + nActiveBoundary_,
-                                     PredictDensityAndUpdatePressure{view(), neighbours(), grid_, k_, float(delta_),
-                                                                     iter == 0 ? nullptr : raw(checked_.p), nFluid(),
-                                                                     raw(activeBoundary_)});
-            // The one device-to-host copy of an iteration, the largest density error, is
-            // queued before the pressure-force pass and read while that pass runs. The pass
-            // predicts x* for a next iteration in any case (unused after the last one).
-            errMax_.start(raw(err_), nFluid());
+            // The largest density error is reduced in the prediction's own pass and read
+            // while the pressure-force pass runs: the one result of an iteration the host
+            // waits for. That pass predicts x* for a next iteration in any case (unused
+            // after the last one).
+            Backend::forEachParticleWithMax(
+                0, nFluid() + nActiveBoundary_,
+                PredictDensityAndUpdatePressure{view(), neighbours(), grid_, k_, float(delta_),
+                                                iter == 0 ? nullptr : raw(checked_.p), nFluid(), raw(activeBoundary_)},
+                errMax_);
             aPressure_.swap(checked_.aPressure);
             Backend::forEachParticle(0, nFluid(),
                                      ComputePressureAcceleration{view(), neighbours(), grid_, k_, float(dt)});

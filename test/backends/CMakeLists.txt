@@ -7,6 +7,17 @@ if(PCISPH_HAVE_CUDA)
   set_tests_properties(cpuCudaComparisonTests PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
+# The largest value of a pass (the PCISPH convergence test's reduction), on each backend.
+pcisph_add_test(NAME passMaximumTests_cpu SOURCES passMaximumTestsCpu.cpp LIBS pcisphBackendOmp
+  LABELS unit cpu)
+if(PCISPH_HAVE_CUDA)
+  pcisph_add_test(NAME passMaximumTests_cuda SOURCES passMaximumTestsCuda.cu LIBS CUDA::cudart_static
+    LABELS unit cuda)
+  target_include_directories(passMaximumTests_cuda PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(passMaximumTests_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
+  set_tests_properties(passMaximumTests_cuda PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # Out of device memory (label cuda; skipped without a device). The test takes the free
 # memory itself with the CUDA runtime.
 if(PCISPH_HAVE_CUDA)

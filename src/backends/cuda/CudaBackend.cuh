@@ -112,6 +112,53 @@ __global__ void __launch_bounds__(256) forEachParticleKernel(int begin, int end,
     }
 }
 
+/// Where forEachParticleKernelWithMax leaves the largest value: two device words, reset by
+/// the last block of each launch, and the result in pinned host memory.
+struct DeviceMax
+{
+    unsigned* bits;       ///< the largest value's bits so far (floats >= 0 order as their bits)
+    unsigned* blocksDone; ///< blocks of this launch that have added their maximum
+    float* host;          ///< the result, written by the last block
+};
+
+/// forEachParticleKernel for an f that returns a value >= 0 (lane 0's counts; the other lanes
+/// return 0): the launch's largest value goes to out.host. Each block takes its maximum
+/// (warp reductions, then one atomic); the block that finishes last hands the result over
+/// and resets the words for the next launch, so no reduction pass or copy follows the pass.
+template <int G, class Function>
+__global__ void __launch_bounds__(256) forEachParticleKernelWithMax(int begin, int end, Function f, DeviceMax out)
+{
+    const long long t = (long long)blockIdx.x * blockDim.x + threadIdx.x;
+    const int i = begin + int(t / G);
+    float v = 0.f;
+    if (i < end)
+    {
+        if constexpr (G == 1)
+            v = f(i, SingleLane{});
+        else
+        {
+            const int lane = int(threadIdx.x) % G;
+            const int firstLane = int(threadIdx.x) % 32 - lane;
+            const unsigned mask = G == 32 ? 0xffffffffu : ((1u << G) - 1u) << firstLane;
+            v = f(i, WarpLanes<G>{lane, mask});
+        }
+    }
+    if (!(v > 0.f) && v == v) v = 0.f; // -0 to +0; a NaN stays, above every number
+    const unsigned warpMax = __reduce_max_sync(0xffffffffu, __float_as_uint(v));
+    __shared__ unsigned blockMax[256 / 32];
+    if (threadIdx.x % 32 == 0) blockMax[threadIdx.x / 32] = warpMax;
+    __syncthreads();
+    if (threadIdx.x != 0) return;
+    unsigned m = 0;
+    for (int w = 0; w < int(blockDim.x + 31) / 32; ++w) m = m > blockMax[w] ? m : blockMax[w];
+    atomicMax(out.bits, m);
+    __threadfence(); // the maximum lands before the count that reports it
+    if (atomicAdd(out.blocksDone, 1u) != gridDim.x - 1) return;
+    *out.host = __uint_as_float(atomicExch(out.bits, 0u));
+    *out.blocksDone = 0;
+    __threadfence_system();
+}
+
 struct CudaBackend
 {
     /// Threads that share a particle's passes over its neighbour list: 2^logLanesPerParticle
@@ -128,6 +175,25 @@ struct CudaBackend
         constexpr int block = 256;
         const long long threads = (long long)(end - begin) * G;
         forEachParticleKernel<G><<<unsigned((threads + block - 1) / block), block>>>(begin, end, f);
+    }
+
+    class AsyncMax;
+    /// forEachParticle for an f(i, lanes) that returns a value >= 0; largest.value() is the
+    /// largest of them, reduced inside the pass (CudaBackend: by its blocks; read after the
+    /// pass, while later work runs).
+    template <class Function> static void forEachParticleWithMax(int begin, int end, Function f, AsyncMax& largest)
+    {
+        if (end <= begin)
+        {
+            largest.setEmpty();
+            return;
+        }
+        constexpr int G = 1 << logLanesPerParticle;
+        constexpr int block = 256;
+        const long long threads = (long long)(end - begin) * G;
+        forEachParticleKernelWithMax<G>
+            <<<unsigned((threads + block - 1) / block), block>>>(begin, end, f, largest.device());
+        largest.recordDone();
     }
 
     /// f(i, SingleLane) for each particle i in [begin, end), one thread a particle, 256 a
@@ -272,24 +338,40 @@ struct CudaBackend
     }
 
     /// The largest of n floats >= 0, reduced on the device and copied to pinned host memory
-    /// behind the work queued so far; value() waits for that copy only, so kernels queued
-    /// after start() keep the GPU busy while the host waits (the PCISPH convergence test).
+    /// behind the work queued so far (start(), or a pass of forEachParticleWithMax); value()
+    /// waits for that result only, so kernels queued after it keep the GPU busy while the
+    /// host waits (the PCISPH convergence test).
     class AsyncMax
     {
     public:
         AsyncMax()
         {
             cudaCheck(cudaMalloc(&deviceResult_, sizeof(float)), "cudaMalloc of a reduction result");
-            cudaCheck(cudaMallocHost(&hostResult_, sizeof(float)), "cudaMallocHost of a reduction result");
+            cudaCheck(cudaMalloc(&passWords_, 2 * sizeof(unsigned)), "cudaMalloc of a reduction result");
+            cudaCheck(cudaMemset(passWords_, 0, 2 * sizeof(unsigned)), "cudaMemset of a reduction result");
+            cudaCheck(cudaHostAlloc(&hostResult_, sizeof(float), cudaHostAllocMapped),
+                      "cudaHostAlloc of a reduction result");
+            cudaCheck(cudaHostGetDevicePointer(reinterpret_cast<void**>(&hostResultOnDevice_), hostResult_, 0),
+                      "cudaHostGetDevicePointer of a reduction result");
             cudaCheck(cudaEventCreateWithFlags(&done_, cudaEventDisableTiming), "cudaEventCreate");
         }
         ~AsyncMax()
         {
             cudaFree(temp_);
             cudaFree(deviceResult_);
+            cudaFree(passWords_);
             cudaFreeHost(hostResult_);
             cudaEventDestroy(done_);
         }
+        /// The words forEachParticleKernelWithMax reduces into.
+        DeviceMax device() { return DeviceMax{passWords_, passWords_ + 1, hostResultOnDevice_}; }
+        /// After a pass that reduces into device(): value() waits for that pass.
+        void recordDone()
+        {
+            empty_ = false;
+            cudaCheck(cudaEventRecord(done_), "cudaEventRecord");
+        }
+        void setEmpty() { empty_ = true; }
         AsyncMax(const AsyncMax&) = delete;
         AsyncMax& operator=(const AsyncMax&) = delete;
 
@@ -324,7 +406,9 @@ struct CudaBackend
 
     private:
         float* deviceResult_ = nullptr;
+        unsigned* passWords_ = nullptr;
         float* hostResult_ = nullptr;
+        float* hostResultOnDevice_ = nullptr;
         void* temp_ = nullptr;
         std::size_t tempBytes_ = 0;
         cudaEvent_t done_{};

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,22 @@ struct OmpBackend
     {
 #pragma omp parallel for schedule(dynamic, 512)
         for (int i = begin; i < end; ++i) f(i, SingleLane{});
+    }
+    class AsyncMax;
+    /// forEachParticle for an f(i, lanes) that returns a value >= 0; largest.value() is the
+    /// largest of them.
+    template <class Function> static void forEachParticleWithMax(int begin, int end, Function f, AsyncMax& largest)
+    {
+        float m = 0.f;
+        bool nan = false;
+#pragma omp parallel for schedule(dynamic, 512) reduction(max : m) reduction(|| : nan)
+        for (int i = begin; i < end; ++i)
+        {
+            const float v = f(i, SingleLane{});
+            if (v != v) nan = true;
+            else if (v > m) m = v;
+        }
+        largest.set(nan ? std::numeric_limits<float>::quiet_NaN() : m);
     }
     template <class Function> static void forEachParticleOnOneLane(int begin, int end, Function f)
     {
@@ -127,6 +144,7 @@ struct OmpBackend
             value_ = n > 0 ? thrust::reduce(thrust::omp::par, data, data + n, 0.f, thrust::maximum<float>()) : 0.f;
         }
         float value() const { return value_; }
+        void set(float v) { value_ = v; }
 
     private:
         float value_ = 0.f;

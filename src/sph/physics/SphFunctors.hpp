@@ -152,7 +152,8 @@ struct ComputeNonPressureAcceleration
 /// Called for k in [0, nFluid + the active boundary particles): the fluid particles, then
 /// the boundary particles with fluid neighbours (activeBoundary, in order). The others are
 /// in no fluid particle's list, so nothing reads their pressure; the outputs show it as 0
-/// (PackSampledParticle).
+/// (PackSampledParticle). Returns the error measure err_i (0 for boundary particles and on
+/// the lanes other than the first), whose largest the backend reduces in the same pass.
 struct PredictDensityAndUpdatePressure
 {
     ParticleView pv;
@@ -164,13 +165,13 @@ struct PredictDensityAndUpdatePressure
     int nFluid;
     const int* activeBoundary;
 
-    template <class Lanes> PCISPH_HD void operator()(int slot, const Lanes& lanes) const
+    template <class Lanes> PCISPH_HD float operator()(int slot, const Lanes& lanes) const
     {
         const int i = slot < nFluid ? slot : activeBoundary[slot - nFluid];
         const bool fluid = pv.type[i] == fluidType;
         const float base = fluid ? k.m * k.W0 : pv.rhoBase[i];
         const float rhoStar = densitySum(i, lanes, pv.xPred, nb, grid, k, base);
-        if (lanes.rank() != 0) return;
+        if (lanes.rank() != 0) return 0.f;
         const float e = rhoStar - k.rho0;
         float p = (pPrevious ? pPrevious[i] : 0.f) + delta * e;
         p = p > 0.f ? p : 0.f;
@@ -179,7 +180,9 @@ struct PredictDensityAndUpdatePressure
         pv.pressureTerm[i] = PressureTerm{p * invRho, invRho};
         pv.rhoPred[i] = rhoStar;
         const float measure = p > 0.f ? fabsf(e) : (e > 0.f ? e : 0.f);
-        pv.err[i] = fluid ? measure / k.rho0 : 0.f;
+        const float err = fluid ? measure / k.rho0 : 0.f;
+        pv.err[i] = err;
+        return err;
     }
 };
 
