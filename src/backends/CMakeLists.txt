@@ -11,16 +11,16 @@ if(PCISPH_HAVE_CUDA)
   target_link_libraries(pcisphBackendCuda PUBLIC pcisphCore CUDA::cudart_static
     PRIVATE pcisph_warnings)
   # -prec-div=false: divisions in the neighbour loops to within 2 ulp (a reciprocal and a
-  # multiplication) instead of IEEE-rounded: 7% off a step at dp 0.01 on an H100. The
-  # physics tests and the CPU-vs-CUDA comparison hold either way; square roots stay
-  # IEEE-rounded.
+  # multiplication) instead of IEEE-rounded: 7% off a step at dp 0.01 on an H100.
+  # -prec-sqrt=false: |x_ij| = sqrt(r^2) to within a few ulp (the hardware's approximate
+  # square root) instead of IEEE-rounded, which is a sequence of a dozen instructions with
+  # a branch in every neighbour of every pass: 0.292 -> 0.236 ms a PCISPH iteration at
+  # dp 0.01 on an H100 (doc/performance.md, change 28). The physics tests and the
+  # CPU-vs-CUDA comparison hold either way.
   target_compile_options(pcisphBackendCuda PRIVATE
-    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -prec-div=false>)
+    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -prec-div=false -prec-sqrt=false>)
   if(NOT PCISPH_CUDA_LOG_LANES MATCHES "^[0-5]$")
     message(FATAL_ERROR "PCISPH_CUDA_LOG_LANES must be 0 to 5 (1 to 32 threads a particle), not '${PCISPH_CUDA_LOG_LANES}'")
   endif()
   target_compile_definitions(pcisphBackendCuda PRIVATE PCISPH_CUDA_LOG_LANES=${PCISPH_CUDA_LOG_LANES})
-  if(PCISPH_CUDA_LIST_NO_L1)
-    target_compile_definitions(pcisphBackendCuda PRIVATE PCISPH_CUDA_LIST_NO_L1=1)
-  endif()
 endif()

@@ -16,10 +16,6 @@ if(PCISPH_HAVE_CUDA)
   target_include_directories(passMaximumTests_cuda PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(passMaximumTests_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
   set_tests_properties(passMaximumTests_cuda PROPERTIES SKIP_RETURN_CODE 77)
-  # The same with blocks that take several turns of particles (CudaBackend::BlockRun).
-  add_test(NAME passMaximumTests_cuda_blockRun COMMAND passMaximumTests_cuda)
-  set_tests_properties(passMaximumTests_cuda_blockRun PROPERTIES SKIP_RETURN_CODE 77 LABELS "unit;cuda"
-    ENVIRONMENT "PCISPH_CUDA_BLOCK_RUN=1000")
 endif()
 
 # Out of device memory (label cuda; skipped without a device). The test takes the free

@@ -101,31 +101,15 @@ template <int G> __device__ WarpLanes<G> warpLanesOf(unsigned t)
     return WarpLanes<G>{lane, mask};
 }
 
-/// The particles a block takes: `run` consecutive ones from begin + blockIdx.x run, a
-/// block's width (blockDim.x / G) at a time, so that a block's later turns find the
-/// neighbours of its earlier ones in its SM's L1 (the list is in cell order). run = the
-/// block's width: one turn, a thread group per particle as in a plain launch.
-struct BlockRun
-{
-    int begin;
-    int end;
-    int run;
-    __device__ int first() const { return begin + int(blockIdx.x) * run; }
-    __device__ int last() const { return min(end, first() + run); }
-};
-
 /// f(i, lanes) for i in [begin, end), G threads a particle.
 template <int G, class Function>
-__global__ void __launch_bounds__(256) forEachParticleKernel(BlockRun r, Function f)
+__global__ void __launch_bounds__(256) forEachParticleKernel(int begin, int end, Function f)
 {
-    const int width = int(blockDim.x) / G;
-    const int last = r.last();
-    for (int i = r.first() + int(threadIdx.x) / G; i < last; i += width)
-    {
-        // The whole group takes the same i, so it stays together for the shuffles.
-        if constexpr (G == 1) f(i, SingleLane{}); // one thread a particle: no shuffles
-        else f(i, warpLanesOf<G>(threadIdx.x));
-    }
+    const long long t = (long long)blockIdx.x * blockDim.x + threadIdx.x;
+    const int i = begin + int(t / G);
+    if (i >= end) return; // the whole group: begin + t / G is the same for its lanes
+    if constexpr (G == 1) f(i, SingleLane{}); // one thread a particle: no shuffles
+    else f(i, warpLanesOf<G>(threadIdx.x));
 }
 
 /// Where forEachParticleKernelWithMax leaves the largest value: two device words, reset by
@@ -142,17 +126,15 @@ struct DeviceMax
 /// (warp reductions, then one atomic); the block that finishes last hands the result over
 /// and resets the words for the next launch, so no reduction pass or copy follows the pass.
 template <int G, class Function>
-__global__ void __launch_bounds__(256) forEachParticleKernelWithMax(BlockRun r, Function f, DeviceMax out)
+__global__ void __launch_bounds__(256) forEachParticleKernelWithMax(int begin, int end, Function f, DeviceMax out)
 {
-    const int width = int(blockDim.x) / G;
-    const int last = r.last();
+    const long long t = (long long)blockIdx.x * blockDim.x + threadIdx.x;
+    const int i = begin + int(t / G);
     float v = 0.f;
-    for (int i = r.first() + int(threadIdx.x) / G; i < last; i += width)
+    if (i < end) // the whole group: begin + t / G is the same for its lanes
     {
-        float fi;
-        if constexpr (G == 1) fi = f(i, SingleLane{});
-        else fi = f(i, warpLanesOf<G>(threadIdx.x));
-        v = fi > v || fi != fi ? fi : v; // a NaN, once in v, stays
+        if constexpr (G == 1) v = f(i, SingleLane{});
+        else v = f(i, warpLanesOf<G>(threadIdx.x));
     }
     if (!(v > 0.f) && v == v) v = 0.f; // -0 to +0; a NaN stays, above every number
     const unsigned warpMax = __reduce_max_sync(0xffffffffu, __float_as_uint(v));
@@ -182,8 +164,7 @@ struct CudaBackend
     template <class Function> static void forEachParticle(int begin, int end, Function f)
     {
         if (end <= begin) return;
-        const BlockRun r = blockRun(begin, end);
-        forEachParticleKernel<lanes><<<blocksFor(r), block>>>(r, f);
+        forEachParticleKernel<lanes><<<blocksFor(begin, end, lanes), block>>>(begin, end, f);
     }
 
     class AsyncMax;
@@ -197,8 +178,7 @@ struct CudaBackend
             largest.setEmpty();
             return;
         }
-        const BlockRun r = blockRun(begin, end);
-        forEachParticleKernelWithMax<lanes><<<blocksFor(r), block>>>(r, f, largest.device());
+        forEachParticleKernelWithMax<lanes><<<blocksFor(begin, end, lanes), block>>>(begin, end, f, largest.device());
         largest.recordDone();
     }
 
@@ -207,27 +187,16 @@ struct CudaBackend
     template <class Function> static void forEachParticleOnOneLane(int begin, int end, Function f)
     {
         if (end <= begin) return;
-        const BlockRun r{begin, end, block};
-        forEachParticleKernel<1><<<blocksFor(r), block>>>(r, f);
+        forEachParticleKernel<1><<<blocksFor(begin, end, 1), block>>>(begin, end, f);
     }
 
     static constexpr int block = 256;
     static constexpr int lanes = 1 << logLanesPerParticle;
-    /// Particles a block of the list-reading passes takes, in turns of its width
-    /// (block / lanes): PCISPH_CUDA_BLOCK_RUN in the environment, rounded up to whole turns;
-    /// one turn unless set.
-    static int particlesPerBlock()
+    /// Blocks of `block` threads for [begin, end) at g threads a particle.
+    static unsigned blocksFor(int begin, int end, int g)
     {
-        static const int run = [] {
-            constexpr int width = block / lanes;
-            const char* v = std::getenv("PCISPH_CUDA_BLOCK_RUN");
-            const long n = v && *v ? std::strtol(v, nullptr, 10) : 0;
-            return n <= width ? width : int(std::min<long>((n + width - 1) / width * width, 1L << 20));
-        }();
-        return run;
+        return unsigned(((long long)(end - begin) * g + block - 1) / block);
     }
-    static BlockRun blockRun(int begin, int end) { return BlockRun{begin, end, particlesPerBlock()}; }
-    static unsigned blocksFor(const BlockRun& r) { return unsigned((r.end - r.begin + r.run - 1) / r.run); }
 
     template <class T> using Vector = thrust::cuda::vector<T>;
 

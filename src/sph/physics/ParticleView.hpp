@@ -83,17 +83,7 @@ struct LaneSlots
     int stride; ///< words from one of the lane's slots to its next
     int first;
     int last;
-    PCISPH_HD int at(int r) const
-    {
-#if defined(__CUDA_ARCH__) && defined(PCISPH_CUDA_LIST_NO_L1) && PCISPH_CUDA_LIST_NO_L1
-        // The list is read once a pass: kept out of L1, which then holds the neighbours' data.
-        int j;
-        asm("ld.global.nc.L1::no_allocate.b32 %0, [%1];" : "=r"(j) : "l"(base + r * stride));
-        return j;
-#else
-        return base[r * stride];
-#endif
-    }
+    PCISPH_HD int at(int r) const { return base[r * stride]; }
 };
 
 /// Lane l of `lanes.size` lanes takes slots l, l + size, l + 2 size, ... of particle i, the
