@@ -11,28 +11,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "RequireCudaDevice.cuh"
 #include "backends/cuda/CudaBackend.cuh"
 
 namespace {
 
 __global__ void writeThroughNull(int* p) { p[threadIdx.x] = 1; }
 
-struct RequireDevice
-{
-    RequireDevice()
-    {
-        int count = 0;
-        if (cudaGetDeviceCount(&count) != cudaSuccess || count == 0)
-        {
-            std::cout << "no CUDA device: skipped\n";
-            std::exit(77);
-        }
-    }
-};
-
 } // namespace
 
-BOOST_TEST_GLOBAL_FIXTURE(RequireDevice);
+BOOST_TEST_GLOBAL_FIXTURE(RequireCudaDevice);
 
 BOOST_AUTO_TEST_CASE(aFaultingKernelIsNamedByItsPhase)
 {
