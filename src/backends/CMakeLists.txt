@@ -14,7 +14,7 @@ if(PCISPH_HAVE_CUDA)
   # multiplication) instead of IEEE-rounded: 7% off a step at dp 0.01 on an H100.
   # -prec-sqrt=false: |x_ij| = sqrt(r^2) to within a few ulp (the hardware's approximate
   # square root) instead of IEEE-rounded, which is a sequence of a dozen instructions with
-  # a branch in every neighbour of every pass: 0.292 -> 0.236 ms a PCISPH iteration at
+  # a branch in every neighbour of every pass: 0.293 -> 0.235 ms a PCISPH iteration at
   # dp 0.01 on an H100 (doc/performance.md, change 28). The physics tests and the
   # CPU-vs-CUDA comparison hold either way.
   target_compile_options(pcisphBackendCuda PRIVATE
