@@ -226,8 +226,7 @@ int main(int argc, char** argv)
 
         // Host copies for the function objects, reused from step to step: the particles
         // around the gauges, or all of them, handed to the sampling thread.
-        std::vector<Box> gaugeBoxes;
-        std::vector<std::pair<Vec3, Vec3>> gaugeRegion;
+        ParticleRequest gauges;
         ParticleSet sampled;
 
         // Where the wall time goes, for the summary at the end (s).
@@ -280,12 +279,11 @@ int main(int argc, char** argv)
                 if (write || stopNow) {
                     functions.execute(particles, index, runTime.value(), write);
                 } else {
-                    if (functions.dueRegion(index, runTime.value(), write, gaugeBoxes)) {
+                    if (functions.dueRegion(index, runTime.value(), write, gauges.regions)) {
                         // The copy completes on the sampling thread: no wait here.
-                        gaugeRegion.clear();
-                        for (const Box& b : gaugeBoxes) gaugeRegion.emplace_back(b.lo, b.hi);
-                        functions.executeInBackground(solver->downloadWithinLater(gaugeRegion), index,
-                                                      runTime.value(), write);
+                        std::shared_ptr<ParticleTransfer> transfer = solver->downloadLater(gauges);
+                        functions.executeInBackground([transfer](ParticleSet& out) { transfer->complete(out); },
+                                                      index, runTime.value(), write);
                     } else {
                         solver->download(sampled); // surgeFront needs every particle
                         functions.executeInBackground(sampled, index, runTime.value(), write);

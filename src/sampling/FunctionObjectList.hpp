@@ -62,7 +62,7 @@ public:
     /// for the evaluation before and throws its error (a row that could not be written).
     void executeInBackground(ParticleSet& particles, long timeIndex, double time, bool writeTime);
     /// The same with the set filled on that thread by `fill` first: a copy from the device
-    /// that completes there (ParticleSolver::downloadWithinLater), so that the loop does
+    /// that completes there (ParticleSolver::downloadLater), so that the loop does
     /// not wait for it. Not called when nothing is due.
     void executeInBackground(const std::function<void(ParticleSet&)>& fill, long timeIndex, double time,
                              bool writeTime);

@@ -7,16 +7,11 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/Box.hpp"
 #include "core/Vec3.hpp"
 #include "core/particles/ParticleSet.hpp"
 
 namespace pcisph {
-
-/// An axis-aligned box, m; bounds may be infinite.
-struct Box
-{
-    Vec3 lo, hi;
-};
 
 class ParticleGrid
 {

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/Box.hpp"
 #include "core/Vec3.hpp"
 #include "core/particles/ParticleSet.hpp"
 
@@ -105,6 +106,24 @@ struct BadParticle
     std::string what;      ///< e.g. "velocity is NaN"
 };
 
+/// What a sampler asks the solver for: the particles inside `regions`, or every particle
+/// when there are none.
+struct ParticleRequest
+{
+    std::vector<Box> regions;
+    bool everyParticle() const { return regions.empty(); }
+};
+
+/// A copy of particles from the solver that completes later (ParticleSolver::downloadLater).
+class ParticleTransfer
+{
+public:
+    virtual ~ParticleTransfer() = default;
+    /// Waits for the copy (not for work queued after it) and fills `out`; callable once,
+    /// on any host thread.
+    virtual void complete(ParticleSet& out) = 0;
+};
+
 class ParticleSolver
 {
 public:
@@ -116,26 +135,16 @@ public:
     /// Copies the current state to the host (positions, velocities, p, rho, type, id).
     virtual void download(ParticleSet& out) const = 0;
 
-    /// Copies to the host only the particles inside the boxes (lo, hi), m, in any order:
-    /// what function objects need every step without moving the whole set. No boxes (or
-    /// too many) copies everything, as download().
-    virtual void downloadWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes,
-                                ParticleSet& out) const = 0;
+    /// Copies to the host the particles a request names (all of them for an empty request),
+    /// in any order: what function objects need every step without moving the whole set.
+    virtual void download(const ParticleRequest& request, ParticleSet& out) const = 0;
 
-    /// A copy that finishes later: calling it waits for the copy (not for work queued after
-    /// it) and fills the set; it may be called on another host thread while the solver
-    /// steps on.
-    using PendingParticles = std::function<void(ParticleSet&)>;
-    /// downloadWithin started behind the work queued so far, without waiting for it: the
-    /// loop goes on with the next step while the copy is made and, on another thread,
-    /// completed. The pending copy holds until the second call after it (a solver stages
-    /// two); one not yet completed then is overwritten. This default copies at once.
-    virtual PendingParticles downloadWithinLater(const std::vector<std::pair<Vec3, Vec3>>& boxes)
-    {
-        auto copy = std::make_shared<ParticleSet>();
-        downloadWithin(boxes, *copy);
-        return [copy](ParticleSet& out) { std::swap(out, *copy); };
-    }
+    /// The same copy started behind the work queued so far, without waiting for it: the
+    /// loop goes on with the next step while the copy is made, and the transfer is
+    /// completed later, possibly on another host thread. A solver keeps two transfers in
+    /// flight; the third call reuses the first one's buffers, so complete a transfer before
+    /// asking for the one after the next. This default copies at once.
+    virtual std::unique_ptr<ParticleTransfer> downloadLater(const ParticleRequest& request);
 
     /// The particles the last step removed, as they were when it removed them: those that
     /// left the domain, and the fluid particles found inside a wall (empty when none). Only
@@ -179,6 +188,22 @@ public:
     /// Pa per (kg/m3) (0 before the first PCISPH step).
     virtual double pcisphDelta() const = 0;
 };
+
+/// A transfer made at once (ParticleSolver's default downloadLater).
+class CompletedTransfer final : public ParticleTransfer
+{
+public:
+    CompletedTransfer(const ParticleSolver& solver, const ParticleRequest& request) { solver.download(request, copy_); }
+    void complete(ParticleSet& out) override { std::swap(out, copy_); }
+
+private:
+    ParticleSet copy_;
+};
+
+inline std::unique_ptr<ParticleTransfer> ParticleSolver::downloadLater(const ParticleRequest& request)
+{
+    return std::make_unique<CompletedTransfer>(*this, request);
+}
 
 enum class Backend
 {

@@ -72,7 +72,7 @@ struct InsideRegion
     }
 };
 
-/// One particle as the function objects get it (downloadWithin), packed for one copy.
+/// One particle as the function objects get it (download of a request), packed for one copy.
 struct SampledParticle
 {
     Real4 x, v;
@@ -221,27 +221,27 @@ public:
         self->stageAll(self->staging_[2]).completeInto(out, *this);
     }
 
-    void downloadWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes, ParticleSet& out) const override
+    void download(const ParticleRequest& request, ParticleSet& out) const override
     {
-        if (boxes.empty())
+        if (request.everyParticle())
         {
             download(out);
             return;
         }
-        // Staged as downloadWithinLater's copies are, in a staging of its own (so that the
+        // Staged as downloadLater's copies are, in a staging of its own (so that the
         // pending ones stay), and completed at once.
         auto* self = const_cast<SphSolver*>(this); // view() and the staging change
-        self->stageWithin(boxes, self->staging_[2]).completeInto(out, *this);
+        self->stageWithin(request.regions, self->staging_[2]).completeInto(out, *this);
     }
 
-    PendingParticles downloadWithinLater(const std::vector<std::pair<Vec3, Vec3>>& boxes) override
+    std::unique_ptr<ParticleTransfer> downloadLater(const ParticleRequest& request) override
     {
-        if (boxes.empty()) return ParticleSolver::downloadWithinLater(boxes);
+        if (request.everyParticle()) return ParticleSolver::downloadLater(request);
         // No synchronisation here. Two stagings take turns, so the one the sampling thread
         // still reads is not overwritten.
-        HostStaging& st = stageWithin(boxes, staging_[nextStaging_]);
+        HostStaging& st = stageWithin(request.regions, staging_[nextStaging_]);
         nextStaging_ = 1 - nextStaging_;
-        return [this, &st](ParticleSet& out) { st.completeInto(out, *this); };
+        return std::make_unique<StagedTransfer>(st, *this);
     }
 
     void removedInLastStep(ParticleSet& leftDomain, ParticleSet& enteredWalls) const override
@@ -827,7 +827,7 @@ private:
 
     /// The boxes (lo, hi) as the device tests them (in 2D every z is inside), copied to the
     /// device when they differ from the last ones (gauges keep theirs from step to step).
-    InsideRegion regionOf(const std::vector<std::pair<Vec3, Vec3>>& boxes)
+    InsideRegion regionOf(const std::vector<Box>& boxes)
     {
         std::vector<Real4> loHi(2 * boxes.size());
         for (std::size_t b = 0; b < boxes.size(); ++b)
@@ -942,12 +942,23 @@ private:
             solver.toParticleSet(particles.data(), n, out);
         }
     };
+    /// A staging completed by whichever thread takes the transfer.
+    class StagedTransfer final : public ParticleTransfer
+    {
+    public:
+        StagedTransfer(HostStaging& st, const SphSolver& solver) : st_(st), solver_(solver) {}
+        void complete(ParticleSet& out) override { st_.completeInto(out, solver_); }
+
+    private:
+        HostStaging& st_;
+        const SphSolver& solver_;
+    };
     /// The boxes of the last selection: lo then hi, on the host and on the device.
     std::vector<Real4> regionHost_;
     Vec<Real4> regionDevice_;
     /// stageWithin's selection: the indices of the particles inside the boxes, their count.
     Vec<int> selectedIndex_, selectedCount_{1};
-    /// downloadWithinLater's two stagings, used in turn, and downloadWithin's.
+    /// downloadLater's two stagings, used in turn, and download(request)'s.
     std::array<HostStaging, 3> staging_;
     int nextStaging_ = 0;
 
@@ -960,7 +971,7 @@ private:
 
     /// HostStaging st: the particles inside the boxes, selected and packed on the device
     /// in the particles' order, behind its event; queued, not waited for.
-    HostStaging& stageWithin(const std::vector<std::pair<Vec3, Vec3>>& boxes, HostStaging& st)
+    HostStaging& stageWithin(const std::vector<Box>& boxes, HostStaging& st)
     {
         prepareStaging(st);
         if (selectedIndex_.size() < std::size_t(n_)) selectedIndex_.resize(std::size_t(n_));

@@ -398,7 +398,7 @@ BOOST_AUTO_TEST_CASE(stepsThatSortTheFluidAloneEqualStepsThatSortEverything)
     BOOST_TEST(moved > 3 * dp);
 }
 
-BOOST_AUTO_TEST_CASE(downloadWithinCopiesExactlyTheParticlesInTheBoxes)
+BOOST_AUTO_TEST_CASE(aRequestCopiesExactlyTheParticlesInItsRegions)
 {
     // What function objects sample every step: the particles in the gauges' boxes, with the
     // same state as a full download.
@@ -408,9 +408,9 @@ BOOST_AUTO_TEST_CASE(downloadWithinCopiesExactlyTheParticlesInTheBoxes)
     for (int i = 0; i < 3; ++i) solver->step(1e-3);
     ParticleSet all, near;
     solver->download(all);
-    const std::vector<std::pair<Vec3, Vec3>> boxes{{{0.02, 0.0, -1}, {0.045, 0.2, 1}},
-                                                   {{0.09, 0.03, -1}, {0.2, 0.055, 1}}};
-    solver->downloadWithin(boxes, near);
+    const ParticleRequest request{{{{0.02, 0.0, -1}, {0.045, 0.2, 1}}, {{0.09, 0.03, -1}, {0.2, 0.055, 1}}}};
+    const std::vector<Box>& boxes = request.regions;
+    solver->download(request, near);
     auto inside = [&](const ParticleSet& ps, std::size_t i) {
         for (const auto& [lo, hi] : boxes)
             if (ps.x[i] >= float(lo.x) && ps.x[i] <= float(hi.x) && ps.y[i] >= float(lo.y) &&
@@ -436,31 +436,31 @@ BOOST_AUTO_TEST_CASE(downloadWithinCopiesExactlyTheParticlesInTheBoxes)
         BOOST_TEST(near.rho[k] == all.rho[i]);
         BOOST_TEST(near.type[k] == all.type[i]);
     }
-    // No boxes: everything, as download().
+    // No regions: everything, as download().
     ParticleSet everything;
-    solver->downloadWithin({}, everything);
+    solver->download(ParticleRequest{}, everything);
     BOOST_TEST(everything.size() == all.size());
 }
 
 BOOST_AUTO_TEST_CASE(aCopyCompletedLaterHoldsTheStateWhenItWasStarted)
 {
-    // downloadWithinLater: the gauges' copy that pcisphFoam completes on its sampling thread
+    // downloadLater: the gauges' copy that pcisphFoam completes on its sampling thread
     // while the solver steps on. Two are staged: each holds the particles of its own step.
     const double dp = 0.01;
     SphSettings s = testSettings(2, dp);
     auto solver = makeParticleSolver(backendUnderTest(), s, tank2D(dp, 12, 10));
-    const std::vector<std::pair<Vec3, Vec3>> boxes{{{0.0, 0.0, -1}, {0.06, 0.2, 1}}};
+    const ParticleRequest request{{{{0.0, 0.0, -1}, {0.06, 0.2, 1}}}};
     std::vector<ParticleSet> now(2);
-    std::vector<ParticleSolver::PendingParticles> later;
+    std::vector<std::unique_ptr<ParticleTransfer>> later;
     for (int k = 0; k < 2; ++k) {
         for (int i = 0; i < 3; ++i) solver->step(1e-3);
-        solver->downloadWithin(boxes, now[std::size_t(k)]);
-        later.push_back(solver->downloadWithinLater(boxes));
+        solver->download(request, now[std::size_t(k)]);
+        later.push_back(solver->downloadLater(request));
     }
     for (int i = 0; i < 3; ++i) solver->step(1e-3); // the particles move on meanwhile
     for (int k = 0; k < 2; ++k) {
         ParticleSet completed;
-        later[std::size_t(k)](completed);
+        later[std::size_t(k)]->complete(completed);
         const ParticleSet& expected = now[std::size_t(k)];
         BOOST_TEST_REQUIRE(completed.size() == expected.size());
         BOOST_TEST(!completed.empty());
@@ -473,7 +473,7 @@ BOOST_AUTO_TEST_CASE(aCopyCompletedLaterHoldsTheStateWhenItWasStarted)
         }
     }
     ParticleSet moved;
-    solver->downloadWithin(boxes, moved);
+    solver->download(request, moved);
     bool differs = moved.size() != now[1].size();
     for (std::size_t i = 0; !differs && i < moved.size(); ++i) differs = moved.y[i] != now[1].y[i];
     BOOST_TEST(differs); // so the copies above are not simply the current state
