@@ -1,0 +1,178 @@
+# gaugeInput: the inputs of the 3D validation report: the MARIN record (a CSV) and the
+# case's probes and interfaceHeight outputs, with their gauges found by location.
+import math
+import os
+import re
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RECORD_NAME = os.path.join("validation", "spheric-test2-marin-record-part.csv")
+RECORD_COLUMNS = ("t", "P1", "P2", "P3", "P4", "H2", "H4")
+
+# Gauges and sensors of shared/validation/spheric-test2-geometry.csv, m.
+HEIGHT_GAUGES = {"H2": (0.992, 0.5), "H4": (2.638, 0.5)}
+PRESSURE_SENSORS = {"P1": (0.8245, 0.471, 0.021), "P2": (0.8245, 0.471, 0.061),
+                    "P3": (0.8245, 0.471, 0.101), "P4": (0.8245, 0.471, 0.141)}
+POSITION_TOLERANCE = 1e-3  # m: a header location this close to a gauge is that gauge
+
+
+class InputProblem(Exception):
+    """Bad or missing input, with the file and line where there is one."""
+
+
+def project_root():
+    return os.environ.get("PCISPH_PROJECT_DIR") or os.path.normpath(os.path.join(HERE, "..", "..", ".."))
+
+
+def default_record():
+    return os.path.normpath(os.path.join(project_root(), "..", "shared", RECORD_NAME))
+
+
+def read_record(path):
+    """Columns t, P1-P4, H2, H4 of the record as arrays; '#' lines are comments."""
+    names, rows = None, []
+    with open(path) as f:
+        for lineno, line in enumerate(f, 1):
+            line = line.strip()
+            if not line or line.startswith("#"):
+                continue
+            cells = [c.strip() for c in line.split(",")]
+            if names is None:
+                missing = [c for c in RECORD_COLUMNS if c not in cells]
+                if missing or cells[0] != "t":
+                    raise InputProblem("%s line %d: expected the header '%s', got '%s'"
+                                       % (path, lineno, ",".join(RECORD_COLUMNS), line))
+                names = cells
+                continue
+            if len(cells) != len(names):
+                raise InputProblem("%s line %d: %d values for the %d columns of the header"
+                                   % (path, lineno, len(cells), len(names)))
+            try:
+                values = [float(c) for c in cells]
+            except ValueError:
+                raise InputProblem("%s line %d: expected %d numbers, got '%s'" % (path, lineno, len(names), line))
+            if not all(math.isfinite(v) for v in values):
+                raise InputProblem("%s line %d: expected finite numbers, got '%s'" % (path, lineno, line))
+            if rows and values[0] <= rows[-1][0]:
+                raise InputProblem("%s line %d: time %g does not increase (previous %g)"
+                                   % (path, lineno, values[0], rows[-1][0]))
+            rows.append(values)
+    if names is None or len(rows) < 2:
+        raise InputProblem("%s: expected the header '%s' and rows of data" % (path, ",".join(RECORD_COLUMNS)))
+    data = np.array(rows)
+    return {c: data[:, names.index(c)] for c in RECORD_COLUMNS}
+
+
+def read_function_file(path):
+    """(header locations, times, values) of a probes or height.dat file of pcisphFoam."""
+    points, rows = [], []
+    with open(path) as f:
+        for lineno, line in enumerate(f, 1):
+            line = line.strip()
+            if not line:
+                continue
+            if line.startswith("#"):
+                m = re.match(r"#\s*(Probe|Location)\s+\d+\s*\(([^)]*)\)", line)
+                if m:
+                    try:
+                        points.append(tuple(float(v) for v in m.group(2).split()))
+                    except ValueError:
+                        raise InputProblem("%s line %d: expected '(x y z)', got '%s'" % (path, lineno, line))
+                continue
+            try:
+                values = [float(v) for v in line.split()]
+            except ValueError:
+                raise InputProblem("%s line %d: expected numbers (nan for a dry point), got '%s'"
+                                   % (path, lineno, line))
+            if rows and len(values) != len(rows[0]):
+                raise InputProblem("%s line %d: %d values, the rows above have %d"
+                                   % (path, lineno, len(values), len(rows[0])))
+            if rows and values[0] <= rows[-1][0]:
+                raise InputProblem("%s line %d: time %g does not increase" % (path, lineno, values[0]))
+            rows.append(values)
+    if not rows:
+        raise InputProblem("%s: no rows of data" % path)
+    data = np.array(rows)
+    return points, data[:, 0], data[:, 1:]
+
+
+def outputs(case, file_name):
+    """{function object name: [files of its start-time folders, in time order]}."""
+    pp = os.path.join(case, "postProcessing")
+    found = {}
+    if os.path.isdir(pp):
+        for name in sorted(os.listdir(pp)):
+            folders = []
+            if not os.path.isdir(os.path.join(pp, name)):
+                continue
+            for start in os.listdir(os.path.join(pp, name)):
+                p = os.path.join(pp, name, start, file_name)
+                try:
+                    if os.path.isfile(p):
+                        folders.append((float(start), p))
+                except ValueError:
+                    continue
+            if folders:
+                found[name] = [p for _, p in sorted(folders)]
+    return found
+
+
+def join_restarts(parts):
+    """A later part's rows replace the earlier ones from its first time on."""
+    points, times, values = parts[0]
+    for p2, t2, v2 in parts[1:]:
+        if p2 != points or v2.shape[1] != values.shape[1]:
+            raise InputProblem("restart folders with different locations or columns")
+        keep = times < t2[0]
+        times, values = np.concatenate([times[keep], t2]), np.concatenate([values[keep], v2])
+    return points, times, values
+
+
+def matching(points, position):
+    for i, p in enumerate(points):
+        if len(p) >= len(position) and all(abs(a - b) <= POSITION_TOLERANCE for a, b in zip(p, position)):
+            return i
+    return None
+
+
+def series(case, file_name, wanted, kind, column_of):
+    """{gauge: (times, values)} from the one output whose header holds every wanted location."""
+    candidates = []
+    for name, files in outputs(case, file_name).items():
+        points, times, values = join_restarts([read_function_file(f) for f in files])
+        index = {g: matching(points, pos) for g, pos in wanted.items()}
+        if all(i is not None for i in index.values()):
+            candidates.append((name, files, times, values, index))
+    if not candidates:
+        raise InputProblem("case %s: no postProcessing/<name>/<time>/%s of a %s function object with %s "
+                           "(run pcisphFoam with the tutorial's system/controlDict)"
+                           % (case, file_name, kind, ", ".join("%s at (%s)" % (g, " ".join("%g" % c for c in p))
+                                                              for g, p in wanted.items())))
+    if len(candidates) > 1:
+        raise InputProblem("case %s: several %s outputs hold the gauges (%s)"
+                           % (case, kind, ", ".join(c[0] for c in candidates)))
+    name, files, times, values, index = candidates[0]
+    out = {g: (times, np.nan_to_num(values[:, column_of(i)], nan=0.0)) for g, i in index.items()}
+    raw = {g: values[:, column_of(i)] for g, i in index.items()}
+    return out, raw, [os.path.relpath(f, case) for f in files]
+
+
+def case_spacing(case):
+    """The top-level dp of system/blockParticlesDict, or None."""
+    try:
+        with open(os.path.join(case, "system", "blockParticlesDict")) as f:
+            text = f.read()
+    except OSError:
+        return None
+    text = re.sub(r"/\*.*?\*/", " ", text, flags=re.S)
+    text = re.sub(r"//[^\n]*", " ", text)
+    depth = 0
+    for token in re.finditer(r"[{}]|\bdp\s+([-+0-9.eE]+)\s*;", text):
+        if token.group(0) == "{":
+            depth += 1
+        elif token.group(0) == "}":
+            depth -= 1
+        elif depth == 0:
+            return float(token.group(1))
+    return None
