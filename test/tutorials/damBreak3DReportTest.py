@@ -219,6 +219,19 @@ class ShortRun(unittest.TestCase):
         self.assertIn("not compared, our run ends at 1.000 s", md)
         self.assertIn("| time of the peak (s) | 0.450 | 0.410 | +40 ms | within 10 ms | **not met** |", md)
 
+    def test_a_run_that_ends_before_the_impact_is_not_judged_on_it(self):
+        r = Report(self)
+        write_record(r.record)
+        write_case(r.case, end=0.3)
+        rc, _, err = r.run("-record", r.record)
+        self.assertEqual(rc, 0, err)
+        md = r.markdown()
+        self.assertIn("| H2 above 1 cm | not by 0.300 | not by 0.300 | n/a | within 10 ms | "
+                      "not judged: the record's onset (0.355 s) is after the run's end |", md)
+        self.assertIn("not judged: the run ends at 0.300 s, before the record's peak (0.410 s)", md)
+        self.assertIn("| H2 | 1 | 1 of 1 |", md)   # the window centred at 0.25 s
+        self.assertIn("Rows meeting their targets: 2 of 2; 8 not judged.", md)
+
 
 class BadAndMissingRecords(unittest.TestCase):
     def setUp(self):
