@@ -261,6 +261,15 @@ class BadAndMissingRecords(unittest.TestCase):
         self.assertNotEqual(rc, 0)
         self.assertIn("height.dat line 608: expected numbers", err)
 
+    def test_a_restart_with_other_columns_names_its_file(self):
+        write_record(self.r.record)
+        restart = os.path.join(self.r.case, "postProcessing", "pressureSensors", "3", "p")
+        write_rows(restart, PROBE_HEADER.replace("# Probe 7 (0.6835 0.471 0.161)\n", ""), [3.0, 3.01],
+                   lambda t: ours_pressures(t)[:7])
+        rc, _, err = self.r.run("-record", self.r.record)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("%s: other locations or columns" % restart, err)
+
     def test_a_missing_record_is_said_and_nothing_is_written(self):
         missing = os.path.join(self.r.dir, "nowhere", RECORD_NAME)
         rc, out, err = self.r.run("-record", missing)

@@ -118,12 +118,15 @@ def outputs(case, file_name):
     return found
 
 
-def join_restarts(parts):
-    """A later part's rows replace the earlier ones from its first time on."""
-    points, times, values = parts[0]
-    for p2, t2, v2 in parts[1:]:
+def join_restarts(files):
+    """The rows of the start-time folders' files; a later file's rows replace the earlier
+    ones from its first time on."""
+    points, times, values = read_function_file(files[0])
+    for f in files[1:]:
+        p2, t2, v2 = read_function_file(f)
         if p2 != points or v2.shape[1] != values.shape[1]:
-            raise InputProblem("restart folders with different locations or columns")
+            raise InputProblem("%s: other locations or columns than %s, the restart's earlier folder"
+                               % (f, files[0]))
         keep = times < t2[0]
         times, values = np.concatenate([times[keep], t2]), np.concatenate([values[keep], v2])
     return points, times, values
@@ -140,7 +143,7 @@ def series(case, file_name, wanted, kind, column_of):
     """{gauge: (times, values)} from the one output whose header holds every wanted location."""
     candidates = []
     for name, files in outputs(case, file_name).items():
-        points, times, values = join_restarts([read_function_file(f) for f in files])
+        points, times, values = join_restarts(files)
         index = {g: matching(points, pos) for g, pos in wanted.items()}
         if all(i is not None for i in index.values()):
             candidates.append((name, files, times, values, index))
