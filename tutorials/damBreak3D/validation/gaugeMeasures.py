@@ -32,12 +32,15 @@ def centred_running_mean(t, v, width):
 
 
 def peak(t, v, width, until):
+    """The largest centred running mean up to until, and its time (None where no mean is
+    above 0: a sensor that stays dry has no peak time)."""
     tc, m = centred_running_mean(t, v, width)
     keep = tc <= until
     if not keep.any():
         return None, None
     i = int(np.argmax(m[keep]))
-    return float(m[keep][i]), float(tc[keep][i])
+    value = float(m[keep][i])
+    return value, float(tc[keep][i]) if value > 0 else None
 
 
 def median_over(t, v, lo, hi):
