@@ -140,7 +140,8 @@ def matching(points, position):
 
 
 def series(case, file_name, wanted, kind, column_of):
-    """{gauge: (times, values)} from the one output whose header holds every wanted location."""
+    """From the one output whose header holds every wanted location: {gauge: (times, values
+    with nan as 0)}, {gauge: values as written}, and its files relative to the case."""
     candidates = []
     for name, files in outputs(case, file_name).items():
         points, times, values = join_restarts(files)
@@ -168,7 +169,7 @@ def case_spacing(case):
             text = f.read()
     except OSError:
         return None
-    text = re.sub(r"/\*.*?\*/", " ", text, flags=re.S)
+    text = re.sub(r"/\*.*?\*/", lambda m: " " + "\n" * m.group(0).count("\n"), text, flags=re.S)  # keeps lines
     text = re.sub(r"//[^\n]*", " ", text)
     depth = 0
     for token in re.finditer(r"[{}]|\bdp\s+([-+0-9.eE]+)\s*;", text):
@@ -177,5 +178,10 @@ def case_spacing(case):
         elif token.group(0) == "}":
             depth -= 1
         elif depth == 0:
-            return float(token.group(1))
+            try:
+                return float(token.group(1))
+            except ValueError:
+                raise InputProblem("%s line %d: dp is not a number: '%s' (or give -dp)"
+                                   % (os.path.join(case, "system", "blockParticlesDict"),
+                                      text.count("\n", 0, token.start()) + 1, token.group(1)))
     return None
