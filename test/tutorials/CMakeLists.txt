@@ -1,6 +1,7 @@
 # Tutorials' own scripts, tested on synthetic cases (the tutorials' runs are in test/cases).
-# The MARIN record is kept outside the project, in ../shared/validation of its root; the
-# test also checks how the record file parses when it finds it.
+# The MARIN record is kept outside the project, in ../shared/validation of its root (one
+# level further up for a checkout in a folder of worktrees); the test also checks how the
+# record file parses when it finds it, and says it skips that check when it does not.
 find_file(PCISPH_MARIN_RECORD spheric-test2-marin-record-part.csv
   PATHS ${PROJECT_SOURCE_DIR}/../shared/validation ${PROJECT_SOURCE_DIR}/../../shared/validation
   NO_DEFAULT_PATH NO_CACHE)
