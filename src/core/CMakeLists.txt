@@ -1,5 +1,5 @@
 # pcisphCore: dictionaries, case time control, command lines, errors, host particle arrays,
-# the ordered background queue.
+# files replaced atomically, the ordered background queue.
 # Host only: no Thrust, no CUDA.
 file(GLOB_RECURSE coreSources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pcisphCore ${coreSources})

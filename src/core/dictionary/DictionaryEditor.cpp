@@ -4,9 +4,11 @@
 
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
+#include <system_error>
 
+#include "core/AtomicFile.hpp"
 #include "core/dictionary/DictionaryData.hpp"
+#include "core/error/RunErrors.hpp"
 
 namespace fs = std::filesystem;
 
@@ -279,25 +281,21 @@ void DictionaryEditor::write(const fs::path& file) const { writeFileAtomically(f
 
 void writeFileAtomically(const fs::path& file, const std::string& text)
 {
-    const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
-    const fs::path tmp = dir / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
+    AtomicFile atomic(file, AtomicFile::Folder::mustExist);
     {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        std::ofstream out(atomic.temporary(), std::ios::binary | std::ios::trunc);
         out << text;
         out.flush();
-        if (!out) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw InputError(file.string(), 0, "cannot write the dictionary file");
-        }
+        if (!out) throw InputError(file.string(), 0, "cannot write the dictionary file");
     }
     std::error_code ec;
     const auto perms = fs::status(file, ec).permissions();
-    if (!ec) fs::permissions(tmp, perms, ec);
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw InputError(file.string(), 0, "cannot replace the dictionary file: " + ec.message());
+    if (!ec) fs::permissions(atomic.temporary(), perms, ec);
+    try {
+        atomic.commit();
+    } catch (const WriteError& e) {
+        throw InputError(file.string(), 0, "cannot replace the dictionary file: " +
+                                               std::error_code(e.errorNumber(), std::generic_category()).message());
     }
 }
 
