@@ -1,5 +1,7 @@
 // Particle files: <time>/particles.vtu (VTK XML UnstructuredGrid, one vertex per particle,
-// appended binary, zlib) and the case's particles.vtu.series.
+// appended binary, zlib) and the case's particles.vtu.series. The writer is
+// ParticleWriter.cpp (through VTK), the reader VtuReader.cpp (our own, validating), the
+// series ParticleSeries.cpp.
 #pragma once
 
 #include <filesystem>
@@ -10,16 +12,19 @@
 
 namespace pcisph {
 
-/// Writes `particles` to `file` through a temporary name in the same folder and a rename,
-/// so that a reader never sees half a file. Creates the folder. Throws std::runtime_error
-/// naming the path when the disk is full or the folder unwritable (nothing else touched;
-/// an earlier file of that name stays as it was); std::logic_error when the arrays of
+/// Writes `particles` to `file` through a temporary name in the same folder and a rename
+/// (AtomicFile), so that a reader never sees half a file. Creates the folder. Throws
+/// WriteError (the path, the system's errno, VTK's words) when the disk is full or the
+/// folder unwritable (nothing else touched; an earlier file of that name stays as it
+/// was); the error names `shownAs` instead of `file` when given (the place a file written
+/// in a staging folder is renamed to); std::logic_error when the arrays of
 /// `particles` differ in length. TimeValue is particles.time: the caller sets it.
 /// About half a second of one core and 12 MB per million particles (zlib level 1, 4 MB
 /// blocks), spread over `compressionThreads` threads (each block deflated in chunks of at
 /// least 256 kB; 0: half the host's, 1 to 8); reading takes about half as long as one
 /// thread's write.
-void writeParticles(const std::filesystem::path& file, const ParticleSet& particles, int compressionThreads = 0);
+void writeParticles(const std::filesystem::path& file, const ParticleSet& particles, int compressionThreads = 0,
+                    const std::filesystem::path& shownAs = {});
 
 /// Reads a particles.vtu; arrays U, p, rho, type, id and field data TimeValue, dp, h,
 /// dimension. Our own reader, not VTK's: the whole file is validated before a value is kept,
@@ -52,7 +57,8 @@ public:
     void remove(const std::string& timeName);
     const std::vector<Entry>& entries() const { return entries_; }
 
-    /// Writes <caseDir>/particles.vtu.series atomically (temporary file and rename).
+    /// Writes <caseDir>/particles.vtu.series atomically (AtomicFile); WriteError naming the
+    /// file when it cannot.
     void write(const std::filesystem::path& caseDir) const;
 
 private:
