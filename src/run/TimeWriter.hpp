@@ -3,17 +3,12 @@
 // complete time directories and a series that lists only complete files.
 #pragma once
 
-#include <condition_variable>
-#include <cstdint>
-#include <deque>
-#include <exception>
 #include <filesystem>
-#include <mutex>
+#include <memory>
 #include <string>
-#include <thread>
-#include <utility>
 #include <vector>
 
+#include "core/OrderedBackgroundQueue.hpp"
 #include "core/particles/ParticleSet.hpp"
 #include "io/ParticleFile.hpp"
 
@@ -26,7 +21,7 @@ public:
     /// removes what an interrupted write left in the case (staging folders, temporary files
     /// of processes that are gone), and rewrites the series: the times after the start are
     /// dropped (the run computes them again), so are entries whose file is missing; the
-    /// start is listed. Throws std::runtime_error naming the path when the series cannot be
+    /// start is listed. Throws WriteError naming the path when the series cannot be
     /// written. `maxConcurrentWrites` bounds writeInBackground's writes in flight (values
     /// below 1 count as 1: each write then waits for the one before).
     TimeWriter(const std::filesystem::path& caseDir, const std::string& startTimeName, double startTime,
@@ -42,7 +37,7 @@ public:
     /// written complete in a hidden staging folder, flushed to the disk and renamed into
     /// place; an existing one gets its file replaced by a rename. A purged time leaves the
     /// series before its folder goes. On failure (disk full, unwritable case) throws
-    /// std::runtime_error naming the path that could not be written; the earlier times and
+    /// WriteError naming the path that could not be written; the earlier times and
     /// the series stay as they were. Called while background writes are in flight, it runs
     /// after them in the order of the calls, as writeInBackground's writes do (and does not
     /// throw their errors: finishWrites() does).
@@ -50,9 +45,9 @@ public:
                const std::vector<std::filesystem::path>& purge = {});
 
     /// write() on a host thread of its own, so that the solver goes on meanwhile (encoding
-    /// and flushing a million-particle file takes about a second, longer than the solver
-    /// may take between two writes). Up to maxConcurrentWrites writes are in flight at once;
-    /// each holds its own copy of the particles (about 50 MB per million). Waits only when
+    /// and flushing a large file can take longer than the solver takes between two
+    /// writes). Up to maxConcurrentWrites writes are in flight at once;
+    /// each holds its own copy of the particles (about 50 bytes a particle). Waits only when
     /// that many are in flight, for the oldest. Throws the error of a write that failed
     /// (the oldest such), after waiting for the writes still in flight and without starting
     /// this one: a failed write stops the run at the next write or at finishWrites(), with
@@ -89,40 +84,20 @@ public:
     static std::string stagingName(const std::string& timeName);
 
 private:
-    /// A write, from its call to its publication (or its failure).
-    struct Pending
-    {
-        std::uint64_t sequence;
-        std::string timeName;
-        std::vector<std::string> purged; ///< the time names its purge list removes
-    };
-    /// Registers a write and returns its sequence number (under mutex_).
-    std::uint64_t enter(const std::string& timeName, const std::vector<std::filesystem::path>& purge);
-    /// The write of sequence number `sequence`: its file once no earlier write in flight
-    /// touches the same time directory, then, at its turn, the series and the purge. Returns
-    /// its error; a background write's error is kept in firstError_ at its turn instead.
-    std::exception_ptr perform(std::uint64_t sequence, const std::string& timeName, double time,
-                               const ParticleSet& particles, const std::vector<std::filesystem::path>& purge,
-                               bool background);
+    /// The job of one write: its file (concurrent with other writes), then in its turn the
+    /// series and the purge. `particles` lives until the job is over.
+    OrderedBackgroundQueue::Job writeJob(const std::string& timeName, double time,
+                                         std::shared_ptr<const ParticleSet> particles,
+                                         const std::vector<std::filesystem::path>& purge);
     /// The file of a write: <timeName>/particles.vtu complete on disk (concurrent).
     void writeFile(const std::string& timeName, const ParticleSet& particles);
     /// The series and the purge of a write (one at a time, in order).
     void publish(const std::string& timeName, double time, const std::vector<std::filesystem::path>& purge);
-    /// Joins the background threads; with `all` false only those that have finished.
-    void joinThreads(bool all);
 
     std::filesystem::path caseDir_;
-    int maxConcurrentWrites_;
     ParticleSeries series_; ///< touched only by the write whose turn it is
     std::vector<std::string> tidied_;
-
-    std::mutex mutex_;                ///< guards what follows, except threads_
-    std::condition_variable changed_; ///< a write finished, or published
-    std::uint64_t submitted_ = 0;     ///< sequence number of the next write
-    std::uint64_t done_ = 0;          ///< writes before this sequence number are over
-    std::vector<Pending> pending_;    ///< the writes not over yet, in order
-    std::exception_ptr firstError_;   ///< of the oldest failed background write not yet thrown
-    std::deque<std::pair<std::uint64_t, std::thread>> threads_; ///< the caller's thread only
+    OrderedBackgroundQueue queue_; ///< last: its jobs use the members above
 };
 
 } // namespace pcisph
