@@ -279,11 +279,10 @@ int main(int argc, char** argv)
                 if (write || stopNow) {
                     functions.execute(particles, index, runTime.value(), write);
                 } else {
-                    if (functions.dueRegion(index, runTime.value(), write, gauges.regions)) {
+                    gauges = functions.request(index, runTime.value(), write);
+                    if (!gauges.everyParticle()) {
                         // The copy completes on the sampling thread: no wait here.
-                        std::shared_ptr<ParticleTransfer> transfer = solver->downloadLater(gauges);
-                        functions.executeInBackground([transfer](ParticleSet& out) { transfer->complete(out); },
-                                                      index, runTime.value(), write);
+                        functions.executeInBackground(solver->downloadLater(gauges), index, runTime.value(), write);
                     } else {
                         solver->download(sampled); // surgeFront needs every particle
                         functions.executeInBackground(sampled, index, runTime.value(), write);

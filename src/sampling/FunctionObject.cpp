@@ -1,11 +1,14 @@
 // FunctionObject: the common keys, the output folder and files, and row formatting.
 #include "sampling/FunctionObject.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+
+#include "core/error/RunErrors.hpp"
 
 namespace pcisph {
 
@@ -39,9 +42,7 @@ std::ofstream& FunctionObject::file(const std::string& fileName)
     fs::create_directories(dir_, ec);
     const fs::path path = dir_ / fileName;
     auto os = std::make_unique<std::ofstream>(path, std::ios::out | std::ios::trunc);
-    if (ec || !*os)
-        throw std::runtime_error("cannot write " + path.string() +
-                                 (ec ? ": " + ec.message() : std::string()));
+    if (ec || !*os) throw WriteError(path, ec ? ec.value() : errno);
     writeHeader(fileName, *os);
     os->flush();
     return *files_.emplace(fileName, std::move(os)).first->second;
@@ -51,8 +52,7 @@ void FunctionObject::endRow(std::ostream& os)
 {
     os << '\n';
     os.flush();
-    if (!os) throw std::runtime_error("writing " + (dir_ / "").string() + " of function object '" +
-                                      name_ + "' failed (disk full?)");
+    if (!os) throw WriteError(dir_, errno, "a row of function object '" + name_ + "'");
 }
 
 void writeTimeValue(std::ostream& os, double t)

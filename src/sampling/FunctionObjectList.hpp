@@ -5,19 +5,21 @@
 #pragma once
 
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "core/Box.hpp"
+#include "core/OrderedBackgroundQueue.hpp"
 #include "core/dictionary/Dictionary.hpp"
 #include "core/particles/ParticleSet.hpp"
-#include "sampling/ParticleGrid.hpp"
 #include "sampling/SampleContext.hpp"
 
 namespace pcisph {
 
-class FunctionObject; // one function object; defined in FunctionObject.hpp
+class FunctionObject;    // one function object; defined in FunctionObject.hpp
+struct ParticleRequest;  // what a sampler asks the solver for (sph/ParticleSolver.hpp)
+class ParticleTransfer;  // a copy from the solver that completes later (sph/ParticleSolver.hpp)
 
 class FunctionObjectList
 {
@@ -48,10 +50,11 @@ public:
     /// start, at `time` s; writeTime when the solver writes the particles this step).
     /// Costs a few comparisons: the solver copies particles from the device only when true.
     bool due(long timeIndex, double time, bool writeTime) const;
-    /// The boxes around the gauges of the function objects due at this step (points and
-    /// lines plus the kernel support): execute() reads only the particles inside them, so a
-    /// solver may copy just those. False when one of them needs every particle (surgeFront).
-    bool dueRegion(long timeIndex, double time, bool writeTime, std::vector<Box>& boxes) const;
+    /// The particles the function objects due at this step read (call when due() is
+    /// true): the boxes around their gauges (points and lines plus the kernel support), or
+    /// every particle when one of them needs all (surgeFront). A solver copies just those
+    /// (ParticleSolver::download / downloadLater).
+    ParticleRequest request(long timeIndex, double time, bool writeTime) const;
     /// Evaluates the function objects that are due on `particles` (the state at `time`),
     /// after the evaluation in the background, if any, has finished.
     void execute(const ParticleSet& particles, long timeIndex, double time, bool writeTime);
@@ -61,10 +64,9 @@ public:
     /// before handed over, so the caller's buffer is reused rather than reallocated. Waits
     /// for the evaluation before and throws its error (a row that could not be written).
     void executeInBackground(ParticleSet& particles, long timeIndex, double time, bool writeTime);
-    /// The same with the set filled on that thread by `fill` first: a copy from the device
-    /// that completes there (ParticleSolver::downloadLater), so that the loop does
-    /// not wait for it. Not called when nothing is due.
-    void executeInBackground(const std::function<void(ParticleSet&)>& fill, long timeIndex, double time,
+    /// The same with the particles of a copy from the solver that completes on that thread
+    /// (ParticleSolver::downloadLater of request()), so that the loop does not wait for it.
+    void executeInBackground(std::unique_ptr<ParticleTransfer> transfer, long timeIndex, double time,
                              bool writeTime);
     /// Waits for the evaluation in the background, if any; throws its error.
     void finish();
@@ -76,16 +78,19 @@ public:
     double nextSampleTime(double time) const;
 
 private:
-    /// Both executeInBackground: `fill` fills the set on the sampling thread, or here first.
-    void executeInBackground(const std::function<void(ParticleSet&)>& fill, long timeIndex, double time,
-                             bool writeTime, bool fillOnWorker);
     /// The objects due at a step, their time control told that they ran.
     std::vector<FunctionObject*> takeDue(long timeIndex, double time, bool writeTime);
+    /// Starts the evaluation of the objects due on the sampling thread, the set first
+    /// filled there by `transfer` when there is one.
+    void submit(std::vector<FunctionObject*> due, std::shared_ptr<ParticleTransfer> transfer, double time);
 
     std::vector<std::unique_ptr<FunctionObject>> objects_;
     SampleContext context_;
-    class Worker; // the host thread of executeInBackground, started at its first call
-    std::unique_ptr<Worker> worker_;
+    /// The set the sampling thread reads, on the heap so that the list may be moved.
+    std::unique_ptr<ParticleSet> sampled_;
+    /// The sampling thread (one job at a time: rows in time order), started at the first
+    /// executeInBackground.
+    std::unique_ptr<OrderedBackgroundQueue> queue_;
 };
 
 } // namespace pcisph

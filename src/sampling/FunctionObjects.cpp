@@ -1,17 +1,14 @@
 // The function objects (probes, interfaceHeight, surgeFront) and the list that runs them.
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
-#include <exception>
-#include <functional>
 #include <iomanip>
 #include <limits>
-#include <mutex>
 #include <sstream>
-#include <thread>
+#include <utility>
 
 #include "sampling/FunctionObject.hpp"
 #include "sampling/FunctionObjectList.hpp"
+#include "sph/ParticleSolver.hpp"
 
 namespace pcisph {
 
@@ -265,75 +262,6 @@ std::unique_ptr<FunctionObject> FunctionObject::make(const std::string& name, co
 
 // ---- the list ----------------------------------------------------------------------------
 
-/// One host thread that runs one job at a time; the next job waits for the one before.
-class FunctionObjectList::Worker
-{
-public:
-    Worker() : thread_([this] { run(); }) {}
-    ~Worker()
-    {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            stop_ = true;
-        }
-        wake_.notify_all();
-        thread_.join(); // finishes the job in hand: its rows are written whole
-    }
-
-    /// The set the next job reads; the caller fills it (swaps it in) after wait().
-    ParticleSet& set() { return set_; }
-
-    void submit(std::function<void()> job)
-    {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            job_ = std::move(job);
-        }
-        wake_.notify_all();
-    }
-
-    /// Waits until no job is in hand; rethrows the error of the last one.
-    void wait()
-    {
-        std::unique_lock<std::mutex> lock(mutex_);
-        done_.wait(lock, [&] { return !job_; });
-        if (error_) {
-            std::exception_ptr e = error_;
-            error_ = nullptr;
-            std::rethrow_exception(e);
-        }
-    }
-
-private:
-    void run()
-    {
-        std::unique_lock<std::mutex> lock(mutex_);
-        for (;;) {
-            wake_.wait(lock, [&] { return stop_ || job_; });
-            if (!job_) return;
-            lock.unlock();
-            std::exception_ptr error;
-            try {
-                job_();
-            } catch (...) {
-                error = std::current_exception();
-            }
-            lock.lock();
-            error_ = error;
-            job_ = nullptr;
-            done_.notify_all();
-        }
-    }
-
-    ParticleSet set_;
-    std::mutex mutex_;
-    std::condition_variable wake_, done_;
-    std::function<void()> job_;
-    std::exception_ptr error_;
-    bool stop_ = false;
-    std::thread thread_; // last: starts once the rest exists
-};
-
 FunctionObjectList::FunctionObjectList() = default;
 FunctionObjectList::~FunctionObjectList() = default;
 FunctionObjectList::FunctionObjectList(FunctionObjectList&&) noexcept = default;
@@ -407,14 +335,12 @@ std::vector<Box> regionOf(const std::vector<FunctionObject*>& objects)
 }
 } // namespace
 
-bool FunctionObjectList::dueRegion(long timeIndex, double time, bool writeTime,
-                                   std::vector<Box>& boxes) const
+ParticleRequest FunctionObjectList::request(long timeIndex, double time, bool writeTime) const
 {
     std::vector<FunctionObject*> due;
     for (const auto& o : objects_)
         if (o->control().due(timeIndex, time, writeTime)) due.push_back(o.get());
-    boxes = regionOf(due);
-    return !due.empty() && !boxes.empty();
+    return ParticleRequest{regionOf(due)};
 }
 
 std::vector<FunctionObject*> FunctionObjectList::takeDue(long timeIndex, double time, bool writeTime)
@@ -440,39 +366,44 @@ void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, d
 void FunctionObjectList::executeInBackground(ParticleSet& particles, long timeIndex, double time,
                                              bool writeTime)
 {
-    // The caller's set is swapped with the one the job before read, which is then free.
-    executeInBackground([&particles](ParticleSet& set) { std::swap(particles, set); }, timeIndex, time, writeTime,
-                        false);
-}
-
-void FunctionObjectList::executeInBackground(const std::function<void(ParticleSet&)>& fill, long timeIndex,
-                                             double time, bool writeTime)
-{
-    executeInBackground(fill, timeIndex, time, writeTime, true);
-}
-
-void FunctionObjectList::executeInBackground(const std::function<void(ParticleSet&)>& fill, long timeIndex,
-                                             double time, bool writeTime, bool fillOnWorker)
-{
-    if (!worker_) worker_ = std::make_unique<Worker>();
-    worker_->wait();
+    finish();
     std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
     if (due.empty()) return;
-    ParticleSet* set = &worker_->set();
-    if (!fillOnWorker) fill(*set);
+    // The caller's set is swapped with the one the job before read, which is then free.
+    if (!sampled_) sampled_ = std::make_unique<ParticleSet>();
+    std::swap(particles, *sampled_);
+    submit(std::move(due), nullptr, time);
+}
+
+void FunctionObjectList::executeInBackground(std::unique_ptr<ParticleTransfer> transfer, long timeIndex,
+                                             double time, bool writeTime)
+{
+    finish();
+    std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
+    if (due.empty()) return;
+    if (!sampled_) sampled_ = std::make_unique<ParticleSet>();
+    submit(std::move(due), std::move(transfer), time);
+}
+
+void FunctionObjectList::submit(std::vector<FunctionObject*> due, std::shared_ptr<ParticleTransfer> transfer,
+                                double time)
+{
+    if (!queue_) queue_ = std::make_unique<OrderedBackgroundQueue>(1);
     // The job holds what it reads by value or by stable pointer (the objects and the set
     // live on the heap), so the list may be moved meanwhile.
-    worker_->submit([fill = fillOnWorker ? fill : std::function<void(ParticleSet&)>(), set, context = context_,
-                     due = std::move(due), time] {
-        if (fill) fill(*set);
+    OrderedBackgroundQueue::Job job;
+    job.work = [transfer = std::move(transfer), set = sampled_.get(), context = context_, due = std::move(due),
+                time] {
+        if (transfer) transfer->complete(*set);
         const ParticleSampler sampler(*set, context, regionOf(due));
         for (FunctionObject* o : due) o->write(sampler, time);
-    });
+    };
+    queue_->submit(std::move(job));
 }
 
 void FunctionObjectList::finish()
 {
-    if (worker_) worker_->wait();
+    if (queue_) queue_->finish();
 }
 
 void FunctionObjectList::executeAll(const ParticleSet& particles, double time)

@@ -1,8 +1,11 @@
-// The lattice particle mass: an interior particle of a full lattice has density rho0.
+// The lattice particle mass (an interior particle of a full lattice has density rho0) and
+// the kernel of a run's settings.
 #include "sampling/SampleContext.hpp"
 
 #include <cmath>
 #include <stdexcept>
+
+#include "sph/kernels/SmoothingKernel.hpp"
 
 namespace pcisph {
 
@@ -22,6 +25,16 @@ double latticeParticleMass(const SmoothingKernel& kernel, double dp, double rho0
                 if (r < support) sumW += kernel.W(float(r));
             }
     return rho0 / sumW;
+}
+
+SmoothingKernel SampleContext::smoothingKernel() const
+{
+    return SmoothingKernel(kernelTypeFromName(kernel), dimension, float(h));
+}
+
+double SampleContext::mass() const
+{
+    return particleMass > 0 ? particleMass : latticeParticleMass(smoothingKernel(), dp, rho0);
 }
 
 } // namespace pcisph

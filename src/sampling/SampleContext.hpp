@@ -5,9 +5,10 @@
 #include <string>
 
 #include "core/Vec3.hpp"
-#include "sph/kernels/SmoothingKernel.hpp"
 
 namespace pcisph {
+
+struct SmoothingKernel; // the solver's kernel (sph/kernels/SmoothingKernel.hpp)
 
 /// The particle mass (kg) for which an interior particle of a full square (2D) or cubic
 /// (3D) lattice of spacing dp has density rho0: m = rho0 / sum_k W(|x_k|) over the lattice
@@ -41,15 +42,9 @@ struct SampleContext
     }
 
     /// The kernel named by `kernel` (InputError for an unknown name).
-    SmoothingKernel smoothingKernel() const
-    {
-        return SmoothingKernel(kernelTypeFromName(kernel), dimension, float(h));
-    }
+    SmoothingKernel smoothingKernel() const;
     /// particleMass, or the lattice mass when it is 0, kg.
-    double mass() const
-    {
-        return particleMass > 0 ? particleMass : latticeParticleMass(smoothingKernel(), dp, rho0);
-    }
+    double mass() const;
 };
 
 } // namespace pcisph

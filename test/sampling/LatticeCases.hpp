@@ -8,6 +8,7 @@
 #include "core/particles/ParticleSet.hpp"
 #include "sampling/ParticleGrid.hpp"
 #include "sampling/SampleContext.hpp"
+#include "sph/kernels/SmoothingKernel.hpp"
 
 namespace pcisph::test {
 

@@ -13,6 +13,7 @@
 #include "LatticeCases.hpp"
 #include "PostProcessingFile.hpp"
 #include "sampling/FunctionObjectList.hpp"
+#include "sph/ParticleSolver.hpp"
 
 using namespace pcisph;
 using namespace pcisph::test;
@@ -141,6 +142,21 @@ BOOST_AUTO_TEST_CASE(rows_sampled_beside_the_steps_equal_rows_sampled_in_the_loo
         heights { type interfaceHeight; locations ((0.37 0.1 0) (0.81 0 0)); }
     )";
     TempCase filled; // the set filled on the sampling thread, as a copy from the device is
+    // A copy from the solver that completes on the sampling thread, noting which thread.
+    class RecordingTransfer final : public ParticleTransfer
+    {
+    public:
+        RecordingTransfer(ParticleSet set, std::vector<std::thread::id>& threads) : set_(std::move(set)), threads_(threads) {}
+        void complete(ParticleSet& out) override
+        {
+            threads_.push_back(std::this_thread::get_id()); // one job at a time
+            out = set_;
+        }
+
+    private:
+        ParticleSet set_;
+        std::vector<std::thread::id>& threads_;
+    };
     FunctionObjectList a(controlDict(gauges), inLoop.dir, "0", c);
     FunctionObjectList b(controlDict(gauges), beside.dir, "0", c);
     FunctionObjectList e(controlDict(gauges), filled.dir, "0", c);
@@ -151,12 +167,8 @@ BOOST_AUTO_TEST_CASE(rows_sampled_beside_the_steps_equal_rows_sampled_in_the_loo
         a.execute(layer, step, 0.1 * double(step), false);
         buffer = layer; // the caller's buffer, refilled each step as pcisphFoam's is
         b.executeInBackground(buffer, step, 0.1 * double(step), false);
-        e.executeInBackground(
-            [layer, &fillThreads](ParticleSet& out) {
-                fillThreads.push_back(std::this_thread::get_id()); // one job at a time
-                out = layer;
-            },
-            step, 0.1 * double(step), false);
+        e.executeInBackground(std::make_unique<RecordingTransfer>(layer, fillThreads), step, 0.1 * double(step),
+                              false);
     }
     b.finish();
     e.finish();
