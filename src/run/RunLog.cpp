@@ -1,0 +1,56 @@
+// The run's log: what it starts with, and one entry per step.
+#include "run/RunLog.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <ostream>
+
+#include "run/ParticleDiagnostics.hpp"
+
+namespace pcisph {
+
+void logSetup(std::ostream& os, const ParticleSolver& solver, const SphSettings& settings,
+              const TimeControl& runTime, std::size_t particlesRead, const std::string& backendNote,
+              const std::string& restart)
+{
+    os << "Backend  : " << solver.backendDescription()
+       << (backendNote.empty() ? "" : " (" + backendNote + ")") << '\n'
+       << "Solver   : " << settings.solver << ", kernel " << settings.kernel << ", h = " << settings.h()
+       << " m, particle mass " << solver.particleMass() << " kg\n"
+       << "Particles: " << solver.fluidCount() << " fluid, " << solver.boundaryCount() << " boundary, from "
+       << runTime.startTimeName() << "/particles.vtu\n";
+    const std::size_t outside = particlesRead - solver.fluidCount() - solver.boundaryCount();
+    if (outside > 0) os << "           (" << outside << " outside the domain, removed)\n";
+    if (!restart.empty()) os << "Restart  : " << restart << '\n';
+}
+
+void logStep(std::ostream& os, const TimeControl& runTime, const SphSettings& settings,
+             const ParticleSolver& solver, const StepReport& r, const std::string& notes)
+{
+    os << "Time = " << runTime.timeName() << "  deltaT = " << runTime.deltaT() << "  ";
+    if (settings.solver == "PCISPH") {
+        os << "PCISPH: iterations " << r.iterations << ", max density error " << percent(r.maxDensityError);
+        if (!r.converged)
+            os << " (not converged; compression at the start " << percent(r.startDensityError)
+               << "; largest error: id " << r.worstId << " at " << r.worstPosition << ")";
+    } else
+        os << "WCSPH: max density error " << percent(r.maxDensityError);
+    os << "\n    particles " << solver.fluidCount() << " fluid, " << solver.boundaryCount() << " boundary";
+    if (r.removedParticles > r.removedInWalls)
+        os << ", " << r.removedParticles - r.removedInWalls << " left the domain";
+    if (r.removedInWalls > 0) os << ", " << r.removedInWalls << " removed from inside walls";
+    os << "; neighbours mean " << std::setprecision(3) << r.meanNeighbours << " max " << r.maxNeighbours
+       << ", list width " << r.neighbourListWidth << (r.neighbourListGrew ? " (grown)" : "") << "; max |U| "
+       << r.maxSpeed << " m/s" << std::setprecision(6) << '\n'
+       << notes;
+
+    const double clock = runTime.elapsedClockTime();
+    const double done = runTime.value() - runTime.startTime();
+    const double left = runTime.endTime() - runTime.value();
+    os << "    ExecutionTime = " << runTime.elapsedCpuTime() << " s  ClockTime = " << std::lround(clock)
+       << " s";
+    if (done > 0 && left > 0) os << "  (about " << std::lround(clock * left / done) << " s left)";
+    os << "\n\n";
+}
+
+} // namespace pcisph

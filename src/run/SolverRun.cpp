@@ -1,0 +1,155 @@
+// SolverRun: one step at a time, and what is due after it.
+#include "run/SolverRun.hpp"
+
+#include <ostream>
+#include <stdexcept>
+#include <utility>
+
+#include "core/error/RunErrors.hpp"
+#include "core/signals/StopSignals.hpp"
+#include "run/RunLog.hpp"
+
+namespace pcisph {
+
+namespace {
+
+TimeStepControl::Settings timeStepSettings(const TimeControl& runTime, const SphSettings& sph)
+{
+    TimeStepControl::Settings s;
+    s.adjustTimeStep = runTime.adjustTimeStep();
+    s.deltaT = runTime.requestedDeltaT();
+    s.maxCo = runTime.maxCo();
+    s.maxDeltaT = runTime.maxDeltaT();
+    s.iterationFeedback = (sph.solver == "PCISPH");
+    s.minIterations = sph.minIterations;
+    s.maxIterations = sph.maxIterations;
+    s.maxDensityError = sph.maxDensityError;
+    return s;
+}
+
+} // namespace
+
+SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver,
+                     FunctionObjectList& functions, TimeWriter& writer, ParticleSet& particles,
+                     std::chrono::steady_clock::time_point started, std::ostream& log)
+    : runTime_(runTime), settings_(settings), solver_(solver), functions_(functions), writer_(writer),
+      particles_(particles), log_(log), dtControl_(timeStepSettings(runTime, settings)),
+      guardedStep_(solver, dtControl_, settings, log,
+                   [this](ParticleSet& lastGood) {
+                       if (runTime_.timeIndex() > writtenIndex_) writeState(lastGood, false);
+                   }),
+      summary_(started)
+{
+    StopSignals::install();
+    guardedStep_.checkStart(particles_);
+    summary_.loopStarts();
+    log_ << "Starting time loop\n\n";
+}
+
+bool SolverRun::loop()
+{
+    if (stopped_ || !runTime_.running()) return false;
+    if (runTime_.readIfModified())
+        log_ << "Re-read system/controlDict (stopAt " << runTime_.stopAt() << ", endTime " << runTime_.endTime()
+             << ")\n";
+
+    // One step: retried with a smaller dt, or the run stopped with its last good state.
+    auto t0 = RunSummary::Clock::now();
+    const GuardedStep::Result step = guardedStep_.take(runTime_);
+    const double stepSeconds = RunSummary::secondsSince(t0);
+    runTime_.advance(step.dt);
+    logStep(log_, runTime_, settings_, solver_, step.report, step.notes);
+    summary_.step(stepSeconds, step.report, runTime_.timeName(), settings_.solver == "PCISPH");
+
+    // What is due at the new time, with one copy from the device for it: all particles to
+    // write (the function objects then sample those), else the ones the function objects
+    // ask for.
+    const long index = runTime_.timeIndex();
+    const bool write = runTime_.writeTime();
+    const bool due = functions_.due(index, runTime_.value(), write);
+    const bool stopNow = StopSignals::requested();
+    t0 = RunSummary::Clock::now();
+    if (write || stopNow) solver_.download(particles_);
+    summary_.writing(RunSummary::secondsSince(t0));
+    t0 = RunSummary::Clock::now();
+    if (due) sample(write || stopNow, index, write);
+    summary_.sampling(RunSummary::secondsSince(t0));
+    t0 = RunSummary::Clock::now();
+    if (write || stopNow) writeState(particles_, !stopNow);
+    summary_.writing(RunSummary::secondsSince(t0));
+    if (stopNow) {
+        log_ << StopSignals::signalName() << ": wrote " << runTime_.timeName()
+             << "/particles.vtu and stopped; startFrom latestTime goes on from there\n";
+        stopped_ = true;
+        return false;
+    }
+    return true;
+}
+
+void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
+{
+    const double time = runTime_.value();
+    if (particlesCopied) {
+        functions_.execute(particles_, timeIndex, time, writeTime);
+        return;
+    }
+    // Sampled on a host thread while the next step runs.
+    const ParticleRequest request = functions_.request(timeIndex, time, writeTime);
+    if (!request.everyParticle()) {
+        // The particles around the gauges: the copy completes on the sampling thread, no
+        // wait here.
+        functions_.executeInBackground(solver_.downloadLater(request), timeIndex, time, writeTime);
+    } else {
+        solver_.download(sampled_); // surgeFront needs every particle
+        functions_.executeInBackground(sampled_, timeIndex, time, writeTime);
+    }
+}
+
+std::string SolverRun::stoppedAfterFailedWrite(const std::string& timeName) const
+{
+    const auto& listed = writer_.series().entries();
+    return "The run stopped at t = " + timeName + "; the times written before are complete (the newest: " +
+           (listed.empty() ? runTime_.startTimeName() : listed.back().name) +
+           "). Make room, then run again: startFrom latestTime goes on from there.";
+}
+
+void SolverRun::writeState(ParticleSet& state, bool inBackground)
+{
+    const std::string name = runTime_.timeName();
+    state.time = runTime_.value();
+    try {
+        if (inBackground) {
+            writer_.writeInBackground(name, runTime_.value(), std::move(state), runTime_.purgeList());
+        } else {
+            writer_.finishWrites();
+            writer_.write(name, runTime_.value(), state, runTime_.purgeList());
+        }
+    } catch (const WriteError& e) {
+        throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(name));
+    }
+    writtenIndex_ = runTime_.timeIndex();
+    log_ << "Writing " << name << "/particles.vtu\n" << std::flush;
+}
+
+void SolverRun::finish()
+{
+    if (!StopSignals::requested() && runTime_.value() < runTime_.endTime() && runTime_.stopAt() != "endTime")
+        log_ << "stopAt " << runTime_.stopAt() << ": stopped at " << runTime_.timeName()
+             << (writtenIndex_ == runTime_.timeIndex() ? " (written)" : " (not written)") << '\n';
+
+    auto t0 = RunSummary::Clock::now();
+    functions_.finish();
+    summary_.sampling(RunSummary::secondsSince(t0));
+    t0 = RunSummary::Clock::now();
+    try {
+        writer_.finishWrites();
+    } catch (const WriteError& e) {
+        throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(runTime_.timeName()));
+    }
+    summary_.writing(RunSummary::secondsSince(t0));
+
+    summary_.print(log_, guardedStep_, settings_.solver == "PCISPH");
+    log_ << "End\n" << std::flush;
+}
+
+} // namespace pcisph

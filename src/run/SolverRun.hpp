@@ -1,0 +1,76 @@
+// SolverRun: the time loop of pcisphFoam, as OpenFOAM's Time and solver loop are: each
+// loop() re-reads a modified controlDict, takes one guarded step, advances the time, logs the
+// step, and then does what is due at the new time: the function objects (with the particles
+// they need copied from the solver), the write of the time directory, a stop signal.
+// finish() completes what runs in the background and prints where the wall time went.
+#pragma once
+
+#include <chrono>
+#include <iosfwd>
+#include <string>
+
+#include "core/particles/ParticleSet.hpp"
+#include "core/time/TimeControl.hpp"
+#include "run/GuardedStep.hpp"
+#include "run/RunSummary.hpp"
+#include "run/TimeWriter.hpp"
+#include "sampling/FunctionObjectList.hpp"
+#include "sph/ParticleSolver.hpp"
+#include "sph/TimeStepControl.hpp"
+
+namespace pcisph {
+
+class SolverRun
+{
+public:
+    /// A run of `solver` from the start time of `runTime`; `particles` holds the start
+    /// particles (checked for a crowded neighbour list here) and is reused for the writes.
+    /// Installs the stop signals (StopSignals) and prints "Starting time loop". `started`
+    /// is when the application started, for the wall-time summary. Everything passed in
+    /// outlives the run.
+    SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver,
+              FunctionObjectList& functions, TimeWriter& writer, ParticleSet& particles,
+              std::chrono::steady_clock::time_point started, std::ostream& log);
+    SolverRun(const SolverRun&) = delete;
+    SolverRun& operator=(const SolverRun&) = delete;
+
+    /// Takes one step and does what is due after it; false when the run is over (endTime,
+    /// stopAt, a stop signal: then no step is taken). A failed write stops the run with an
+    /// error saying which times are complete; so does a step that cannot go on
+    /// (GuardedStep), after writing the last good state.
+    bool loop();
+
+    /// After the loop: says why a stopAt ended it early, waits for the function objects and
+    /// the writes in the background (their errors thrown as loop()'s are), and prints the
+    /// summary and "End".
+    void finish();
+
+private:
+    /// Writes the particles as the time directory of now: on a host thread of its own while
+    /// the solver goes on (inBackground), else before returning. A failed write, also one
+    /// in the background found at the next write, stops the run with what it wrote intact.
+    void writeState(ParticleSet& state, bool inBackground);
+    /// The function objects due now, on `particles` when they were copied for the write,
+    /// else on the particles they ask for, in the background.
+    void sample(bool particlesCopied, long timeIndex, bool writeTime);
+    /// What a failed write tells the user: where the run stopped and which times are safe.
+    std::string stoppedAfterFailedWrite(const std::string& timeName) const;
+
+    TimeControl& runTime_;
+    const SphSettings& settings_;
+    ParticleSolver& solver_;
+    FunctionObjectList& functions_;
+    TimeWriter& writer_;
+    ParticleSet& particles_;
+    std::ostream& log_;
+    TimeStepControl dtControl_;
+    GuardedStep guardedStep_;
+    /// Host copy for the function objects that need every particle, reused from step to
+    /// step and handed to the sampling thread.
+    ParticleSet sampled_;
+    long writtenIndex_ = 0; ///< time index of the newest write; the start time is on disk
+    bool stopped_ = false;  ///< a stop signal ended the loop
+    RunSummary summary_;
+};
+
+} // namespace pcisph
