@@ -12,5 +12,5 @@ set_target_properties(writeSampleParticles PROPERTIES RUNTIME_OUTPUT_DIRECTORY $
 if(EXISTS /usr/bin/python3)
   add_test(NAME io_meshioRead
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/meshio_read.py $<TARGET_FILE:writeSampleParticles>)
-  set_tests_properties(io_meshioRead PROPERTIES LABELS "unit;meshio" TIMEOUT 120)
+  set_tests_properties(io_meshioRead PROPERTIES LABELS "integration;meshio" TIMEOUT 120)
 endif()

@@ -1,4 +1,4 @@
 # The run library's host memory policy.
-pcisph_add_test(NAME runHostMemory SOURCES HostMemoryTest.cpp LIBS pcisphRun LABELS unit cpu)
+pcisph_add_test(NAME run_HostMemory SOURCES HostMemoryTest.cpp LIBS pcisphRun LABELS unit cpu)
 # Time directories and the series written by several background writes at once.
-pcisph_add_test(NAME runTimeWriter SOURCES TimeWriterTest.cpp LIBS pcisphRun LABELS unit cpu)
+pcisph_add_test(NAME run_TimeWriter SOURCES TimeWriterTest.cpp LIBS pcisphRun LABELS unit cpu)

@@ -1,6 +1,6 @@
 // keepFreedHostMemory: a large block freed and allocated again comes from the heap, not
 // from fresh pages of the system.
-#define BOOST_TEST_MODULE runHostMemory
+#define BOOST_TEST_MODULE run_HostMemory
 #include <boost/test/unit_test.hpp>
 
 #include <cstdlib>

@@ -1,7 +1,7 @@
 // TimeWriter with several background writes in flight: every time directory complete, the
 // series in time order, purgeWrite after the writes it names, a failed write reported
 // without stalling the others.
-#define BOOST_TEST_MODULE runTimeWriter
+#define BOOST_TEST_MODULE run_TimeWriter
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>

@@ -1,7 +1,8 @@
-# Sampling: kernel interpolation, interface heights, surge front, function objects.
-pcisph_add_test(NAME testParticleSampler SOURCES testParticleSampler.cpp
+# Sampling: kernel interpolation, interface heights, surge front, function objects; the
+# scripts that read their output (the damBreak2D validation report, bin/plotGauges).
+pcisph_add_test(NAME sampling_ParticleSampler SOURCES ParticleSamplerTest.cpp
   LIBS pcisphSampling LABELS unit cpu)
-pcisph_add_test(NAME testFunctionObjects SOURCES testFunctionObjects.cpp
+pcisph_add_test(NAME sampling_FunctionObjects SOURCES FunctionObjectsTest.cpp
   LIBS pcisphSampling LABELS unit cpu)
-pcisph_add_test(NAME testValidationReport SOURCES testValidationReport.cpp LABELS unit cpu)
-pcisph_add_test(NAME testPlotGauges SOURCES testPlotGauges.cpp LIBS pcisphSampling LABELS unit cpu)
+pcisph_add_test(NAME sampling_ValidationReport SOURCES ValidationReportTest.cpp LABELS integration cpu)
+pcisph_add_test(NAME sampling_PlotGauges SOURCES PlotGaugesTest.cpp LIBS pcisphSampling LABELS integration cpu)

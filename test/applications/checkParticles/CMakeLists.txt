@@ -1,4 +1,4 @@
 # checkParticles on generated cases with planted faults.
-pcisph_add_test(NAME appCheckParticles SOURCES testCheckParticles.cpp
-  LIBS pcisphGeometry pcisphIO pcisphCore LABELS unit cpu)
-add_dependencies(appCheckParticles checkParticles blockParticles)
+pcisph_add_test(NAME app_checkParticles SOURCES checkParticlesTest.cpp
+  LIBS pcisphGeometry pcisphIO pcisphCore LABELS integration cpu)
+add_dependencies(app_checkParticles checkParticles blockParticles)

@@ -1,14 +1,14 @@
 # sampleGauges on written time directories against the run-time evaluation.
-pcisph_add_test(NAME testSampleGauges SOURCES testSampleGauges.cpp
-  LIBS pcisphSampling pcisphSph pcisphIO pcisphCore LABELS unit cpu)
-add_dependencies(testSampleGauges sampleGauges)
+pcisph_add_test(NAME app_sampleGauges SOURCES sampleGaugesTest.cpp
+  LIBS pcisphSampling pcisphSph pcisphIO pcisphCore LABELS integration cpu)
+add_dependencies(app_sampleGauges sampleGauges)
 
 # The same after a real run: needs the generator and the solver built.
-pcisph_add_test(NAME testSampleGaugesAfterRun SOURCES testSampleGaugesAfterRun.cpp
-  LIBS pcisphSampling pcisphCore LABELS unit cpu)
-add_dependencies(testSampleGaugesAfterRun sampleGauges)
+pcisph_add_test(NAME app_sampleGaugesAfterRun SOURCES sampleGaugesAfterRunTest.cpp
+  LIBS pcisphSampling pcisphCore LABELS integration cpu)
+add_dependencies(app_sampleGaugesAfterRun sampleGauges)
 foreach(app blockParticles pcisphFoam)
   if(TARGET ${app})
-    add_dependencies(testSampleGaugesAfterRun ${app})
+    add_dependencies(app_sampleGaugesAfterRun ${app})
   endif()
 endforeach()

@@ -1,7 +1,7 @@
 // blockParticles, the application: writes 0/particles.vtu and the series, prints the
 // summary, -dryRun writes nothing, the same input gives the same bytes, bad input names
 // region, file and line and leaves 0/ as it was; the tutorials' geometries.
-#define BOOST_TEST_MODULE appBlockParticles
+#define BOOST_TEST_MODULE app_blockParticles
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

@@ -1,6 +1,6 @@
 // checkParticles, the application: passes a generated case, fails (exit 1) naming the
 // particles for a planted overlap, NaN or out-of-domain particle; time selection.
-#define BOOST_TEST_MODULE appCheckParticles
+#define BOOST_TEST_MODULE app_checkParticles
 #include <boost/test/unit_test.hpp>
 
 #include <limits>
