@@ -19,10 +19,9 @@ namespace pcisph {
 /// was); the error names `shownAs` instead of `file` when given (the place a file written
 /// in a staging folder is renamed to); std::logic_error when the arrays of
 /// `particles` differ in length. TimeValue is particles.time: the caller sets it.
-/// About half a second of one core and 12 MB per million particles (zlib level 1, 4 MB
-/// blocks), spread over `compressionThreads` threads (each block deflated in chunks of at
-/// least 256 kB; 0: half the host's, 1 to 8); reading takes about half as long as one
-/// thread's write.
+/// The data is deflated by zlib at level 1 in 4 MB blocks, spread over
+/// `compressionThreads` threads (each block deflated in chunks of at least 256 kB; 0: half
+/// the host's, 1 to 8).
 void writeParticles(const std::filesystem::path& file, const ParticleSet& particles, int compressionThreads = 0,
                     const std::filesystem::path& shownAs = {});
 
