@@ -2,3 +2,5 @@
 pcisph_add_test(NAME run_HostMemory SOURCES HostMemoryTest.cpp LIBS pcisphRun LABELS unit cpu)
 # Time directories and the series written by several background writes at once.
 pcisph_add_test(NAME run_TimeWriter SOURCES TimeWriterTest.cpp LIBS pcisphRun LABELS unit cpu)
+# The time loop on a stand-in solver: steps, writes, function objects, summary, failures.
+pcisph_add_test(NAME run_SolverRun SOURCES SolverRunTest.cpp LIBS pcisphRun LABELS unit cpu)
