@@ -103,7 +103,7 @@ TimeStepControl::Settings timeStepSettings(const TimeControl& runTime, const Sph
     s.deltaT = runTime.requestedDeltaT();
     s.maxCo = runTime.maxCo();
     s.maxDeltaT = runTime.maxDeltaT();
-    s.iterationFeedback = (sph.solver == "PCISPH");
+    s.iterationFeedback = (sph.solver == SolverMethod::PCISPH);
     s.minIterations = sph.minIterations;
     s.maxIterations = sph.maxIterations;
     s.maxDensityError = sph.maxDensityError;
@@ -115,7 +115,7 @@ void logStep(const TimeControl& runTime, const SphSettings& settings, const Part
              const StepReport& r, const std::string& notes)
 {
     std::cout << "Time = " << runTime.timeName() << "  deltaT = " << runTime.deltaT() << "  ";
-    if (settings.solver == "PCISPH") {
+    if (settings.solver == SolverMethod::PCISPH) {
         std::cout << "PCISPH: iterations " << r.iterations << ", max density error " << percent(r.maxDensityError);
         if (!r.converged)
             std::cout << " (not converged; compression at the start " << percent(r.startDensityError)
@@ -171,7 +171,7 @@ int main(int argc, char** argv)
 #endif
         std::cout << "Backend  : " << solver->backendDescription()
                   << (args.found("backend") || noCuda.empty() ? "" : " (" + noCuda + ")") << '\n'
-                  << "Solver   : " << settings.solver << ", kernel " << settings.kernel
+                  << "Solver   : " << nameOf(settings.solver) << ", kernel " << kernelTypeName(settings.kernel)
                   << ", h = " << settings.h() << " m, particle mass " << solver->particleMass()
                   << " kg\n"
                   << "Particles: " << solver->fluidCount() << " fluid, " << solver->boundaryCount()
@@ -255,7 +255,7 @@ int main(int argc, char** argv)
             ++steps;
             runTime.advance(step.dt);
             logStep(runTime, settings, *solver, step.report, step.notes);
-            if (settings.solver == "PCISPH" && !step.report.converged) {
+            if (settings.solver == SolverMethod::PCISPH && !step.report.converged) {
                 ++notConverged;
                 if (step.report.maxDensityError > worstError) {
                     worstError = step.report.maxDensityError;
@@ -330,7 +330,7 @@ int main(int argc, char** argv)
             else if (lost > 0)
                 summary << "Fluid: " << lost << " of " << guardedStep.fluidAtStart() << " particles removed: "
                         << lost - inWalls << " left the domain, " << inWalls << " got inside walls\n";
-            if (settings.solver == "PCISPH")
+            if (settings.solver == SolverMethod::PCISPH)
                 summary << "PCISPH: " << notConverged << " of " << steps << " steps did not converge"
                         << (notConverged > 0 ? " (the largest density error left " + percent(worstError) +
                                                    ", at t = " + worstTime + ")"

@@ -138,7 +138,7 @@ int main(int argc, char** argv)
         dtSettings.deltaT = args.found("dt") ? args.getDouble("dt") : controlDict.get<double>("deltaT");
         dtSettings.maxCo = controlDict.getOrDefault<double>("maxCo", 0.4);
         dtSettings.maxDeltaT = controlDict.getOrDefault<double>("maxDeltaT", 1e30);
-        dtSettings.iterationFeedback = settings.solver == "PCISPH";
+        dtSettings.iterationFeedback = settings.solver == SolverMethod::PCISPH;
         dtSettings.minIterations = settings.minIterations;
         dtSettings.maxIterations = settings.maxIterations;
         dtSettings.maxDensityError = settings.maxDensityError;

@@ -47,7 +47,7 @@ void GuardedStep::checkStart(const ParticleSet& initial)
     if (!inspect) return;
     // The width a lattice needs (as the solver starts with); more means the start set
     // overflowed it.
-    const SmoothingKernel kernel(kernelTypeFromName(settings_.kernel), settings_.dimension, float(settings_.h()));
+    const SmoothingKernel kernel(settings_.kernel, settings_.dimension, float(settings_.h()));
     const int latticeWidth = initialListWidth(latticePrototype(kernel, settings_.dimension, settings_.dp));
     if (inspect->neighbourListWidth() <= latticeWidth) return;
     log_ << "Neighbours: the list grew at the start from room for " << latticeWidth - 1 << " to "

@@ -18,7 +18,7 @@ std::string keepFirstTimeSetup(SphSettings& settings, const fs::path& caseDir, c
     const bool needDomain = !settings.domainGiven;
     // c0 matters to WCSPH and to artificial viscosity only.
     const bool needSoundSpeed = !(settings.soundSpeed > 0) &&
-                                (settings.solver == "WCSPH" || settings.viscosity == "artificial");
+                                (settings.solver == SolverMethod::WCSPH || settings.viscosity == ViscosityModel::artificial);
     if (!needDomain && !needSoundSpeed) return "";
     const auto times = listParticleTimes(caseDir);
     if (times.empty() || times.front().name == startTimeName) return "";

@@ -33,7 +33,7 @@ struct SampleContext
         c.dimension = s.dimension;
         c.dp = s.dp;
         c.h = s.h();
-        c.kernel = s.kernel;
+        c.kernel = kernelTypeName(s.kernel);
         c.rho0 = s.rho0;
         c.particleMass = mass;
         c.g = s.g;

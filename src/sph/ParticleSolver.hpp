@@ -14,6 +14,7 @@
 #include "core/Box.hpp"
 #include "core/Vec3.hpp"
 #include "core/particles/ParticleSet.hpp"
+#include "sph/SettingsWords.hpp"
 
 namespace pcisph {
 
@@ -26,16 +27,16 @@ struct SphSettings
     double hByDp = 1.15;       ///< h = hByDp dp
     double h() const { return hByDp * dp; }
 
-    std::string kernel = "LiuQuartic"; ///< LiuQuartic | cubicSpline | WendlandC2
+    KernelType kernel = KernelType::LiuQuartic;
 
     double rho0 = 1000;        ///< rest density, kg/m3
     double nu = 1e-6;          ///< kinematic viscosity, m2/s
     Vec3 g{0, -9.81, 0};       ///< gravity, m/s2
 
-    std::string viscosity = "laminar"; ///< laminar (Morris) | artificial (Monaghan) | none
+    ViscosityModel viscosity = ViscosityModel::laminar;
     double artificialAlpha = 0.02;     ///< Monaghan alpha, when viscosity is artificial
 
-    std::string solver = "PCISPH";     ///< PCISPH | WCSPH
+    SolverMethod solver = SolverMethod::PCISPH;
     // PCISPH
     int minIterations = 3;
     int maxIterations = 18;
@@ -44,14 +45,14 @@ struct SphSettings
     double soundSpeed = 0;             ///< c0, m/s; 0: 10 sqrt(2 g H) from the particle set
     double gamma = 7;
 
-    /// Mass calibration: "lattice" (interior lattice particle has rho0) or "volume"
+    /// Mass calibration: lattice (interior lattice particle has rho0) or volume
     /// (m = rho0 dp^D).
-    std::string massCalibration = "lattice";
-    /// "kernel": the pressure force with the kernel's gradient (paper eq. 1);
-    /// "ThomasCouchman": its magnitude held at its peak inside the peak's radius (Thomas &
+    MassCalibration massCalibration = MassCalibration::lattice;
+    /// kernel: the pressure force with the kernel's gradient (paper eq. 1);
+    /// ThomasCouchman: its magnitude held at its peak inside the peak's radius (Thomas &
     /// Couchman 1992), so that two particles pushed close together repel instead of
     /// sticking (the gradient of a bell-shaped kernel vanishes at r = 0).
-    std::string pressureGradient = "kernel";
+    PressureGradient pressureGradient = PressureGradient::kernel;
 
     std::array<bool, 3> periodic{false, false, false};
     /// Domain: particles outside are removed. Defaults to the bounding box of the initial

@@ -57,12 +57,12 @@ inline LatticePrototype latticePrototype(const SmoothingKernel& kernel, int dime
     return proto;
 }
 
-/// The particle mass, kg. "lattice": m = rho0 / sum_j W_ij over a full lattice
+/// The particle mass, kg. lattice: m = rho0 / sum_j W_ij over a full lattice
 /// neighbourhood (self included), so that an interior lattice particle has exactly rho0;
-/// "volume": m = rho0 dp^D.
+/// volume: m = rho0 dp^D.
 inline double calibratedMass(const SphSettings& s, const LatticePrototype& proto)
 {
-    if (s.massCalibration == "volume") return s.rho0 * std::pow(s.dp, s.dimension);
+    if (s.massCalibration == MassCalibration::volume) return s.rho0 * std::pow(s.dp, s.dimension);
     return s.rho0 / proto.sumW;
 }
 
@@ -111,7 +111,7 @@ inline double soundSpeedOf(const SphSettings& s, const ParticleSet& ps)
     const Vec3 acc = s.g + s.bodyForce;
     const double H = fluidHeight(ps, acc);
     const double c0 = 10 * std::sqrt(2 * norm(acc) * H);
-    if (c0 <= 0 && (s.solver == "WCSPH" || s.viscosity == "artificial"))
+    if (c0 <= 0 && (s.solver == SolverMethod::WCSPH || s.viscosity == ViscosityModel::artificial))
         throw InputError("system/sphSolution", 0,
                          "WCSPH { soundSpeed } is needed: with no gravity or body force the "
                          "default 10 sqrt(2 g H) is zero");
@@ -213,7 +213,7 @@ inline SphConstants makeConstants(const SphSettings& s, double m, double c0,
                                   const LatticePrototype& proto)
 {
     SphConstants k;
-    k.kernel = SmoothingKernel(kernelTypeFromName(s.kernel), s.dimension, float(s.h()));
+    k.kernel = SmoothingKernel(s.kernel, s.dimension, float(s.h()));
     k.m = float(m);
     k.rho0 = float(s.rho0);
     // The Morris sum is scaled so that it gives nu exactly on the initial lattice: its
@@ -224,12 +224,10 @@ inline SphConstants makeConstants(const SphSettings& s, double m, double c0,
     k.eta2 = float(0.01 * s.h() * s.h());
     k.W0 = k.kernel.W(0.f);
     k.inWallDensity = inWallShare * k.rho0;
-    k.pressureGradientRadius = s.pressureGradient == "ThomasCouchman" ? k.kernel.gradientPeakRadius() : 0.f;
+    k.pressureGradientRadius = s.pressureGradient == PressureGradient::ThomasCouchman ? k.kernel.gradientPeakRadius() : 0.f;
     const Vec3 acc = s.g + s.bodyForce;
     k.bodyAcc = makeReal4(float(acc.x), float(acc.y), s.dimension == 3 ? float(acc.z) : 0.f);
-    k.viscosity = s.viscosity == "laminar"      ? ViscosityModel::laminar
-                  : s.viscosity == "artificial" ? ViscosityModel::artificial
-                                                : ViscosityModel::none;
+    k.viscosity = s.viscosity;
     k.alpha = float(s.artificialAlpha);
     k.c0 = float(c0);
     return k;
@@ -244,12 +242,6 @@ inline void checkSettings(const SphSettings& s, const ParticleSet& ps)
     if (!(s.hByDp > 0)) throw InputError("system/sphSchemes", 0, "hByDp must be positive");
     if (!(s.rho0 > 0))
         throw InputError("constant/transportProperties", 0, "rho0 must be positive");
-    if (s.solver != "PCISPH" && s.solver != "WCSPH")
-        throw InputError("system/sphSolution", 0, "solver must be PCISPH or WCSPH, not " + s.solver);
-    if (s.viscosity != "laminar" && s.viscosity != "artificial" && s.viscosity != "none")
-        throw InputError("system/sphSchemes", 0,
-                         "viscosity must be laminar, artificial or none, not " + s.viscosity);
-    kernelTypeFromName(s.kernel);
     if (ps.empty()) throw InputError("the particle set is empty");
     std::size_t fluid = 0;
     for (std::size_t i = 0; i < ps.size(); ++i)

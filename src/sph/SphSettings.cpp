@@ -1,6 +1,7 @@
 // readSphSettings: the physics of a case from system/sphSchemes, system/sphSolution,
 // constant/transportProperties and constant/g (case-format.md).
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,15 @@ Dictionary readRequired(const fs::path& caseDir, const std::string& relative)
     return Dictionary::read(file);
 }
 
+/// The keyword's word among the names of `values`, as its enum (default: `fallback`); any
+/// other word throws InputError listing them.
+template <class E> E readWord(const Dictionary& d, const std::string& keyword, std::initializer_list<E> values, E fallback)
+{
+    std::vector<std::string> words;
+    for (E v : values) words.push_back(nameOf(v));
+    return fromName(d.getWordOrDefault(keyword, words, nameOf(fallback)), values, fallback);
+}
+
 } // namespace
 
 SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
@@ -33,10 +43,13 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
     {
         const Dictionary d = readRequired(caseDir, "system/sphSchemes");
         d.checkKeywords({"kernel", "hByDp", "viscosity", "artificialCoeffs", "massCalibration", "pressureGradient"});
-        s.kernel = d.getWordOrDefault("kernel", {"LiuQuartic", "cubicSpline", "WendlandC2"}, s.kernel);
-        s.pressureGradient = d.getWordOrDefault("pressureGradient", {"kernel", "ThomasCouchman"}, s.pressureGradient);
+        s.kernel = readWord(d, "kernel", {KernelType::LiuQuartic, KernelType::cubicSpline, KernelType::WendlandC2},
+                            s.kernel);
+        s.pressureGradient = readWord(d, "pressureGradient",
+                                      {PressureGradient::kernel, PressureGradient::ThomasCouchman}, s.pressureGradient);
         s.hByDp = d.getInRangeOrDefault<double>("hByDp", 0.5, 3.0, s.hByDp);
-        s.viscosity = d.getWordOrDefault("viscosity", {"laminar", "artificial", "none"}, s.viscosity);
+        s.viscosity = readWord(d, "viscosity",
+                               {ViscosityModel::laminar, ViscosityModel::artificial, ViscosityModel::none}, s.viscosity);
         if (d.found("artificialCoeffs"))
         {
             const Dictionary& a = d.subDict("artificialCoeffs");
@@ -44,7 +57,7 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
             s.artificialAlpha = a.getInRangeOrDefault<double>("alpha", 0.0, 10.0, s.artificialAlpha);
         }
         s.massCalibration =
-            d.getWordOrDefault("massCalibration", {"lattice", "volume"}, s.massCalibration);
+            readWord(d, "massCalibration", {MassCalibration::lattice, MassCalibration::volume}, s.massCalibration);
     }
 
     // ---- system/sphSolution
@@ -52,7 +65,7 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
         const Dictionary d = readRequired(caseDir, "system/sphSolution");
         d.checkKeywords({"solver", "PCISPH", "WCSPH", "periodic", "domain", "domainMargin", "bodyForce",
                          "cellsPerSupport"});
-        s.solver = d.getWordOrDefault("solver", {"PCISPH", "WCSPH"}, s.solver);
+        s.solver = readWord(d, "solver", {SolverMethod::PCISPH, SolverMethod::WCSPH}, s.solver);
         if (d.found("PCISPH"))
         {
             const Dictionary& p = d.subDict("PCISPH");

@@ -127,7 +127,7 @@ public:
         checkSettings(s_, initial);
         grid_ = makeCellGrid(s_, initial);
         while (fluidKeyBits_ > 1 && (grid_.totalCells() - 1) >> (fluidKeyBits_ - 1) == 0) --fluidKeyBits_;
-        const SmoothingKernel kernel(kernelTypeFromName(s_.kernel), s_.dimension, float(s_.h()));
+        const SmoothingKernel kernel(s_.kernel, s_.dimension, float(s_.h()));
         proto_ = latticePrototype(kernel, s_.dimension, s_.dp);
         m_ = calibratedMass(s_, proto_);
         c0_ = soundSpeedOf(s_, initial);
@@ -182,12 +182,12 @@ public:
         timed(3, [&] {
             // PCISPH's first prediction x*, v* (F^p = 0) comes out of the same pass (the
             // boundary particles' x* is where they are, set by reorder).
-            const float predictDt = s_.solver == "PCISPH" ? float(dt) : 0.f;
+            const float predictDt = s_.solver == SolverMethod::PCISPH ? float(dt) : 0.f;
             Backend::forEachParticle(0, nFluid(),
                                      ComputeNonPressureAcceleration{view(), neighbours(), grid_, k_, predictDt});
         });
         timed(4, [&] {
-            if (s_.solver == "PCISPH") pcisphIterations(dt, r);
+            if (s_.solver == SolverMethod::PCISPH) pcisphIterations(dt, r);
             else wcsphPressure(r);
         });
         timed(5, [&] {
@@ -266,11 +266,11 @@ public:
         // times h / dt^2, so limiting dt by it shortens the step, which raises it, which
         // shortens the step again (at an impact, down to nothing). The speeds it makes are
         // limited by the CFL condition.
-        const double acc = s_.solver == "WCSPH" ? maxAcc_ : maxOtherAcc_;
+        const double acc = s_.solver == SolverMethod::WCSPH ? maxAcc_ : maxOtherAcc_;
         if (acc > 0) dt = std::min(dt, 0.25 * std::sqrt(h / acc));
-        if (s_.solver == "WCSPH") dt = std::min(dt, maxCo * h / (c0_ + maxSpeed_));
+        if (s_.solver == SolverMethod::WCSPH) dt = std::min(dt, maxCo * h / (c0_ + maxSpeed_));
         // Explicit viscous diffusion (Morris et al. 1997): dt <= 0.125 h^2 / nu.
-        if (s_.viscosity == "laminar" && s_.nu > 0) dt = std::min(dt, 0.125 * h * h / s_.nu);
+        if (s_.viscosity == ViscosityModel::laminar && s_.nu > 0) dt = std::min(dt, 0.125 * h * h / s_.nu);
         return dt;
     }
 
@@ -921,7 +921,7 @@ private:
     /// Packs particles as the outputs show them (PackSampledParticle).
     PackSampledParticle packer()
     {
-        return PackSampledParticle{view(), raw(id_), s_.solver == "PCISPH" ? neighbours() : NeighbourView{}};
+        return PackSampledParticle{view(), raw(id_), s_.solver == SolverMethod::PCISPH ? neighbours() : NeighbourView{}};
     }
 
     /// The particles inside some boxes: selected and packed on the device, then copied to

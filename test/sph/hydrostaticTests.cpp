@@ -29,11 +29,11 @@ struct Settled
     int convergedSteps = 0;
 };
 
-Settled settle(const std::string& solverName, double endTime)
+Settled settle(SolverMethod solverName, double endTime)
 {
     SphSettings s = testSettings(2, dp, 1e-6, {0, -g, 0});
     s.solver = solverName;
-    s.viscosity = "artificial"; // damps the start-up sloshing quickly
+    s.viscosity = ViscosityModel::artificial; // damps the start-up sloshing quickly
     s.artificialAlpha = 0.2;
     // A tighter tolerance than the default 1%: the PCISPH pressure of one step is only as
     // good as its density error (at 1% single steps scatter by about 15%).
@@ -49,7 +49,7 @@ Settled settle(const std::string& solverName, double endTime)
     double t = 0;
     while (t < endTime - 1e-12)
     {
-        double dt = std::min(solver->stableDeltaT(0.4), solverName == "PCISPH" ? 2e-3 : 1e-3);
+        double dt = std::min(solver->stableDeltaT(0.4), solverName == SolverMethod::PCISPH ? 2e-3 : 1e-3);
         dt = std::min(dt, endTime - t);
         const StepReport r = solver->step(dt);
         BOOST_REQUIRE(r.finite);
@@ -81,7 +81,7 @@ Settled settle(const std::string& solverName, double endTime)
 /// The PCISPH tank after 1 s, computed once for both test cases.
 const Settled& pcisphSettled()
 {
-    static const Settled r = settle("PCISPH", 1.0);
+    static const Settled r = settle(SolverMethod::PCISPH, 1.0);
     return r;
 }
 
@@ -112,7 +112,7 @@ BOOST_AUTO_TEST_CASE(pcisphTankSettlesToHydrostaticPressure)
 BOOST_AUTO_TEST_CASE(wcsphAndPcisphGiveTheSameProfile)
 {
     const Settled& p = pcisphSettled();
-    const Settled w = settle("WCSPH", 1.0);
+    const Settled w = settle(SolverMethod::WCSPH, 1.0);
     BOOST_TEST(!w.throughWall);
     int checked = 0;
     for (const auto& [row, pp] : p.pressureByRow)

@@ -69,11 +69,11 @@ BOOST_AUTO_TEST_CASE(readsEveryEntry)
     const SphSettings s = readSphSettings(c.dir, 2, 0.01);
     BOOST_TEST(s.dimension == 2);
     BOOST_TEST(s.dp == 0.01);
-    BOOST_TEST(s.kernel == "WendlandC2");
+    BOOST_TEST((s.kernel == KernelType::WendlandC2));
     BOOST_TEST(s.hByDp == 1.3);
-    BOOST_TEST(s.viscosity == "artificial");
+    BOOST_TEST((s.viscosity == ViscosityModel::artificial));
     BOOST_TEST(s.artificialAlpha == 0.05);
-    BOOST_TEST(s.solver == "WCSPH");
+    BOOST_TEST((s.solver == SolverMethod::WCSPH));
     BOOST_TEST(s.minIterations == 2);
     BOOST_TEST(s.maxIterations == 25);
     BOOST_TEST(s.maxDensityError == 0.005);
@@ -95,10 +95,10 @@ BOOST_AUTO_TEST_CASE(defaultsApplyToMissingEntries)
     c.write("system/sphSolution", "");
     const SphSettings s = readSphSettings(c.dir, 3, 0.02);
     const SphSettings d;
-    BOOST_TEST(s.kernel == d.kernel);
+    BOOST_TEST((s.kernel == d.kernel));
     BOOST_TEST(s.hByDp == d.hByDp);
-    BOOST_TEST(s.viscosity == d.viscosity);
-    BOOST_TEST(s.solver == "PCISPH");
+    BOOST_TEST((s.viscosity == d.viscosity));
+    BOOST_TEST((s.solver == SolverMethod::PCISPH));
     BOOST_TEST(s.maxIterations == 18);
     BOOST_TEST(!s.domainGiven);
 }
@@ -109,8 +109,8 @@ BOOST_AUTO_TEST_CASE(theProjectDefaultsCanBeIncluded)
     c.write("system/sphSchemes", "#includeEtc \"caseDicts/sphSchemes.defaults\"\nkernel cubicSpline;\n");
     c.write("system/sphSolution", "#includeEtc \"caseDicts/sphSolution.defaults\"\n");
     const SphSettings s = readSphSettings(c.dir, 2, 0.01);
-    BOOST_TEST(s.kernel == "cubicSpline");
-    BOOST_TEST(s.solver == "PCISPH");
+    BOOST_TEST((s.kernel == KernelType::cubicSpline));
+    BOOST_TEST((s.solver == SolverMethod::PCISPH));
     BOOST_TEST(s.maxDensityError == 0.01);
 }
 

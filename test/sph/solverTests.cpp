@@ -47,7 +47,7 @@ BOOST_AUTO_TEST_CASE(interiorLatticeDensityIsRho0)
 {
     // Mass calibration "lattice": m = rho0 / sum_j W_ij over a full lattice neighbourhood,
     // self included, so an interior lattice particle has rho0 exactly (to float round-off).
-    for (const char* kernel : {"LiuQuartic", "cubicSpline", "WendlandC2"})
+    for (const KernelType kernel : {KernelType::LiuQuartic, KernelType::cubicSpline, KernelType::WendlandC2})
         for (int dim : {2, 3})
         {
             const double dp = 0.01;
@@ -65,7 +65,7 @@ BOOST_AUTO_TEST_CASE(interiorLatticeDensityIsRho0)
             for (std::size_t i = 0; i < out.size(); ++i)
             {
                 if (!interior(out, i, {0, 0, 0}, hi, 2.4 * s.h(), dim)) continue;
-                BOOST_TEST_INFO(kernel << " " << dim << "D particle " << out.id[i]);
+                BOOST_TEST_INFO(nameOf(kernel) << " " << dim << "D particle " << out.id[i]);
                 BOOST_TEST(out.rho[i] == 1000.f, boost::test_tools::tolerance(2e-6f));
                 ++checked;
             }
@@ -81,7 +81,7 @@ BOOST_AUTO_TEST_CASE(volumeCalibrationHasTheDocumentedBias)
 {
     const double dp = 0.01;
     SphSettings s = testSettings(2, dp, 1e-6, {0, 0, 0});
-    s.massCalibration = "volume";
+    s.massCalibration = MassCalibration::volume;
     ParticleSet ps;
     ps.dimension = 2;
     addLattice(ps, 2, dp, 16, 16, 1, {0, 0, 0}, ParticleType::fluid);
@@ -198,8 +198,8 @@ BOOST_AUTO_TEST_CASE(deltaMatchesAHandComputation)
 
 BOOST_AUTO_TEST_CASE(momentumIsConservedWithoutGravityAndWalls)
 {
-    for (const char* solverName : {"PCISPH", "WCSPH"})
-        for (const char* viscosity : {"laminar", "artificial"})
+    for (const SolverMethod solverName : {SolverMethod::PCISPH, SolverMethod::WCSPH})
+        for (const ViscosityModel viscosity : {ViscosityModel::laminar, ViscosityModel::artificial})
             for (int dim : {2, 3})
             {
                 const double dp = 0.01;
@@ -237,7 +237,7 @@ BOOST_AUTO_TEST_CASE(momentumIsConservedWithoutGravityAndWalls)
                 solver->download(out);
                 const Vec3 P = momentum(out, m);
                 // the state changed a lot (pressure acted), yet momentum did not
-                BOOST_TEST_INFO(solverName << " " << viscosity << " " << dim << "D: P0 " << P0 << " P " << P);
+                BOOST_TEST_INFO(nameOf(solverName) << " " << nameOf(viscosity) << " " << dim << "D: P0 " << P0 << " P " << P);
                 BOOST_TEST(norm(P - P0) < 2e-6 * scale);
                 double change = 0;
                 for (std::size_t i = 0; i < out.size(); ++i)
@@ -490,7 +490,7 @@ BOOST_AUTO_TEST_CASE(stableDeltaTFollowsTheCriteria)
     const double h = s.h();
     // CFL: 0.4 h / 2 = 2.3e-3; force: 0.25 sqrt(h / 10) = 8.5e-3
     BOOST_TEST(solver->stableDeltaT(0.4) == 0.4 * h / 2, boost::test_tools::tolerance(1e-6));
-    s.solver = "WCSPH";
+    s.solver = SolverMethod::WCSPH;
     s.soundSpeed = 20;
     auto w = makeParticleSolver(backendUnderTest(), s, ps);
     BOOST_TEST(w->stableDeltaT(0.4) == 0.4 * h / 22, boost::test_tools::tolerance(1e-6));
@@ -506,7 +506,7 @@ BOOST_AUTO_TEST_CASE(pcisphStableDeltaTIgnoresThePressureItSolvesFor)
     ParticleSet ps;
     ps.dimension = 2;
     addLattice(ps, 2, 0.95 * dp, 12, 12, 1, {0, 0, 0}, ParticleType::fluid);
-    for (const std::string solverName : {"PCISPH", "WCSPH"})
+    for (const SolverMethod solverName : {SolverMethod::PCISPH, SolverMethod::WCSPH})
     {
         SphSettings s = testSettings(2, dp, 0, {0, 0, 0});
         s.solver = solverName;
@@ -516,10 +516,10 @@ BOOST_AUTO_TEST_CASE(pcisphStableDeltaTIgnoresThePressureItSolvesFor)
         const double h = s.h();
         const double force = 0.25 * std::sqrt(h / r.maxAcceleration);
         const double cfl = 0.4 * h / r.maxSpeed;
-        BOOST_TEST_MESSAGE(solverName << ": a " << r.maxAcceleration << " m/s2, |U| " << r.maxSpeed
+        BOOST_TEST_MESSAGE(nameOf(solverName) << ": a " << r.maxAcceleration << " m/s2, |U| " << r.maxSpeed
                                       << " m/s, force criterion " << force << " s, CFL " << cfl << " s");
         BOOST_TEST(r.maxAcceleration > 100.0);
-        if (solverName == "PCISPH")
+        if (solverName == SolverMethod::PCISPH)
             BOOST_TEST(solver->stableDeltaT(0.4) == cfl, boost::test_tools::tolerance(1e-6));
         else
             BOOST_TEST(solver->stableDeltaT(0.4) <= force * (1 + 1e-6));
@@ -548,9 +548,10 @@ BOOST_AUTO_TEST_CASE(badSettingsAreRejected)
     const double dp = 0.01;
     ParticleSet ps = tank2D(dp, 4, 4);
     SphSettings s = testSettings(2, dp);
-    s.kernel = "gaussian";
-    BOOST_CHECK_THROW(makeParticleSolver(backendUnderTest(), s, ps), InputError);
-    s = testSettings(2, dp);
+    BOOST_CHECK_THROW(kernelTypeFromName("gaussian"), InputError); // a kernel the settings cannot hold
+    ParticleSet empty;
+    empty.dimension = 2;
+    BOOST_CHECK_THROW(makeParticleSolver(backendUnderTest(), s, empty), InputError);
     ParticleSet noFluid;
     noFluid.dimension = 2;
     addLattice(noFluid, 2, dp, 4, 4, 1, {0, 0, 0}, ParticleType::boundary);
@@ -561,7 +562,7 @@ BOOST_AUTO_TEST_CASE(badSettingsAreRejected)
     s.domainMax = {0.04, 0.1, 0}; // fewer than 3 cells of 2h along x
     BOOST_CHECK_THROW(makeParticleSolver(backendUnderTest(), s, ps), InputError);
     s = testSettings(2, dp, 1e-6, {0, 0, 0});
-    s.solver = "WCSPH"; // no gravity and no soundSpeed: c0 undefined
+    s.solver = SolverMethod::WCSPH; // no gravity and no soundSpeed: c0 undefined
     BOOST_CHECK_THROW(makeParticleSolver(backendUnderTest(), s, ps), InputError);
 }
 
@@ -571,7 +572,7 @@ BOOST_AUTO_TEST_CASE(threeDimensionalTankWithZUp)
     // by no more than the tolerance, and the bottom carries about rho0 g H.
     const double dp = 0.02;
     SphSettings s = testSettings(3, dp, 1e-6, {0, 0, -9.81});
-    s.viscosity = "artificial";
+    s.viscosity = ViscosityModel::artificial;
     s.artificialAlpha = 0.1;
     const int n = 6, nz = 8;
     auto solver = makeParticleSolver(backendUnderTest(), s, tank3D(dp, n, nz, 3, nz + 3));
@@ -736,7 +737,7 @@ BOOST_AUTO_TEST_CASE(aCloselyPairedParticleSeparatesWithThomasCouchman)
     for (int variant = 0; variant < 2; ++variant)
     {
         SphSettings s = testSettings(2, dp);
-        s.pressureGradient = variant == 0 ? "kernel" : "ThomasCouchman";
+        s.pressureGradient = variant == 0 ? PressureGradient::kernel : PressureGradient::ThomasCouchman;
         ParticleSet ps = tank2D(dp, 20, 20);
         // particle (10, 10) of the fluid lattice next to (11, 10)
         std::size_t a = 0, b = 0;
@@ -765,7 +766,7 @@ BOOST_AUTO_TEST_CASE(aCloselyPairedParticleSeparatesWithThomasCouchman)
             if (out.id[i] == ps.id[b]) xb = out.position(i);
         }
         separation[variant] = norm(xa - xb) / dp;
-        BOOST_TEST_MESSAGE(s.pressureGradient << ": the pair is " << separation[variant] << " dp apart after 30 steps");
+        BOOST_TEST_MESSAGE(nameOf(s.pressureGradient) << ": the pair is " << separation[variant] << " dp apart after 30 steps");
     }
     BOOST_TEST(separation[1] > 0.5);
     BOOST_TEST(separation[1] > 2 * separation[0]);

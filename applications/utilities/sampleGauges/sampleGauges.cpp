@@ -98,7 +98,7 @@ int main(int argc, char** argv)
 
         const ParticleSet first = readParticles(caseDir / times.front() / "particles.vtu");
         const SphSettings settings = readSphSettings(caseDir, first.dimension, first.dp);
-        const SmoothingKernel kernel(kernelTypeFromName(settings.kernel), settings.dimension,
+        const SmoothingKernel kernel(settings.kernel, settings.dimension,
                                      float(settings.h()));
         const double mass = calibratedMass(settings, latticePrototype(kernel, settings.dimension, settings.dp));
 
@@ -110,7 +110,7 @@ int main(int argc, char** argv)
         args.printBanner(std::cout);
         std::cout << "Function objects:";
         for (const std::string& n : functions.names()) std::cout << ' ' << n;
-        std::cout << "\nKernel " << settings.kernel << ", h = " << settings.h() << " m, particle mass "
+        std::cout << "\nKernel " << kernelTypeName(settings.kernel) << ", h = " << settings.h() << " m, particle mass "
                   << mass << " kg\n\n";
 
         // ---- one row per function object and time

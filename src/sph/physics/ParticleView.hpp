@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "sph/Real4.hpp"
+#include "sph/SettingsWords.hpp"
 #include "sph/kernels/SmoothingKernel.hpp"
 #include "sph/neighbours/CellGrid.hpp"
 
@@ -14,14 +15,6 @@ namespace pcisph {
 /// Particle type codes on the device (ParticleType of the host set).
 constexpr int fluidType = 0;
 constexpr int boundaryType = 1;
-
-/// The viscosity models of system/sphSchemes.
-enum class ViscosityModel : int
-{
-    none = 0,
-    laminar = 1,   ///< Morris et al. (1997)
-    artificial = 2 ///< Monaghan (1992)
-};
 
 /// What the pressure force needs of a neighbour besides its position, in one 8-byte load:
 /// p_j / rho_j and 1 / rho_j (rho at the start of the step).

@@ -28,7 +28,7 @@ BOOST_AUTO_TEST_CASE(sample_gauges_equals_the_run_time_output)
     // The run: every step of 0.05 s goes through the function objects (as pcisphFoam calls
     // them), every 0.1 s the particles are written.
     const SphSettings settings = readSphSettings(running.dir, 2, 0.02);
-    const SmoothingKernel kernel(kernelTypeFromName(settings.kernel), 2, float(settings.h()));
+    const SmoothingKernel kernel(settings.kernel, 2, float(settings.h()));
     const double mass = calibratedMass(settings, latticePrototype(kernel, 2, settings.dp));
     const SampleContext c = SampleContext::from(settings, mass);
     const ParticleSet layer = restingLayer(c, 1.0, 0.3);

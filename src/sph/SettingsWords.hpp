@@ -1,0 +1,73 @@
+// The words of system/sphSchemes and system/sphSolution that choose a method, as enums:
+// read once (readSphSettings), compared as enums everywhere after. Each has nameOf(), the
+// word as the dictionaries spell it (for logs, banners and error messages). Usable on the
+// host and, as plain enums, in device code.
+#pragma once
+
+#include <initializer_list>
+#include <string>
+
+#include "sph/kernels/SmoothingKernel.hpp"
+
+namespace pcisph {
+
+/// system/sphSolution `solver`.
+enum class SolverMethod
+{
+    PCISPH, ///< prediction-correction (Solenthaler & Pajarola 2009)
+    WCSPH   ///< weakly compressible, Tait's equation of state
+};
+
+/// system/sphSchemes `viscosity`.
+enum class ViscosityModel : int
+{
+    none = 0,
+    laminar = 1,   ///< Morris et al. (1997)
+    artificial = 2 ///< Monaghan (1992)
+};
+
+/// system/sphSchemes `massCalibration`.
+enum class MassCalibration
+{
+    lattice, ///< m = rho0 / sum_j W_ij: an interior lattice particle has rho0
+    volume   ///< m = rho0 dp^D
+};
+
+/// system/sphSchemes `pressureGradient`.
+enum class PressureGradient
+{
+    kernel,        ///< the kernel's gradient (paper eq. 1)
+    ThomasCouchman ///< its magnitude held at its peak inside the peak's radius
+};
+
+inline const char* nameOf(SolverMethod m) { return m == SolverMethod::PCISPH ? "PCISPH" : "WCSPH"; }
+
+inline const char* nameOf(ViscosityModel m)
+{
+    switch (m)
+    {
+    case ViscosityModel::none: return "none";
+    case ViscosityModel::laminar: return "laminar";
+    case ViscosityModel::artificial: return "artificial";
+    }
+    return "?";
+}
+
+inline const char* nameOf(MassCalibration m) { return m == MassCalibration::lattice ? "lattice" : "volume"; }
+
+inline const char* nameOf(PressureGradient g)
+{
+    return g == PressureGradient::kernel ? "kernel" : "ThomasCouchman";
+}
+
+inline std::string nameOf(KernelType t) { return kernelTypeName(t); }
+
+/// The value among `values` whose name is `word`; `fallback` when none is.
+template <class E> E fromName(const std::string& word, std::initializer_list<E> values, E fallback)
+{
+    for (E v : values)
+        if (word == nameOf(v)) return v;
+    return fallback;
+}
+
+} // namespace pcisph
