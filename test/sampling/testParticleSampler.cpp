@@ -349,7 +349,7 @@ BOOST_AUTO_TEST_CASE(lattice_mass_is_the_solvers_mass)
             SphSettings s;
             s.dimension = dim;
             s.dp = 0.013;
-            s.kernel = kernelTypeName(t);
+            s.kernel = t;
             const SmoothingKernel k(t, dim, float(s.h()));
             BOOST_TEST(latticeParticleMass(k, s.dp, s.rho0) ==
                        calibratedMass(s, latticePrototype(k, dim, s.dp)));
