@@ -1,4 +1,5 @@
-// CudaBackend: Thrust's CUDA system as a backend of SphSolver: cuda vectors, a non-blocking
+// CudaBackend: Thrust's CUDA system as a backend of SphSolver (the contract of
+// backends/BackendContract.hpp): cuda vectors, a non-blocking
 // policy whose temporary storage (sort, reductions) comes from a cache, so the time loop
 // allocates nothing; CUDA events for phase timers.
 #pragma once
@@ -156,8 +157,9 @@ struct CudaBackend
 {
     /// Threads that share a particle's passes over its neighbour list: 2^logLanesPerParticle
     /// (2 unless built otherwise, PCISPH_CUDA_LOG_LANES); they read the paper's layout
-    /// (NeighbourView) a row's whole sectors at a time. On an H100 at dp 0.01 an iteration
-    /// took 0.30-0.32 ms with 2 or 4 lanes, 0.36 with 8, 0.54 with 16, 0.41 with one.
+    /// (NeighbourView) a row's whole sectors at a time. Two or four lanes keep the loads of
+    /// a warp within few sectors while leaving enough particles a warp to hide latency;
+    /// more lanes spend their time in the shuffles of the sums.
     static constexpr int logLanesPerParticle = PCISPH_CUDA_LOG_LANES;
 
     /// f(i, lanes) for each particle i in [begin, end), on the stream of policy().
@@ -317,9 +319,8 @@ struct CudaBackend
 
     /// out[0 .. *count) = the in[i] with flags[i] true, i in [0, n), in order, queued on the
     /// device (CUB's select); count may be host memory (HostArray), read after an Event.
-    /// No wait. (Device memory for out: a kernel that writes mapped host memory sends every
-    /// store over PCIe; the SPHERIC run at dp 0.01 with its gauges every step took 4.5 ms a
-    /// step on an H100 that way, doc/performance.md, change 18.)
+    /// No wait. out should be device memory: a kernel that writes mapped host memory sends
+    /// every store over PCIe.
     template <class In, class Flags, class T> static void selectFlagged(In in, Flags flags, int n, T* out, int* count)
     {
         std::size_t bytes = 0;
@@ -330,7 +331,8 @@ struct CudaBackend
         cudaCheck(e, "cub::DeviceSelect::Flagged");
     }
 
-    /// The largest of n floats >= 0, reduced on the device and copied to pinned host memory
+    /// The largest of a range of floats (BackendContract.hpp: NaN when any is NaN, values
+    /// below zero counted as +0), reduced on the device and copied to pinned host memory
     /// behind the work queued so far (start(), or a pass of forEachParticleWithMax); value()
     /// waits for that result only, so kernels queued after it keep the GPU busy while the
     /// host waits (the PCISPH convergence test).
@@ -377,7 +379,8 @@ struct CudaBackend
             }
             empty_ = false;
             std::size_t bytes = 0;
-            cudaCheck(cub::DeviceReduce::Max(nullptr, bytes, data, deviceResult_, n), "cub::DeviceReduce::Max");
+            cudaCheck(cub::DeviceReduce::Reduce(nullptr, bytes, data, deviceResult_, n, MaxOrNaN{}, 0.f),
+                      "cub::DeviceReduce::Reduce");
             if (bytes > tempBytes_)
             {
                 cudaFree(temp_);
@@ -385,7 +388,8 @@ struct CudaBackend
                 cudaCheck(cudaMalloc(&temp_, bytes), "cudaMalloc of reduction storage");
                 tempBytes_ = bytes;
             }
-            cudaCheck(cub::DeviceReduce::Max(temp_, tempBytes_, data, deviceResult_, n), "cub::DeviceReduce::Max");
+            cudaCheck(cub::DeviceReduce::Reduce(temp_, tempBytes_, data, deviceResult_, n, MaxOrNaN{}, 0.f),
+                      "cub::DeviceReduce::Reduce");
             cudaCheck(cudaMemcpyAsync(hostResult_, deviceResult_, sizeof(float), cudaMemcpyDeviceToHost),
                       "cudaMemcpyAsync of a reduction result");
             cudaCheck(cudaEventRecord(done_), "cudaEventRecord");
@@ -394,8 +398,18 @@ struct CudaBackend
         {
             if (empty_) return 0.f;
             cudaCheck(cudaEventSynchronize(done_), "the convergence test's reduction");
-            return *hostResult_;
+            const float v = *hostResult_;
+            return v > 0.f || v != v ? v : 0.f; // a negative value or -0 (start's reduction) as +0
         }
+
+        /// max(a, b), NaN when either is NaN (in either order, unlike a < b ? b : a).
+        struct MaxOrNaN
+        {
+            __host__ __device__ float operator()(float a, float b) const
+            {
+                return a != a ? a : (b != b || b > a ? b : a);
+            }
+        };
 
     private:
         float* deviceResult_ = nullptr;

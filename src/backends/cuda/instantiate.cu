@@ -2,11 +2,15 @@
 // device check used by cudaBackendAvailable.
 #include <sstream>
 
+#include "backends/BackendContract.hpp"
 #include "backends/cuda/CudaBackend.cuh"
 #include "sph/BackendEntry.hpp"
 #include "sph/SphSolver.hpp"
 
 namespace pcisph {
+
+static_assert(checkBackend<CudaBackend>(), "CudaBackend must supply the backend contract");
+static_assert(isLanes<WarpLanes<2>> && isLanes<WarpLanes<32>>, "WarpLanes must have size, rank(), sum(float) and sum(Real4)");
 
 template class SphSolver<CudaBackend>;
 

@@ -1,5 +1,6 @@
-// OmpBackend: Thrust's OpenMP system as a backend of SphSolver: omp vectors, the
-// thrust::omp::par policy, std::chrono phase timers.
+// OmpBackend: Thrust's OpenMP system as a backend of SphSolver (the contract of
+// backends/BackendContract.hpp): omp vectors, the thrust::omp::par policy, std::chrono
+// phase timers.
 #pragma once
 
 #include <chrono>
@@ -58,20 +59,11 @@ struct OmpBackend
         for (int i = begin; i < end; ++i) f(i, SingleLane{});
     }
     class AsyncMax;
-    /// forEachParticle for an f(i, lanes) that returns a value >= 0; largest.value() is the
-    /// largest of them.
+    /// forEachParticle for an f(i, lanes) that returns a float; largest.value() is the
+    /// largest of them (AsyncMax's rules).
     template <class Function> static void forEachParticleWithMax(int begin, int end, Function f, AsyncMax& largest)
     {
-        float m = 0.f;
-        bool nan = false;
-#pragma omp parallel for schedule(dynamic, 512) reduction(max : m) reduction(|| : nan)
-        for (int i = begin; i < end; ++i)
-        {
-            const float v = f(i, SingleLane{});
-            if (v != v) nan = true;
-            else if (v > m) m = v;
-        }
-        largest.set(nan ? std::numeric_limits<float>::quiet_NaN() : m);
+        largest.value_ = largestOf(begin, end, [&](int i) { return f(i, SingleLane{}); });
     }
     template <class Function> static void forEachParticleOnOneLane(int begin, int end, Function f)
     {
@@ -134,21 +126,36 @@ struct OmpBackend
         *count = int(end - out);
     }
 
-    /// The largest of n floats >= 0 (the CUDA backend overlaps it with later work; here
-    /// it is computed at once).
+    /// The largest of a range of floats (BackendContract.hpp): NaN when any is NaN, else the
+    /// largest with values below zero counted as +0. Computed at once on the CPU.
     class AsyncMax
     {
     public:
         void start(const float* data, int n)
         {
-            value_ = n > 0 ? thrust::reduce(thrust::omp::par, data, data + n, 0.f, thrust::maximum<float>()) : 0.f;
+            value_ = largestOf(0, n, [data](int i) { return data[i]; });
         }
         float value() const { return value_; }
-        void set(float v) { value_ = v; }
 
     private:
+        friend struct OmpBackend;
         float value_ = 0.f;
     };
+
+    /// The largest of value(i), i in [begin, end), by AsyncMax's rules.
+    template <class Value> static float largestOf(int begin, int end, Value value)
+    {
+        float m = 0.f;
+        bool nan = false;
+#pragma omp parallel for schedule(dynamic, 512) reduction(max : m) reduction(|| : nan)
+        for (int i = begin; i < end; ++i)
+        {
+            const float v = value(i);
+            if (v != v) nan = true;
+            else if (v > m) m = v;
+        }
+        return nan ? std::numeric_limits<float>::quiet_NaN() : m;
+    }
 
     class Timer
     {

@@ -1,9 +1,12 @@
 // The CPU backend: SphSolver instantiated for Thrust's OpenMP system (g++ -fopenmp).
+#include "backends/BackendContract.hpp"
 #include "backends/omp/OmpBackend.hpp"
 #include "sph/BackendEntry.hpp"
 #include "sph/SphSolver.hpp"
 
 namespace pcisph {
+
+static_assert(checkBackend<OmpBackend>(), "OmpBackend must supply the backend contract");
 
 template class SphSolver<OmpBackend>;
 
