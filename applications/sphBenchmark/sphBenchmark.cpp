@@ -19,6 +19,7 @@
 #include "geometry/BlockParticles.hpp"
 #include "io/ParticleFile.hpp"
 #include "sph/ParticleSolver.hpp"
+#include "sph/StepPhase.hpp"
 #include "sph/TimeStepControl.hpp"
 
 namespace fs = std::filesystem;
@@ -190,7 +191,7 @@ int main(int argc, char** argv)
         // Per iteration: the pressure-iteration phase when timed, else the whole step.
         double msPerIteration = itMean > 0 ? medMs / itMean : 0;
         for (const auto& [name, ms] : phases)
-            if (name == "pressure iterations" && itMean > 0) msPerIteration = ms / steps / itMean;
+            if (name == phaseName(Phase::pressureIterations) && itMean > 0) msPerIteration = ms / steps / itMean;
 
         std::cout << std::fixed << std::setprecision(3)
                   << "\n  particles            " << n << " (" << solver->fluidCount() << " fluid, "

@@ -157,7 +157,7 @@ public:
     virtual std::size_t fluidCount() const = 0;
     virtual std::size_t boundaryCount() const = 0;
 
-    /// "cpu (OpenMP, 2 threads)" or "cuda (NVIDIA H100 80GB HBM3)".
+    /// "cpu (OpenMP, 2 threads)" or "cuda (<the device's name>)".
     virtual std::string backendDescription() const = 0;
 
     /// The largest stable time step from the CFL condition (maxCo h / vmax) and the force

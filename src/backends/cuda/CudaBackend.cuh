@@ -18,6 +18,7 @@
 #include <thrust/system/cuda/execution_policy.h>
 #include <thrust/system/cuda/vector.h>
 
+#include "core/error/RunErrors.hpp"
 #include "sph/physics/ParticleView.hpp"
 
 namespace pcisph {
@@ -210,10 +211,10 @@ struct CudaBackend
     static auto policy() { return thrust::cuda::par_nosync(allocator()); }
     static void synchronize() { cudaCheck(cudaDeviceSynchronize(), "cudaDeviceSynchronize"); }
 
-    /// After each phase of a step: a failed launch is named by its phase at once. A fault
-    /// inside a kernel surfaces at the next synchronisation; with PCISPH_CUDA_CHECK=1 in the
-    /// environment every phase synchronises, so the fault is named by the phase that ran it
-    /// (slower: for finding where a fault happens).
+    /// After each phase of a step: a failed launch is named by its phase at once, as a
+    /// DeviceError. A fault inside a kernel surfaces at the next synchronisation; with
+    /// PCISPH_CUDA_CHECK=1 in the environment every phase synchronises, so the fault is named
+    /// by the phase that ran it (slower: for finding where a fault happens).
     static void checkPhase(const char* phase)
     {
         static const bool syncEachPhase = [] {
@@ -223,9 +224,8 @@ struct CudaBackend
         cudaError_t e = syncEachPhase ? cudaDeviceSynchronize() : cudaPeekAtLastError();
         if (e == cudaSuccess && syncEachPhase) e = cudaGetLastError();
         if (e != cudaSuccess)
-            throw std::runtime_error(std::string("CUDA error in the '") + phase + "' kernels: " +
-                                     cudaGetErrorString(e) +
-                                     (syncEachPhase ? "" : " (PCISPH_CUDA_CHECK=1 pins it to its phase)"));
+            throw DeviceError(phase, std::string("CUDA error in its kernels: ") + cudaGetErrorString(e) +
+                                         (syncEachPhase ? "" : " (PCISPH_CUDA_CHECK=1 pins it to its phase)"));
     }
 
     /// keysOut, valuesOut: n pairs of keysIn, valuesIn sorted by key, stable, on the low
