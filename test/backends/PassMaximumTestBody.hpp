@@ -1,7 +1,8 @@
 // The largest value of a pass (Backend::forEachParticleWithMax), written once for both
-// backends: passMaximumTests_cpu includes it with OmpBackend, passMaximumTests_cuda with
-// CudaBackend (there the maximum is reduced by the pass's own blocks, which reset what they
-// reduce into for the next pass). TestBackend names the backend; the including file sets up
+// backends: backends_PassMaximum_cpu includes it with OmpBackend, backends_PassMaximum_cuda
+// with CudaBackend (there the maximum is reduced by the pass's own blocks, which reset what
+// they reduce into for the next pass). The same rules hold for AsyncMax::start over an
+// array (BackendContract.hpp): NaN when any value is NaN, values below zero as +0. TestBackend names the backend; the including file sets up
 // the test module.
 #pragma once
 
@@ -92,6 +93,49 @@ BOOST_AUTO_TEST_CASE(aValueThatIsNotANumberIsReportedAsSuch)
     v[4000] = std::numeric_limits<float>::quiet_NaN();
     BOOST_TEST(std::isnan(passMaximum(v, 0, 5000, largest)));
     BOOST_TEST(passMaximum(v, 0, 4000, largest) <= 1.f); // and the next pass is clean
+}
+
+/// The largest of values[0, n) as the backend's AsyncMax::start finds it.
+inline float arrayMaximum(const std::vector<float>& values, int n, Backend::AsyncMax& largest)
+{
+    Backend::Vector<float> device(values.size());
+    thrust::copy(values.begin(), values.end(), device.begin());
+    largest.start(thrust::raw_pointer_cast(device.data()), n);
+    return largest.value();
+}
+
+BOOST_AUTO_TEST_CASE(aPassCountsValuesBelowZeroAsZero)
+{
+    Backend::AsyncMax largest;
+    std::vector<float> v(3000, -2.f);
+    v[17] = -0.f;
+    BOOST_TEST(passMaximum(v, 0, 3000, largest) == 0.f);
+    BOOST_TEST(!std::signbit(largest.value()));
+    v[2999] = 0.5f;
+    BOOST_TEST(passMaximum(v, 0, 3000, largest) == 0.5f);
+}
+
+BOOST_AUTO_TEST_CASE(anArrayFollowsThePassRules)
+{
+    Backend::AsyncMax largest;
+    std::vector<float> v = randomValues(50'001, 4);
+    v[31'000] = 6.f;
+    BOOST_TEST(arrayMaximum(v, 50'001, largest) == 6.f);
+    BOOST_TEST(arrayMaximum(v, 31'000, largest) < 6.f); // each reduction its own maximum
+    BOOST_TEST(arrayMaximum(v, 0, largest) == 0.f);     // an empty range
+    std::vector<float> negative(2000, -1.f);
+    negative[5] = -0.f;
+    BOOST_TEST(arrayMaximum(negative, 2000, largest) == 0.f);
+    BOOST_TEST(!std::signbit(largest.value()));
+    // A NaN anywhere, first or last or between, is reported as such.
+    for (const int at : {0, 777, 49'999, 50'000})
+    {
+        std::vector<float> w = v;
+        w[std::size_t(at)] = std::numeric_limits<float>::quiet_NaN();
+        BOOST_TEST_INFO("NaN at " << at);
+        BOOST_TEST(std::isnan(arrayMaximum(w, 50'001, largest)));
+    }
+    BOOST_TEST(arrayMaximum(v, 50'001, largest) == 6.f); // and the next one is clean
 }
 
 } // namespace passMaximum

@@ -123,6 +123,6 @@ BOOST_AUTO_TEST_CASE(runningOutOfMemoryDuringAStepNamesThePhase)
         what = messageOf([&] { solver->step(1e-4); });
     }
     BOOST_TEST_MESSAGE(what);
-    BOOST_TEST(what.find("out of memory in the 'neighbour list and density' phase") != std::string::npos);
+    BOOST_TEST(what.find("in the 'neighbour list and density' phase: out of memory") != std::string::npos);
     BOOST_TEST(what.find(std::to_string(ps.size()) + " particles") != std::string::npos);
 }

@@ -1,8 +1,8 @@
 // A tank from the lattice generator (generateParticles, as blockParticles makes it) whose
 // floor and right wall lie off the lattice, a fraction of dp from the nearest nodes: the
-// first step inherits no compression worth an iteration. Where a node dp/2 to dp from a
-// wall's surface layer was kept, the fluid next to that wall started 10-30% compressed,
-// a whole layer of it, and the first steps needed up to maxIterations each.
+// first step inherits no compression worth an iteration. A fluid node kept dp/2 to dp from
+// a wall's surface layer would start a whole layer next to that wall compressed, and the
+// first steps would need up to maxIterations each.
 #define BOOST_TEST_MODULE sphGeneratedLattice
 #include <memory>
 

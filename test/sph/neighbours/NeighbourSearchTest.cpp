@@ -1,6 +1,8 @@
-// Neighbour search against an O(N^2) brute force: random and lattice sets in 2D and 3D,
-// periodic wrap, boundary particles skipping boundary neighbours, and an overflowing list
-// that must regrow instead of dropping neighbours; the list's layout and the slots each lane reads.
+// NeighbourSearch through the solver: lists against an O(N^2) brute force (random and
+// lattice sets in 2D and 3D, periodic wrap, boundary particles skipping boundary
+// neighbours, an overflowing list that must regrow instead of dropping neighbours), the
+// list's layout and the slots each lane reads; the reorder of the fluid alone against a
+// full one; the removal of particles that leave the domain or enter a wall.
 #define BOOST_TEST_MODULE sphNeighbours
 #include "SphTestSupport.hpp"
 
@@ -262,4 +264,125 @@ BOOST_AUTO_TEST_CASE(everySlotHasItsOwnWordAndEachLaneWalksItsSlots)
             for (std::size_t k = 0; k < expected.size(); ++k) expected[k] = int(k) + 1;
             BOOST_TEST(seen == expected, "particle " << i << ", " << lanes << " lanes");
         }
+}
+BOOST_AUTO_TEST_CASE(particleLeavingTheDomainIsRemovedAndCounted)
+{
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp, 1e-6, {0, 0, 0});
+    s.domainGiven = true;
+    s.domainMin = {-0.1, -0.1, 0};
+    s.domainMax = {0.3, 0.3, 0};
+    ParticleSet ps;
+    ps.dimension = 2;
+    addLattice(ps, 2, dp, 8, 8, 1, {0, 0, 0}, ParticleType::fluid);
+    ps.push_back({0.25, 0.05, 0}, {20, 0, 0}, 0, 1000, ParticleType::fluid, 1000); // flies out
+    ps.push_back({0.5, 0.05, 0}, {0, 0, 0}, 0, 1000, ParticleType::fluid, 1001);   // starts outside
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    BOOST_TEST(solver->fluidCount() == 65u); // the one outside is dropped at the start
+    std::int64_t removed = 0;
+    for (int i = 0; i < 10; ++i)
+    {
+        const StepReport r = solver->step(1e-3);
+        BOOST_TEST(r.finite);
+        removed += r.removedParticles;
+    }
+    BOOST_TEST(removed == 1);
+    BOOST_TEST(solver->fluidCount() == 64u);
+    ParticleSet out;
+    solver->download(out);
+    BOOST_TEST(out.size() == 64u);
+    for (auto id : out.id) BOOST_TEST(id < 64);
+}
+
+BOOST_AUTO_TEST_CASE(stepsThatSortTheFluidAloneEqualStepsThatSortEverything)
+{
+    // A step sorts and moves only the fluid: the boundary keeps its place from the last full
+    // sort. A restore makes the next step sort all particles again. Both orders are the
+    // same (a stable sort by cell key of the same arrays), so the runs agree exactly.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    ParticleSet ps = tank2D(dp, 16, 8);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.isFluid(i)) ps.ux[i] = 0.8f; // slosh: particles change cells
+    auto fluidOnly = makeParticleSolver(backendUnderTest(), s, ps);
+    auto fullSorts = makeParticleSolver(backendUnderTest(), s, ps);
+    for (int i = 0; i < 60; ++i)
+    {
+        fluidOnly->step(1e-3);
+        fullSorts->saveState();
+        fullSorts->restoreState();
+        fullSorts->step(1e-3);
+    }
+    ParticleSet a, b;
+    fluidOnly->download(a);
+    fullSorts->download(b);
+    BOOST_TEST(a.id == b.id);
+    BOOST_TEST(a.x == b.x);
+    BOOST_TEST(a.uy == b.uy);
+    BOOST_TEST(a.p == b.p);
+    // The fluid moved across cells (2h = 2.6 dp), so the order changed along the way.
+    double moved = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        moved = std::max(moved, double(std::abs(a.x[i] - ps.x[std::size_t(a.id[i])])));
+    BOOST_TEST(moved > 3 * dp);
+}
+
+BOOST_AUTO_TEST_CASE(aFluidParticleInsideAWallIsRemovedAndNamed)
+{
+    // A tank at rest, with one fluid particle planted between the floor's surface layer
+    // (y = 0) and the next (y = -dp): the static layers around it would keep it 18%
+    // compressed for good, and every step from then on would miss maxDensityError.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    const int nx = 10, ny = 8;
+    const ParticleSet clean = tank2D(dp, nx, ny);
+    ParticleSet planted = clean;
+    const std::int64_t trappedId = 9999;
+    planted.push_back({4.5 * dp, -0.5 * dp, 0}, {}, 0.f, 1000.f, ParticleType::fluid, trappedId);
+
+    auto reference = makeParticleSolver(backendUnderTest(), s, clean);
+    auto solver = makeParticleSolver(backendUnderTest(), s, planted);
+    BOOST_TEST(solver->fluidCount() == std::size_t(nx * ny + 1));
+
+    const StepReport first = solver->step(1e-4);
+    BOOST_TEST(first.removedParticles == 1);
+    BOOST_TEST(first.removedInWalls == 1);
+    BOOST_TEST(solver->fluidCount() == std::size_t(nx * ny));
+    ParticleSet leftDomain, inWalls;
+    solver->removedInLastStep(leftDomain, inWalls);
+    BOOST_TEST(leftDomain.size() == 0u);
+    BOOST_REQUIRE(inWalls.size() == 1u);
+    BOOST_TEST(inWalls.id[0] == trappedId);
+    BOOST_TEST(inWalls.y[0] < 0.f); // where it was: inside the floor
+
+    // Its compression decides nothing: the steps converge as the clean tank's do.
+    BOOST_TEST(first.converged);
+    BOOST_TEST(first.maxDensityError < s.maxDensityError);
+    for (int k = 0; k < 20; ++k)
+    {
+        const StepReport r = solver->step(1e-4);
+        const StepReport c = reference->step(1e-4);
+        BOOST_TEST(r.removedParticles == 0);
+        BOOST_TEST(c.removedParticles == 0);
+        BOOST_TEST(r.converged == c.converged);
+    }
+}
+
+BOOST_AUTO_TEST_CASE(aFluidParticleCrowdedAgainstAWallStays)
+{
+    // Half a dp above the floor's surface layer, between it and the first fluid row: inside
+    // the fluid's space, too close, but not in the wall. The pressure moves it; nothing is
+    // removed.
+    const double dp = 0.01;
+    SphSettings s = testSettings(2, dp);
+    ParticleSet ps = tank2D(dp, 10, 8);
+    const std::int64_t crowdedId = 9998;
+    ps.push_back({6.5 * dp, 0.5 * dp, 0}, {}, 0.f, 1000.f, ParticleType::fluid, crowdedId);
+    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    for (int k = 0; k < 20; ++k) BOOST_TEST(solver->step(1e-4).removedParticles == 0);
+    ParticleSet out;
+    solver->download(out);
+    bool kept = false;
+    for (auto id : out.id) kept |= id == crowdedId;
+    BOOST_TEST(kept);
 }

@@ -1,6 +1,6 @@
 // A kernel that faults is reported with the phase of the step that ran it: with
 // PCISPH_CUDA_CHECK=1 every phase synchronises, so the fault surfaces in its own phase's
-// check (CudaBackend::checkPhase), not at some later copy. The fault is planted by this
+// check (CudaBackend::checkPhase, a DeviceError naming it), not at some later copy. The fault is planted by this
 // test (a write through a null pointer); it spoils the CUDA context, so this executable
 // holds nothing else. Skipped (exit 77) without a CUDA device.
 #define BOOST_TEST_MODULE cudaKernelFault
@@ -27,16 +27,18 @@ BOOST_AUTO_TEST_CASE(aFaultingKernelIsNamedByItsPhase)
     setenv("PCISPH_CUDA_CHECK", "1", 1);
     pcisph::CudaBackend::checkPhase("hash+sort"); // a clean phase passes
     writeThroughNull<<<1, 32>>>(nullptr);
-    std::string what;
+    std::string what, phase;
     try
     {
         pcisph::CudaBackend::checkPhase("pressure iterations");
     }
-    catch (const std::runtime_error& e)
+    catch (const pcisph::DeviceError& e)
     {
         what = e.what();
+        phase = e.phase();
     }
     BOOST_TEST_MESSAGE(what);
-    BOOST_TEST(what.find("CUDA error in the 'pressure iterations' kernels") != std::string::npos);
+    BOOST_TEST(phase == "pressure iterations");
+    BOOST_TEST(what.find("in the 'pressure iterations' phase: CUDA error") != std::string::npos);
     BOOST_TEST(what.find("illegal") != std::string::npos);
 }

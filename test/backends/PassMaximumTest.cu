@@ -1,4 +1,4 @@
-// Backend::forEachParticleWithMax on the CUDA backend (PassMaximumTestBody.hpp); skipped
+// Backend::forEachParticleWithMax and AsyncMax on the CUDA backend (PassMaximumTestBody.hpp); skipped
 // (exit 77) without a CUDA device.
 #define BOOST_TEST_MODULE passMaximumCuda
 #include <boost/test/unit_test.hpp>

@@ -1,4 +1,4 @@
-// Backend::forEachParticleWithMax on the CPU backend (PassMaximumTestBody.hpp).
+// Backend::forEachParticleWithMax and AsyncMax on the CPU backend (PassMaximumTestBody.hpp).
 #define BOOST_TEST_MODULE passMaximumCpu
 #include <boost/test/unit_test.hpp>
 
