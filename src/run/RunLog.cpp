@@ -15,7 +15,7 @@ void logSetup(std::ostream& os, const ParticleSolver& solver, const SphSettings&
 {
     os << "Backend  : " << solver.backendDescription()
        << (backendNote.empty() ? "" : " (" + backendNote + ")") << '\n'
-       << "Solver   : " << settings.solver << ", kernel " << settings.kernel << ", h = " << settings.h()
+       << "Solver   : " << nameOf(settings.solver) << ", kernel " << nameOf(settings.kernel) << ", h = " << settings.h()
        << " m, particle mass " << solver.particleMass() << " kg\n"
        << "Particles: " << solver.fluidCount() << " fluid, " << solver.boundaryCount() << " boundary, from "
        << runTime.startTimeName() << "/particles.vtu\n";
@@ -28,7 +28,7 @@ void logStep(std::ostream& os, const TimeControl& runTime, const SphSettings& se
              const ParticleSolver& solver, const StepReport& r, const std::string& notes)
 {
     os << "Time = " << runTime.timeName() << "  deltaT = " << runTime.deltaT() << "  ";
-    if (settings.solver == "PCISPH") {
+    if (settings.solver == SolverMethod::PCISPH) {
         os << "PCISPH: iterations " << r.iterations << ", max density error " << percent(r.maxDensityError);
         if (!r.converged)
             os << " (not converged; compression at the start " << percent(r.startDensityError)

@@ -20,7 +20,7 @@ TimeStepControl::Settings timeStepSettings(const TimeControl& runTime, const Sph
     s.deltaT = runTime.requestedDeltaT();
     s.maxCo = runTime.maxCo();
     s.maxDeltaT = runTime.maxDeltaT();
-    s.iterationFeedback = (sph.solver == "PCISPH");
+    s.iterationFeedback = (sph.solver == SolverMethod::PCISPH);
     s.minIterations = sph.minIterations;
     s.maxIterations = sph.maxIterations;
     s.maxDensityError = sph.maxDensityError;
@@ -59,7 +59,7 @@ bool SolverRun::loop()
     const double stepSeconds = RunSummary::secondsSince(t0);
     runTime_.advance(step.dt);
     logStep(log_, runTime_, settings_, solver_, step.report, step.notes);
-    summary_.step(stepSeconds, step.report, runTime_.timeName(), settings_.solver == "PCISPH");
+    summary_.step(stepSeconds, step.report, runTime_.timeName(), settings_.solver == SolverMethod::PCISPH);
 
     // What is due at the new time, with one copy from the device for it: all particles to
     // write (the function objects then sample those), else the ones the function objects
@@ -148,7 +148,7 @@ void SolverRun::finish()
     }
     summary_.writing(RunSummary::secondsSince(t0));
 
-    summary_.print(log_, guardedStep_, settings_.solver == "PCISPH");
+    summary_.print(log_, guardedStep_, settings_.solver == SolverMethod::PCISPH);
     log_ << "End\n" << std::flush;
 }
 
