@@ -53,6 +53,8 @@ struct SphSettings
     /// Couchman 1992), so that two particles pushed close together repel instead of
     /// sticking (the gradient of a bell-shaped kernel vanishes at r = 0).
     PressureGradient pressureGradient = PressureGradient::kernel;
+    /// The viscous term between fluid and boundary particles (sphSchemes boundary.slip).
+    WallSlip wallSlip = WallSlip::noSlip;
 
     std::array<bool, 3> periodic{false, false, false};
     /// Domain: particles outside are removed. Defaults to the bounding box of the initial

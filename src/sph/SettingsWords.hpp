@@ -40,6 +40,14 @@ enum class PressureGradient
     ThomasCouchman ///< its magnitude held at its peak inside the peak's radius
 };
 
+/// system/sphSchemes `boundary { slip ...; }`: how the viscous term treats the static
+/// boundary particles.
+enum class WallSlip
+{
+    noSlip,  ///< the wall is at rest in the viscous term, as fluid at rest (the paper)
+    freeSlip ///< no viscous force between fluid and wall particles: the wall holds only by pressure
+};
+
 inline const char* nameOf(SolverMethod m) { return m == SolverMethod::PCISPH ? "PCISPH" : "WCSPH"; }
 
 inline const char* nameOf(ViscosityModel m)
@@ -52,6 +60,8 @@ inline const char* nameOf(ViscosityModel m)
     }
     return "?";
 }
+
+inline const char* nameOf(WallSlip w) { return w == WallSlip::noSlip ? "noSlip" : "freeSlip"; }
 
 inline const char* nameOf(MassCalibration m) { return m == MassCalibration::lattice ? "lattice" : "volume"; }
 

@@ -230,6 +230,7 @@ inline SphConstants makeConstants(const SphSettings& s, double m, double c0,
     k.viscosity = s.viscosity;
     k.alpha = float(s.artificialAlpha);
     k.c0 = float(c0);
+    k.wallViscosity = s.wallSlip == WallSlip::noSlip ? 1.f : 0.f;
     return k;
 }
 

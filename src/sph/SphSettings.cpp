@@ -42,7 +42,8 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
     // ---- system/sphSchemes
     {
         const Dictionary d = readRequired(caseDir, "system/sphSchemes");
-        d.checkKeywords({"kernel", "hByDp", "viscosity", "artificialCoeffs", "massCalibration", "pressureGradient"});
+        d.checkKeywords(
+            {"kernel", "hByDp", "viscosity", "artificialCoeffs", "massCalibration", "pressureGradient", "boundary"});
         s.kernel = readWord(d, "kernel", {KernelType::LiuQuartic, KernelType::cubicSpline, KernelType::WendlandC2},
                             s.kernel);
         s.pressureGradient = readWord(d, "pressureGradient",
@@ -50,6 +51,12 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
         s.hByDp = d.getInRangeOrDefault<double>("hByDp", 0.5, 3.0, s.hByDp);
         s.viscosity = readWord(d, "viscosity",
                                {ViscosityModel::laminar, ViscosityModel::artificial, ViscosityModel::none}, s.viscosity);
+        if (d.found("boundary"))
+        {
+            const Dictionary& b = d.subDict("boundary");
+            b.checkKeywords({"slip"});
+            s.wallSlip = readWord(b, "slip", {WallSlip::noSlip, WallSlip::freeSlip}, s.wallSlip);
+        }
         if (d.found("artificialCoeffs"))
         {
             const Dictionary& a = d.subDict("artificialCoeffs");

@@ -260,7 +260,7 @@ private:
     {
         Backend::forEachParticle(0, particles_.fluidCount(),
                                  ComputeNonPressureAcceleration{particles_.view(), neighbours_.view(), grid_,
-                                                                constants_, predictDt});
+                                                                constants_, predictDt, particles_.fluidCount()});
     }
 
     /// v and x of the fluid over dt with all forces, the step's maxima; the particles that

@@ -26,7 +26,7 @@ struct Case
         fs::create_directories(dir / "system");
         fs::create_directories(dir / "constant");
         write("system/sphSchemes", "kernel WendlandC2;\nhByDp 1.3;\nviscosity artificial;\n"
-                                   "artificialCoeffs { alpha 0.05; }\n");
+                                   "artificialCoeffs { alpha 0.05; }\nboundary { slip freeSlip; }\n");
         write("system/sphSolution",
               "solver WCSPH;\nPCISPH { minIterations 2; maxIterations 25; maxDensityError 0.005; }\n"
               "WCSPH { soundSpeed 40; gamma 7; }\nperiodic (x);\n"
@@ -73,6 +73,7 @@ BOOST_AUTO_TEST_CASE(readsEveryEntry)
     BOOST_TEST(s.hByDp == 1.3);
     BOOST_TEST((s.viscosity == ViscosityModel::artificial));
     BOOST_TEST(s.artificialAlpha == 0.05);
+    BOOST_TEST((s.wallSlip == WallSlip::freeSlip));
     BOOST_TEST((s.solver == SolverMethod::WCSPH));
     BOOST_TEST(s.minIterations == 2);
     BOOST_TEST(s.maxIterations == 25);
@@ -98,6 +99,7 @@ BOOST_AUTO_TEST_CASE(defaultsApplyToMissingEntries)
     BOOST_TEST((s.kernel == d.kernel));
     BOOST_TEST(s.hByDp == d.hByDp);
     BOOST_TEST((s.viscosity == d.viscosity));
+    BOOST_TEST((s.wallSlip == WallSlip::noSlip));
     BOOST_TEST((s.solver == SolverMethod::PCISPH));
     BOOST_TEST(s.maxIterations == 18);
     BOOST_TEST(!s.domainGiven);
@@ -141,6 +143,14 @@ BOOST_AUTO_TEST_CASE(badInputNamesFileAndLine)
         Case c;
         c.write("system/sphSolution", "periodic (z);\ndomain { min (0 0 0); max (1 1 0); }\n");
         BOOST_TEST(!errorOf([&] { readSphSettings(c.dir, 2, 0.01); }).empty());
+    }
+    {
+        Case c;
+        c.write("system/sphSchemes", "kernel LiuQuartic;\nboundary\n{\n    slip partial;\n}\n");
+        const std::string e = errorOf([&] { readSphSettings(c.dir, 2, 0.01); });
+        BOOST_TEST(e.find("sphSchemes") != std::string::npos);
+        BOOST_TEST(e.find("line 10") != std::string::npos);
+        BOOST_TEST(e.find("freeSlip") != std::string::npos);
     }
     {
         Case c;

@@ -122,6 +122,9 @@ struct SphConstants
     /// The pressure force takes dW/dr at max(r, this): 0, or the radius of the gradient's
     /// peak (pressureGradient ThomasCouchman), m.
     float pressureGradientRadius = 0;
+    /// The viscous term of a fluid-wall pair is scaled by this: 1 for noSlip walls (at
+    /// rest), 0 for freeSlip ones.
+    float wallViscosity = 1;
 };
 
 /// What a neighbour loop is compiled for: the smoothing kernel and whether an axis is

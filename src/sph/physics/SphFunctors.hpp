@@ -65,7 +65,10 @@ struct ComputeBoundaryBaseDensity
 };
 
 /// a_i^{v,g}: viscosity (Morris laminar or Monaghan artificial), gravity and body force, for
-/// fluid particles; zero for boundary particles. Boundary velocities are zero (no slip).
+/// fluid particles; zero for boundary particles. Boundary velocities are zero: a noSlip wall
+/// is fluid at rest in the viscous term; with freeSlip walls (constants.wallViscosity 0)
+/// the pairs with boundary particles, j >= firstBoundary (they sort behind the fluid), add
+/// no viscous force.
 /// With predictDt > 0 it also makes PCISPH's first prediction of a fluid particle i,
 /// v*_i = v_i + dt a^{v,g}_i, x*_i = x_i + dt v*_i (F^p = 0 before the first iteration).
 struct ComputeNonPressureAcceleration
@@ -75,6 +78,7 @@ struct ComputeNonPressureAcceleration
     CellGrid grid;
     SphConstants k;
     float predictDt = 0.f;
+    int firstBoundary = 0x7fffffff; ///< particles from this index on are boundary particles
 
     template <class Lanes> PCISPH_HD void operator()(int i, const Lanes& lanes) const
     {
@@ -106,12 +110,13 @@ struct ComputeNonPressureAcceleration
                 const float dW = fminf(k.kernel.dWdr<L::kernel>(r), 0.f);
                 const Real4 vj = v[j];
                 const Real4 vij = vi - vj;
+                const float pair = j >= firstBoundary ? k.wallViscosity : 1.f;
                 if (k.viscosity == ViscosityModel::laminar)
                 {
                     // Morris: m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW)/(r^2 + eta^2) v_ij,
                     // mu = rho nu, so (mu_i + mu_j)/(rho_i rho_j) = nu (1/rho_i + 1/rho_j);
                     // r_ij . gradW = dW/dr r <= 0, so it always dissipates.
-                    const float c = k.m * k.nu * (vi.w + vj.w) * (dW * r) / (r2 + k.eta2);
+                    const float c = pair * k.m * k.nu * (vi.w + vj.w) * (dW * r) / (r2 + k.eta2);
                     sum += c * vij;
                 }
                 else
@@ -125,7 +130,7 @@ struct ComputeNonPressureAcceleration
                         // rho_ij = (rho_i + rho_j) / 2, from 1/rho_i and 1/rho_j
                         const float rhoij = 0.5f * (vi.w + vj.w) / (vi.w * vj.w);
                         const float Pi = -k.alpha * k.c0 * mu / rhoij;
-                        sum += (-k.m * Pi * dW / r) * d;
+                        sum += (-pair * k.m * Pi * dW / r) * d;
                     }
                 }
             }
