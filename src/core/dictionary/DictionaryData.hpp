@@ -125,9 +125,14 @@ using DictImpl = DictionaryParser::Impl;
 /// "system/controlDict" (".." segments stay).
 std::string displayName(const std::string& given);
 
+/// keyword as a scoped name below d ("solver.tolerance"), for messages.
+std::string scopedKeyword(const DictImpl& d, const std::string& keyword);
+
 /// Sets the parent links of a dictionary's direct children to itself (after copies and moves).
 void relinkChildren(DictImpl& impl);
 
+/// Whether number text is an integer: digits after an optional sign.
+bool isIntegerText(const std::string& s);
 /// Text of one token as OpenFOAM writes it (numbers in its default precision of 6).
 std::string tokenToText(const Token& t);
 /// Tokens joined by single spaces.
