@@ -1,19 +1,21 @@
-# Hostile input: one-by-one tests of bad files (fuzzHostileInput, built with the project), and
+# Hostile input: one-by-one tests of bad files (fuzz_HostileInput, built with the project), and
 # libFuzzer targets for the dictionary parser and the particle-file and series readers, built
 # with clang++ apart from the main build (Fuzzers.mk) and run for a bounded time by
-# runFuzzers.sh (fuzzTargets; PCISPH_FUZZ_SECONDS per target, default 60).
+# runFuzzers.sh (fuzz_Targets; PCISPH_FUZZ_SECONDS per target, default 60).
 
 # ---- one-by-one hostile files -----------------------------------------------------------------
 if(TARGET pcisphCore)
+  set(hostileSources HostileInputTest.cpp HostileInput.cpp)
   set(hostileLibs pcisphCore)
   if(TARGET pcisphIO)
+    list(APPEND hostileSources HostileParticleFileTest.cpp)
     list(APPEND hostileLibs pcisphIO)
   endif()
-  pcisph_add_test(NAME fuzzHostileInput SOURCES HostileInputTest.cpp LIBS ${hostileLibs}
-    LABELS unit cpu TIMEOUT 900)
-  target_include_directories(fuzzHostileInput PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  pcisph_add_test(NAME fuzz_HostileInput SOURCES ${hostileSources} LIBS ${hostileLibs}
+    LABELS unit TIMEOUT 900)
+  target_include_directories(fuzz_HostileInput PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(TARGET pcisphIO)
-    target_compile_definitions(fuzzHostileInput PRIVATE PCISPH_FUZZ_HAVE_IO=1)
+    target_compile_definitions(fuzz_HostileInput PRIVATE PCISPH_FUZZ_HAVE_IO=1)
   endif()
 endif()
 
@@ -54,7 +56,7 @@ add_custom_target(pcisphFuzzers
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runFuzzers.sh ${fuzzDir}/fuzzConfig.sh --build-only
   USES_TERMINAL)
 # Skipped (77) where clang++ with libFuzzer or make is missing.
-add_test(NAME fuzzTargets
+add_test(NAME fuzz_Targets
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runFuzzers.sh ${fuzzDir}/fuzzConfig.sh)
-set_tests_properties(fuzzTargets PROPERTIES LABELS "fuzz;unit" SKIP_RETURN_CODE 77
+set_tests_properties(fuzz_Targets PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77
   TIMEOUT ${fuzzTimeout})
