@@ -1,7 +1,7 @@
 // blockParticles' generator: exact counts of boxes and tanks in 2D and 3D, mass, first
 // boundary layer on the surface, fluid cut around solids, STL cube = box, polygon area,
 // hydrostatic initial pressure, overlap rules, determinism and bad regions.
-#define BOOST_TEST_MODULE geometryBlockParticles
+#define BOOST_TEST_MODULE geometry_BlockParticles
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

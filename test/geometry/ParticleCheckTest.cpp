@@ -1,6 +1,6 @@
 // checkParticles' checks: a clean lattice passes with the lattice's neighbour counts; a
 // planted overlap, NaN or out-of-domain particle is found and named; the time step estimate.
-#define BOOST_TEST_MODULE geometryParticleCheck
+#define BOOST_TEST_MODULE geometry_ParticleCheck
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

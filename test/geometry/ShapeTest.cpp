@@ -1,6 +1,6 @@
 // Shapes: signed distances, closest points, bounds and volumes against hand-computed
 // values; the STL cube against the analytic box; open STL surfaces rejected.
-#define BOOST_TEST_MODULE geometryShapes
+#define BOOST_TEST_MODULE geometry_Shape
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

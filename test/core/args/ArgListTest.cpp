@@ -1,6 +1,6 @@
 // Tests of ArgList: OpenFOAM-style options, bad options named with a hint, -help, time
 // selection, the banner and runApplication's one-message errors.
-#define BOOST_TEST_MODULE coreArgList
+#define BOOST_TEST_MODULE core_ArgList
 #include <boost/test/unit_test.hpp>
 
 #include <filesystem>

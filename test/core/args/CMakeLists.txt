@@ -1,2 +1,2 @@
 # Command lines: single-dash options, errors, time selection, banner, runApplication.
-pcisph_add_test(NAME coreArgList SOURCES ArgListTest.cpp LIBS pcisphCore LABELS unit cpu)
+pcisph_add_test(NAME core_ArgList SOURCES ArgListTest.cpp LIBS pcisphCore LABELS unit)

@@ -1,6 +1,6 @@
 // DictionaryEditor and sphDictionary tests: an edit changes only its entry (every other byte
 // stays), bad edits change nothing, and OpenFOAM's foamDictionary still reads edited files.
-#define BOOST_TEST_MODULE dictionaryEditor
+#define BOOST_TEST_MODULE core_DictionaryEditor
 #include <boost/test/unit_test.hpp>
 
 #include <array>

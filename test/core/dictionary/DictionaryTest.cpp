@@ -1,6 +1,6 @@
 // Dictionary tests: every syntax feature of OpenFOAM dictionaries we support, one by one, and
 // every error message (file, line, what was expected).
-#define BOOST_TEST_MODULE dictionary
+#define BOOST_TEST_MODULE core_Dictionary
 #include <boost/test/unit_test.hpp>
 
 #include <cstdlib>

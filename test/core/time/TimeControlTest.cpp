@@ -1,6 +1,6 @@
 // Tests of TimeControl: drift-free times and names, landing on write times and endTime,
 // every writeControl, purgeWrite, startFrom, stopAt, runTimeModifiable and every bad input.
-#define BOOST_TEST_MODULE coreTimeControl
+#define BOOST_TEST_MODULE core_TimeControl
 #include <boost/test/unit_test.hpp>
 
 #include <chrono>

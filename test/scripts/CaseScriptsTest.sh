@@ -1,6 +1,6 @@
 #!/bin/bash
 # Tests of bin/tools/RunFunctions, bin/tools/CleanFunctions and bin/listTimes on scratch cases.
-# Usage: scriptsTest.sh PROJECT_DIR SCRATCH_DIR
+# Usage: CaseScriptsTest.sh PROJECT_DIR SCRATCH_DIR
 top=${1:?project directory}
 scratch=${2:?scratch directory}
 rm -rf "$scratch" && mkdir -p "$scratch/bin" || exit 1

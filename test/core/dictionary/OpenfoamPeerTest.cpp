@@ -20,7 +20,7 @@
 // plain-word scoped names (no verbatim code), chosen by a hash of its name; then 200 of those
 // files by a hash of file and entry (PCISPH_PEER_SAMPLES changes the count). Values are
 // compared after collapsing whitespace; foamDictionary runs in the file's case folder.
-#define BOOST_TEST_MODULE openfoamDictionaries
+#define BOOST_TEST_MODULE core_OpenfoamPeer
 #define BOOST_TEST_NO_MAIN
 #include <boost/test/unit_test.hpp>
 
