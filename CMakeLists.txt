@@ -22,6 +22,7 @@ option(BUILD_TESTING "Build the tests" ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(PcisphDependencies)
 include(PcisphWarnings)
+include(PcisphSanitize)
 
 if(BUILD_TESTING)
   enable_testing()
