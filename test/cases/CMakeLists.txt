@@ -8,18 +8,19 @@ set(env "PCISPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCISPH_BINARY_DIR=${PROJECT_BIN
 add_test(NAME tutorial_hydrostaticTank2D COMMAND bash -c
   "${run} hydrostaticTank2D ${work}/hydrostaticTank2D && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/checkHydrostatic.py ${work}/hydrostaticTank2D")
 
-# The paper's 2D column collapse as shipped (dp 0.2 m, 15,625 fluid particles, about a
-# minute on two threads): Allrun's report keeps HT and SR within 0.1 of the experiment at
-# the four times of the paper's Table 1, allowing the experiment's 0.1 t_rel timing
-# uncertainty. The front at t_abs = 5.111 s is the tip of the jet off the obstacle, and
-# counts only while the jet holds together: at dp 0.25 and 0.15 it has broken up by then
-# and the front is 0.17 and 0.29 short (doc/validation/damBreak2D-*).
+# The paper's 2D column collapse as shipped (dp 0.2 m, 15,625 fluid particles): Allrun's
+# report keeps HT and SR within 0.1 of the experiment at the four times of the paper's
+# Table 1, allowing the experiment's 0.1 t_rel timing uncertainty. The front at
+# t_abs = 5.111 s is the tip of the jet off the obstacle, and counts only while the jet holds
+# together, which it does at this dp (doc/validation/damBreak2D-*).
 add_test(NAME tutorial_damBreak2D COMMAND
   env PCISPH_VALIDATION_TOLERANCE=0.1 ${run} damBreak2D ${work}/damBreak2D)
 
-# SPHERIC Test 2, the first 0.1 s at the coarse default: gauges and sensors are written.
+# SPHERIC Test 2 at the coarse default dp, the first 0.4 s after the gate's release: the
+# water's mass is conserved and the reservoir gauge H4 falls (checkDamBreak3D.py says why
+# 0.4 s).
 add_test(NAME tutorial_damBreak3D COMMAND bash -c
-  "${run} damBreak3D ${work}/damBreak3D system/controlDict:endTime=0.1 system/controlDict:writeInterval=0.05 && test -s ${work}/damBreak3D/postProcessing/waterHeights/0/height.dat && test -s ${work}/damBreak3D/postProcessing/pressureSensors/0/p")
+  "${run} damBreak3D ${work}/damBreak3D system/controlDict:endTime=0.4 system/controlDict:writeInterval=0.1 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/checkDamBreak3D.py ${work}/damBreak3D 0.4")
 
 set_tests_properties(tutorial_hydrostaticTank2D tutorial_damBreak2D tutorial_damBreak3D PROPERTIES
-  LABELS "case;cpu" ENVIRONMENT "${env}" TIMEOUT 1200)
+  LABELS integration ENVIRONMENT "${env}" TIMEOUT 1200)
