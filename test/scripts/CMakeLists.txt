@@ -2,3 +2,7 @@
 add_test(NAME scripts_CaseScripts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/CaseScriptsTest.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test/scratch/scripts)
 set_tests_properties(scripts_CaseScripts PROPERTIES LABELS unit TIMEOUT 120)
+
+# The sources as .clang-format formats them; skipped (77) where clang-format-14 is missing.
+add_test(NAME scripts_Format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/FormatTest.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts_Format PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
