@@ -103,8 +103,8 @@ struct Dictionary::Impl
     std::string scopedName() const;
 };
 
-/// Reads dictionaries (the lexer and parser live in DictionaryParser.cpp) and gives the
-/// library's other parts access to a Dictionary's representation.
+/// Reads dictionaries (the lexer in DictionaryLexer.hpp, the reader in DictionaryReader.hpp)
+/// and gives the library's other parts access to a Dictionary's representation.
 class DictionaryParser
 {
 public:
