@@ -1,4 +1,4 @@
 # pcisphFoam refuses bad cases before the first step, naming the file.
-add_test(NAME app_pcisphFoamBadInput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/badInput.sh)
-set_tests_properties(app_pcisphFoamBadInput PROPERTIES LABELS "integration;cpu" TIMEOUT 300
+add_test(NAME app_pcisphFoamBadInput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/PcisphFoamBadInputTest.sh)
+set_tests_properties(app_pcisphFoamBadInput PROPERTIES LABELS integration TIMEOUT 300
   ENVIRONMENT "PCISPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCISPH_BINARY_DIR=${PROJECT_BINARY_DIR};OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")

@@ -9,7 +9,7 @@ import os
 import sys
 import tempfile
 
-import rcase as R
+import ReliabilityCase as R
 import particles as P
 
 # Probes at every step, so both runs have rows at every time.

@@ -12,7 +12,7 @@ import subprocess
 import sys
 import tempfile
 
-import rcase as R
+import ReliabilityCase as R
 import particles as P
 
 

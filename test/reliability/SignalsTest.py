@@ -10,7 +10,7 @@ import sys
 import tempfile
 import time
 
-import rcase as R
+import ReliabilityCase as R
 import particles as P
 
 

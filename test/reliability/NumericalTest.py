@@ -1,4 +1,4 @@
-"""Item 5, numerical failure, one case per kind (numerical.py CASE):
+"""Item 5, numerical failure, one case per kind (NumericalTest.py CASE):
   nan       a step that produces NaN (a step so short that the PCISPH pressure coefficient
             overflows) stops with exit 1, names the particles and keeps the last good state
   nanInput  NaN in the start particles is refused before any step, naming the particle
@@ -21,7 +21,7 @@ import tempfile
 
 import numpy as np
 
-import rcase as R
+import ReliabilityCase as R
 import particles as P
 
 

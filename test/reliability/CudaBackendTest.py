@@ -5,7 +5,7 @@ import os
 import sys
 import tempfile
 
-import rcase as R
+import ReliabilityCase as R
 
 
 def listing(case):

@@ -1,6 +1,6 @@
 #!/bin/sh
 # meshio opens the particles blockParticles writes for every tutorial, with its arrays and
-# one vertex per particle: meshioTutorials.sh BLOCKPARTICLES TUTORIALS WORKDIR
+# one vertex per particle: BlockParticlesMeshioTest.sh BLOCKPARTICLES TUTORIALS WORKDIR
 set -e
 app=$1 tutorials=$2 work=$3
 rm -rf "$work"
