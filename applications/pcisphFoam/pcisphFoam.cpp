@@ -82,20 +82,18 @@ int main(int argc, char** argv)
 #ifndef PCISPH_HAVE_CUDA
         noCuda.clear(); // a CPU-only build always runs on the CPU: nothing to explain
 #endif
-        logSetup(std::cout, *solver, settings, runTime, particles.size(), args.found("backend") ? "" : noCuda,
-                 restart);
+        logSetup(std::cout, *solver, settings, runTime, particles.size(), args.found("backend") ? "" : noCuda, restart);
 
         FunctionObjectList functions = args.found("noFunctionObjects")
-            ? FunctionObjectList()
-            : FunctionObjectList(runTime.controlDict(), caseDir, runTime.startTimeName(),
-                                 SampleContext::from(settings, solver->particleMass()));
+                                           ? FunctionObjectList()
+                                           : FunctionObjectList(runTime.controlDict(), caseDir, runTime.startTimeName(),
+                                                                SampleContext::from(settings, solver->particleMass()));
         TimeWriter writer(caseDir, runTime.startTimeName(), runTime.startTime());
         for (const std::string& line : writer.tidied()) std::cout << "Tidied   : " << line << '\n';
         std::cout << '\n';
 
         SolverRun run(runTime, settings, *solver, functions, writer, particles, started, std::cout);
-        while (run.loop()) {
-        }
+        while (run.loop()) {}
         run.finish();
         return 0;
     });

@@ -57,10 +57,8 @@ fs::path presetCase(const std::string& name)
     if (const char* p = std::getenv("PCISPH_PROJECT_DIR")) roots.emplace_back(p);
     roots.emplace_back(PCISPH_SOURCE_DIR);
     for (const auto& r : roots)
-        if (fs::exists(r / "tutorials" / name / "system" / "blockParticlesDict"))
-            return r / "tutorials" / name;
-    throw InputError("-preset " + name + ": tutorials/" + name +
-                     " not found; source etc/bashrc of pcisphFoam");
+        if (fs::exists(r / "tutorials" / name / "system" / "blockParticlesDict")) return r / "tutorials" / name;
+    throw InputError("-preset " + name + ": tutorials/" + name + " not found; source etc/bashrc of pcisphFoam");
 }
 
 struct Json
@@ -151,8 +149,7 @@ int main(int argc, char** argv)
 
         auto solver = makeParticleSolver(backend, settings, particles);
         std::cout << "sphBenchmark: " << caseName << ", " << solver->fluidCount() << " fluid + "
-                  << solver->boundaryCount() << " boundary particles on "
-                  << solver->backendDescription() << '\n';
+                  << solver->boundaryCount() << " boundary particles on " << solver->backendDescription() << '\n';
 
         // ---- warm up, then time every step
         auto stepOnce = [&](StepReport& r) {
@@ -193,20 +190,16 @@ int main(int argc, char** argv)
         for (const auto& [name, ms] : phases)
             if (name == phaseName(Phase::pressureIterations) && itMean > 0) msPerIteration = ms / steps / itMean;
 
-        std::cout << std::fixed << std::setprecision(3)
-                  << "\n  particles            " << n << " (" << solver->fluidCount() << " fluid, "
-                  << solver->boundaryCount() << " boundary)"
+        std::cout << std::fixed << std::setprecision(3) << "\n  particles            " << n << " ("
+                  << solver->fluidCount() << " fluid, " << solver->boundaryCount() << " boundary)"
                   << "\n  steps                " << steps << " after " << warmup << " warm-up"
                   << "\n  dt mean              " << std::setprecision(6) << simulated / steps << " s"
-                  << std::setprecision(3)
-                  << "\n  iterations per step  mean " << itMean << ", max " << itMax
-                  << " (not converged: " << notConverged << ", max density error "
-                  << 100 * maxError << "%)"
+                  << std::setprecision(3) << "\n  iterations per step  mean " << itMean << ", max " << itMax
+                  << " (not converged: " << notConverged << ", max density error " << 100 * maxError << "%)"
                   << "\n  ms per step          median " << medMs << ", mean " << totalMs / steps
-                  << "\n  ms per iteration     " << msPerIteration
-                  << "\n  particle-steps/s     " << std::scientific << n * steps / (totalMs * 1e-3)
-                  << std::fixed
-                  << "\n  wall s per sim. s    " << totalMs * 1e-3 / simulated << "\n  phases (ms per step):";
+                  << "\n  ms per iteration     " << msPerIteration << "\n  particle-steps/s     " << std::scientific
+                  << n * steps / (totalMs * 1e-3) << std::fixed << "\n  wall s per sim. s    "
+                  << totalMs * 1e-3 / simulated << "\n  phases (ms per step):";
         for (const auto& [name, ms] : phases) std::cout << "\n    " << std::setw(28) << std::left << name << ms / steps;
         std::cout << std::right << "\n";
 
@@ -224,8 +217,8 @@ int main(int argc, char** argv)
             j.num("msPerStep", medMs);
             j.num("msPerStepMean", totalMs / steps);
             j.num("msPerIteration", msPerIteration);
-            j.raw("iterationsPerStep", "{\"mean\": " + std::to_string(itMean) + ", \"max\": " +
-                                           std::to_string(itMax) + "}");
+            j.raw("iterationsPerStep",
+                  "{\"mean\": " + std::to_string(itMean) + ", \"max\": " + std::to_string(itMax) + "}");
             j.num("notConvergedSteps", notConverged);
             j.num("maxDensityError", maxError);
             j.num("particleStepsPerSecond", n * steps / (totalMs * 1e-3));

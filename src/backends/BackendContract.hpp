@@ -93,97 +93,168 @@ struct ProbePassWithValue
 template <class T> T& lvalue();
 
 // One detector a member: HasX<B>::value.
-template <class B, class = void> struct HasVector : std::false_type {};
+template <class B, class = void> struct HasVector : std::false_type
+{
+};
 template <class B>
 struct HasVector<B, std::void_t<decltype(std::declval<typename B::template Vector<float>&>().data()),
                                 decltype(std::declval<typename B::template Vector<float>&>().size()),
                                 decltype(std::declval<typename B::template Vector<float>&>().resize(std::size_t(1))),
                                 decltype(std::declval<typename B::template Vector<float>&>().swap(
-                                    lvalue<typename B::template Vector<float>>()))>> : std::true_type {};
+                                    lvalue<typename B::template Vector<float>>()))>> : std::true_type
+{
+};
 
-template <class B, class = void> struct HasHostArray : std::false_type {};
+template <class B, class = void> struct HasHostArray : std::false_type
+{
+};
 template <class B>
 struct HasHostArray<B, std::void_t<decltype(typename B::template HostArray<int>(std::size_t(1))),
                                    decltype(lvalue<typename B::template HostArray<int>>().reserve(std::size_t(1))),
                                    decltype(static_cast<int*>(lvalue<typename B::template HostArray<int>>().data()))>>
-    : std::true_type {};
+    : std::true_type
+{
+};
 
-template <class B, class = void> struct HasPolicy : std::false_type {};
-template <class B> struct HasPolicy<B, std::void_t<decltype(B::policy())>> : std::true_type {};
+template <class B, class = void> struct HasPolicy : std::false_type
+{
+};
+template <class B> struct HasPolicy<B, std::void_t<decltype(B::policy())>> : std::true_type
+{
+};
 
-template <class B, class = void> struct HasSynchronize : std::false_type {};
-template <class B> struct HasSynchronize<B, std::void_t<decltype(B::synchronize())>> : std::true_type {};
+template <class B, class = void> struct HasSynchronize : std::false_type
+{
+};
+template <class B> struct HasSynchronize<B, std::void_t<decltype(B::synchronize())>> : std::true_type
+{
+};
 
-template <class B, class = void> struct HasDescription : std::false_type {};
+template <class B, class = void> struct HasDescription : std::false_type
+{
+};
 template <class B>
 struct HasDescription<B, std::enable_if_t<std::is_convertible_v<decltype(B::description()), std::string>>>
-    : std::true_type {};
+    : std::true_type
+{
+};
 
-template <class B, class = void> struct HasLogLanes : std::false_type {};
+template <class B, class = void> struct HasLogLanes : std::false_type
+{
+};
 template <class B>
 struct HasLogLanes<B, std::enable_if_t<std::is_same_v<std::decay_t<decltype(B::logLanesPerParticle)>, int>>>
-    : std::true_type {};
+    : std::true_type
+{
+};
 
-template <class B, class = void> struct HasForEachParticle : std::false_type {};
+template <class B, class = void> struct HasForEachParticle : std::false_type
+{
+};
 template <class B>
-struct HasForEachParticle<B, std::void_t<decltype(B::forEachParticle(0, 1, ProbePass{}))>> : std::true_type {};
+struct HasForEachParticle<B, std::void_t<decltype(B::forEachParticle(0, 1, ProbePass{}))>> : std::true_type
+{
+};
 
-template <class B, class = void> struct HasForEachParticleOnOneLane : std::false_type {};
+template <class B, class = void> struct HasForEachParticleOnOneLane : std::false_type
+{
+};
 template <class B>
 struct HasForEachParticleOnOneLane<B, std::void_t<decltype(B::forEachParticleOnOneLane(0, 1, ProbePass{}))>>
-    : std::true_type {};
+    : std::true_type
+{
+};
 
-template <class B, class = void> struct HasAsyncMax : std::false_type {};
+template <class B, class = void> struct HasAsyncMax : std::false_type
+{
+};
 template <class B>
-struct HasAsyncMax<B, std::void_t<decltype(lvalue<typename B::AsyncMax>().start(static_cast<const float*>(nullptr), 1)),
-                                  std::enable_if_t<std::is_same_v<decltype(lvalue<typename B::AsyncMax>().value()), float>>>>
-    : std::true_type {};
+struct HasAsyncMax<
+    B, std::void_t<decltype(lvalue<typename B::AsyncMax>().start(static_cast<const float*>(nullptr), 1)),
+                   std::enable_if_t<std::is_same_v<decltype(lvalue<typename B::AsyncMax>().value()), float>>>>
+    : std::true_type
+{
+};
 
-template <class B, class = void> struct HasForEachParticleWithMax : std::false_type {};
+template <class B, class = void> struct HasForEachParticleWithMax : std::false_type
+{
+};
 template <class B>
 struct HasForEachParticleWithMax<
     B, std::void_t<decltype(B::forEachParticleWithMax(0, 1, ProbePassWithValue{}, lvalue<typename B::AsyncMax>()))>>
-    : std::true_type {};
+    : std::true_type
+{
+};
 
-template <class B, class = void> struct HasSortPairs : std::false_type {};
+template <class B, class = void> struct HasSortPairs : std::false_type
+{
+};
 template <class B>
-struct HasSortPairs<B, std::void_t<decltype(B::sortPairs(static_cast<const unsigned*>(nullptr), static_cast<unsigned*>(nullptr),
-                                                         static_cast<const int*>(nullptr), static_cast<int*>(nullptr), 1, 32))>>
-    : std::true_type {};
+struct HasSortPairs<
+    B, std::void_t<decltype(B::sortPairs(static_cast<const unsigned*>(nullptr), static_cast<unsigned*>(nullptr),
+                                         static_cast<const int*>(nullptr), static_cast<int*>(nullptr), 1, 32))>>
+    : std::true_type
+{
+};
 
-template <class B, class = void> struct HasSelectFlagged : std::false_type {};
+template <class B, class = void> struct HasSelectFlagged : std::false_type
+{
+};
 template <class B>
-struct HasSelectFlagged<B, std::void_t<decltype(B::selectFlagged(static_cast<const int*>(nullptr),
-                                                                 static_cast<const bool*>(nullptr), 1,
-                                                                 static_cast<int*>(nullptr), static_cast<int*>(nullptr)))>>
-    : std::true_type {};
+struct HasSelectFlagged<
+    B, std::void_t<decltype(B::selectFlagged(static_cast<const int*>(nullptr), static_cast<const bool*>(nullptr), 1,
+                                             static_cast<int*>(nullptr), static_cast<int*>(nullptr)))>> : std::true_type
+{
+};
 
-template <class B, class = void> struct HasCopyToHostBeside : std::false_type {};
+template <class B, class = void> struct HasCopyToHostBeside : std::false_type
+{
+};
 template <class B>
-struct HasCopyToHostBeside<B, std::void_t<decltype(B::copyToHostBeside(static_cast<int*>(nullptr),
-                                                                       static_cast<const int*>(nullptr), std::size_t(1)))>>
-    : std::true_type {};
+struct HasCopyToHostBeside<B, std::void_t<decltype(B::copyToHostBeside(
+                                  static_cast<int*>(nullptr), static_cast<const int*>(nullptr), std::size_t(1)))>>
+    : std::true_type
+{
+};
 
-template <class B, class = void> struct HasCheckPhase : std::false_type {};
-template <class B> struct HasCheckPhase<B, std::void_t<decltype(B::checkPhase("phase"))>> : std::true_type {};
+template <class B, class = void> struct HasCheckPhase : std::false_type
+{
+};
+template <class B> struct HasCheckPhase<B, std::void_t<decltype(B::checkPhase("phase"))>> : std::true_type
+{
+};
 
-template <class B, class = void> struct HasEvent : std::false_type {};
+template <class B, class = void> struct HasEvent : std::false_type
+{
+};
 template <class B>
-struct HasEvent<B, std::void_t<decltype(lvalue<typename B::Event>().record()), decltype(lvalue<typename B::Event>().wait())>>
-    : std::true_type {};
+struct HasEvent<
+    B, std::void_t<decltype(lvalue<typename B::Event>().record()), decltype(lvalue<typename B::Event>().wait())>>
+    : std::true_type
+{
+};
 
-template <class B, class = void> struct HasTimer : std::false_type {};
+template <class B, class = void> struct HasTimer : std::false_type
+{
+};
 template <class B>
-struct HasTimer<B, std::void_t<decltype(lvalue<typename B::Timer>().start()),
-                               std::enable_if_t<std::is_convertible_v<decltype(lvalue<typename B::Timer>().stopMs()), double>>>>
-    : std::true_type {};
+struct HasTimer<
+    B, std::void_t<decltype(lvalue<typename B::Timer>().start()),
+                   std::enable_if_t<std::is_convertible_v<decltype(lvalue<typename B::Timer>().stopMs()), double>>>>
+    : std::true_type
+{
+};
 
 /// The lanes interface: size, rank(), sum(float), sum(Real4).
-template <class L, class = void> struct IsLanes : std::false_type {};
+template <class L, class = void> struct IsLanes : std::false_type
+{
+};
 template <class L>
 struct IsLanes<L, std::void_t<decltype(int(L::size)), decltype(&L::rank),
                               decltype(static_cast<float (L::*)(float) const>(&L::sum)),
-                              decltype(static_cast<Real4 (L::*)(Real4) const>(&L::sum))>> : std::true_type {};
+                              decltype(static_cast<Real4 (L::*)(Real4) const>(&L::sum))>> : std::true_type
+{
+};
 
 } // namespace pcisph::backendContract
 
@@ -191,15 +262,14 @@ namespace pcisph {
 
 /// Whether B supplies every member of the contract (see the list above).
 template <class B>
-inline constexpr bool isBackend =
-    backendContract::HasVector<B>::value && backendContract::HasHostArray<B>::value &&
-    backendContract::HasPolicy<B>::value && backendContract::HasSynchronize<B>::value &&
-    backendContract::HasDescription<B>::value && backendContract::HasLogLanes<B>::value &&
-    backendContract::HasForEachParticle<B>::value && backendContract::HasForEachParticleOnOneLane<B>::value &&
-    backendContract::HasAsyncMax<B>::value && backendContract::HasForEachParticleWithMax<B>::value &&
-    backendContract::HasSortPairs<B>::value && backendContract::HasSelectFlagged<B>::value &&
-    backendContract::HasCopyToHostBeside<B>::value && backendContract::HasCheckPhase<B>::value &&
-    backendContract::HasEvent<B>::value && backendContract::HasTimer<B>::value;
+inline constexpr bool isBackend = backendContract::HasVector<B>::value&& backendContract::HasHostArray<B>::value&&
+    backendContract::HasPolicy<B>::value&& backendContract::HasSynchronize<B>::value&&
+        backendContract::HasDescription<B>::value&& backendContract::HasLogLanes<B>::value&&
+            backendContract::HasForEachParticle<B>::value&& backendContract::HasForEachParticleOnOneLane<B>::value&&
+                backendContract::HasAsyncMax<B>::value&& backendContract::HasForEachParticleWithMax<B>::value&&
+                    backendContract::HasSortPairs<B>::value&& backendContract::HasSelectFlagged<B>::value&&
+                        backendContract::HasCopyToHostBeside<B>::value&& backendContract::HasCheckPhase<B>::value&&
+                            backendContract::HasEvent<B>::value&& backendContract::HasTimer<B>::value;
 
 /// Whether L is a lanes type of the passes.
 template <class L> inline constexpr bool isLanes = backendContract::IsLanes<L>::value;
@@ -217,11 +287,13 @@ template <class B> constexpr bool checkBackend()
     static_assert(HasDescription<B>::value, "a backend needs static std::string description()");
     static_assert(HasLogLanes<B>::value, "a backend needs static constexpr int logLanesPerParticle");
     static_assert(HasForEachParticle<B>::value, "a backend needs static forEachParticle(begin, end, f)");
-    static_assert(HasForEachParticleOnOneLane<B>::value, "a backend needs static forEachParticleOnOneLane(begin, end, f)");
+    static_assert(HasForEachParticleOnOneLane<B>::value,
+                  "a backend needs static forEachParticleOnOneLane(begin, end, f)");
     static_assert(HasAsyncMax<B>::value, "a backend needs class AsyncMax (start(data, n), float value())");
     static_assert(HasForEachParticleWithMax<B>::value,
                   "a backend needs static forEachParticleWithMax(begin, end, f, AsyncMax&)");
-    static_assert(HasSortPairs<B>::value, "a backend needs static sortPairs(keysIn, keysOut, valuesIn, valuesOut, n, keyBits)");
+    static_assert(HasSortPairs<B>::value,
+                  "a backend needs static sortPairs(keysIn, keysOut, valuesIn, valuesOut, n, keyBits)");
     static_assert(HasSelectFlagged<B>::value, "a backend needs static selectFlagged(in, flags, n, out, count)");
     static_assert(HasCopyToHostBeside<B>::value, "a backend needs static copyToHostBeside(host, device, n)");
     static_assert(HasCheckPhase<B>::value, "a backend needs static checkPhase(const char*)");

@@ -74,12 +74,12 @@ private:
     void workerLoop();
 
     int maxInFlight_;
-    std::mutex mutex_;                 ///< guards what follows
-    std::condition_variable changed_;  ///< a job finished, took its turn or was queued
-    std::uint64_t submitted_ = 0;      ///< sequence number of the next job
-    std::uint64_t done_ = 0;           ///< jobs before this sequence number are over
-    std::vector<Pending> pending_;     ///< the jobs not over yet, in order
-    std::exception_ptr firstError_;    ///< of the oldest failed background job not yet thrown
+    std::mutex mutex_;                                 ///< guards what follows
+    std::condition_variable changed_;                  ///< a job finished, took its turn or was queued
+    std::uint64_t submitted_ = 0;                      ///< sequence number of the next job
+    std::uint64_t done_ = 0;                           ///< jobs before this sequence number are over
+    std::vector<Pending> pending_;                     ///< the jobs not over yet, in order
+    std::exception_ptr firstError_;                    ///< of the oldest failed background job not yet thrown
     std::deque<std::pair<std::uint64_t, Job>> queued_; ///< submitted, not taken by a worker
     int idleWorkers_ = 0;
     bool stopping_ = false;

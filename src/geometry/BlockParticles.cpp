@@ -46,12 +46,10 @@ public:
     /// Calls f(p) for every node in the bounds, in lattice order.
     template <class F> void forEachNode(const Bounds& b, F&& f) const
     {
-        const auto rx = range(0, b.min.x, b.max.x), ry = range(1, b.min.y, b.max.y),
-                   rz = range(2, b.min.z, b.max.z);
+        const auto rx = range(0, b.min.x, b.max.x), ry = range(1, b.min.y, b.max.y), rz = range(2, b.min.z, b.max.z);
         for (long k = rz.first; k <= rz.second; ++k)
             for (long j = ry.first; j <= ry.second; ++j)
-                for (long i = rx.first; i <= rx.second; ++i)
-                    f(Vec3{coord(0, i), coord(1, j), coord(2, k)});
+                for (long i = rx.first; i <= rx.second; ++i) f(Vec3{coord(0, i), coord(1, j), coord(2, k)});
     }
 
 private:
@@ -88,8 +86,7 @@ struct AxisCoords
     std::vector<bool> wall;
 };
 
-AxisCoords boxAxisCoords(const BlockSpec& s, const Lattice& lat, const Region& r,
-                         const BoxShape& box, int a)
+AxisCoords boxAxisCoords(const BlockSpec& s, const Lattice& lat, const Region& r, const BoxShape& box, int a)
 {
     AxisCoords out;
     if (a >= s.dimension) {
@@ -162,13 +159,12 @@ std::string hollowBoxNote(const BlockSpec& s, const Region& r, const BoxShape& b
     std::ostringstream os;
     os << "a hollow shell at dp = " << s.dp << " (" << r.layers << " layers a face leave "
        << narrowest - 2 * (r.layers - 1) * s.dp
-       << " m between the deepest layers of opposite faces); fluid that gets inside stays there: layers "
-       << needed << " make it solid";
+       << " m between the deepest layers of opposite faces); fluid that gets inside stays there: layers " << needed
+       << " make it solid";
     return os.str();
 }
 
-std::vector<Vec3> boxBoundary(const BlockSpec& s, const Lattice& lat, const Region& r,
-                              const BoxShape& box)
+std::vector<Vec3> boxBoundary(const BlockSpec& s, const Lattice& lat, const Region& r, const BoxShape& box)
 {
     const AxisCoords cx = boxAxisCoords(s, lat, r, box, 0), cy = boxAxisCoords(s, lat, r, box, 1),
                      cz = boxAxisCoords(s, lat, r, box, 2);
@@ -222,7 +218,7 @@ bool inSolid(const BlockSpec& s, const Region& r, const Vec3& p)
     // A tank: the solid is what lies beyond a wall face, up to the open faces' planes.
     bool inClosedBox = true;
     for (int a = 0; a < s.dimension; ++a) {
-        const bool belowMin = p[a] < box->min()[a] - tol, aboveMax = p[a] > box->max()[a] + tol;
+        const bool belowMin = p[a]<box->min()[a] - tol, aboveMax = p[a]> box->max()[a] + tol;
         if (belowMin || aboveMax) inClosedBox = false;
         if ((belowMin && !r.faces[2 * a]) || (aboveMax && !r.faces[2 * a + 1])) return false;
     }
@@ -314,8 +310,7 @@ BlockResult generateParticles(const BlockSpec& s)
         lat.forEachNode(r.shape->bounds(), [&](const Vec3& p) {
             if (!r.shape->contains(p, tol)) return;
             for (std::size_t e = 0; e < ri; ++e) // the first fluid region owns a node
-                if (s.regions[e].role == RegionRole::fluid && s.regions[e].shape->contains(p, tol))
-                    return;
+                if (s.regions[e].role == RegionRole::fluid && s.regions[e].shape->contains(p, tol)) return;
             // Not in a solid nor closer than dp/2 to its surface (a wall face between
             // boundary particles, say), nor closer than dp to a boundary particle: on the
             // lattice the fluid next to a wall lies dp from its surface layer, and a node
@@ -324,8 +319,7 @@ BlockResult generateParticles(const BlockSpec& s)
             // the lattice. A node further than dp only leaves a gap that closes as the water
             // settles, at no pressure.
             for (const Region& b : s.regions)
-                if (b.role == RegionRole::boundary && solidClearance(s, b, p) < 0.5 * dp - tol)
-                    return;
+                if (b.role == RegionRole::boundary && solidClearance(s, b, p) < 0.5 * dp - tol) return;
             if (boundaryGrid.anyCloserThan(p, dp - tol)) return;
             pts.push_back(p);
         });
@@ -346,19 +340,17 @@ BlockResult generateParticles(const BlockSpec& s)
                 for (int a = 0; a < s.dimension; ++a)
                     if (p[a] < s.domain->min[a] - tol || p[a] > s.domain->max[a] + tol) {
                         std::ostringstream os;
-                        os << "reaches outside the domain " << s.domain->min << " "
-                           << s.domain->max << " (a particle at " << p << ")";
+                        os << "reaches outside the domain " << s.domain->min << " " << s.domain->max
+                           << " (a particle at " << p << ")";
                         regionError(s, r, os.str());
                     }
         result.regions.push_back({r.name, r.role, pts.size(), r.shape->volume()});
-        if (const auto* box = dynamic_cast<const BoxShape*>(r.shape.get());
-            box && r.role == RegionRole::boundary) {
+        if (const auto* box = dynamic_cast<const BoxShape*>(r.shape.get()); box && r.role == RegionRole::boundary) {
             const std::string hollow = hollowBoxNote(s, r, *box);
             if (!hollow.empty()) result.warnings.push_back("region '" + r.name + "': " + hollow);
         }
         if (r.role == RegionRole::boundary && r.layers < 3)
-            result.warnings.push_back("region '" + r.name + "': layers " +
-                                      std::to_string(r.layers) +
+            result.warnings.push_back("region '" + r.name + "': layers " + std::to_string(r.layers) +
                                       " is below 3; the kernel support (2h) reaches deeper");
     }
 
@@ -378,8 +370,7 @@ BlockResult generateParticles(const BlockSpec& s)
         const Bounds b = r.shape->bounds();
         double top = -1e300, bottom = 1e300;
         for (int c = 0; c < 8; ++c) {
-            const Vec3 corner{(c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y,
-                              (c & 4) ? b.max.z : b.min.z};
+            const Vec3 corner{(c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y, (c & 4) ? b.max.z : b.min.z};
             top = std::max(top, dot(corner, up));
             bottom = std::min(bottom, dot(corner, up));
         }
@@ -396,8 +387,7 @@ BlockResult generateParticles(const BlockSpec& s)
         }
     }
     for (std::size_t ri = 0; ri < s.regions.size(); ++ri)
-        for (const Vec3& p : boundaryPts[ri])
-            ps.push_back(p, {}, 0.0f, float(s.rho0), ParticleType::boundary, id++);
+        for (const Vec3& p : boundaryPts[ri]) ps.push_back(p, {}, 0.0f, float(s.rho0), ParticleType::boundary, id++);
 
     // Mass check of the fluid regions.
     const double cell = std::pow(dp, s.dimension);
@@ -407,8 +397,7 @@ BlockResult generateParticles(const BlockSpec& s)
         if (std::abs(err) > 0.01)
             result.warnings.push_back("region '" + rr.name + "': particle mass rho0 N dp^" +
                                       std::to_string(s.dimension) + " differs from rho0 x volume by " +
-                                      format(100 * err) +
-                                      "% (the lattice does not resolve the region at this dp)");
+                                      format(100 * err) + "% (the lattice does not resolve the region at this dp)");
     }
     return result;
 }
@@ -422,8 +411,8 @@ void printSummary(std::ostream& os, const BlockSpec& s, const BlockResult& res)
     os << "Regions\n";
     for (const auto& r : res.regions)
         os << "    " << std::left << std::setw(20) << r.name << std::setw(10)
-           << (r.role == RegionRole::fluid ? "fluid" : "boundary") << std::right << std::setw(10)
-           << r.count << " particles\n";
+           << (r.role == RegionRole::fluid ? "fluid" : "boundary") << std::right << std::setw(10) << r.count
+           << " particles\n";
     os << "Particles\n"
        << "    fluid:     " << nf << "\n"
        << "    boundary:  " << nb << "\n"
@@ -444,19 +433,18 @@ void printSummary(std::ostream& os, const BlockSpec& s, const BlockResult& res)
        << "    dp:        " << format(s.dp) << " m\n"
        << "    origin:    " << s.origin << "\n"
        << "    h:         " << format(s.hByDp * s.dp) << " m (hByDp " << format(s.hByDp) << ")\n"
-       << "    particle mass: " << format(mass) << (D == 2 ? " kg/m" : " kg") << " (rho0 "
-       << format(s.rho0) << " x dp^" << D << ")\n"
-       << "    expected neighbours of an interior particle (within 2h, self included): " << nExp
-       << "\n"
+       << "    particle mass: " << format(mass) << (D == 2 ? " kg/m" : " kg") << " (rho0 " << format(s.rho0) << " x dp^"
+       << D << ")\n"
+       << "    expected neighbours of an interior particle (within 2h, self included): " << nExp << "\n"
        << "    solver memory: about " << format(mem / (1024.0 * 1024.0)) << " MiB (200 B/particle"
        << " + neighbour list of " << int(std::ceil(1.5 * nExp)) + 1 << " x 4 B/particle)\n";
     os << "Mass check (fluid regions)\n";
     for (const auto& r : res.regions) {
         if (r.role != RegionRole::fluid) continue;
         const double m = s.rho0 * double(r.count) * cell, mv = s.rho0 * r.volume;
-        os << "    " << std::left << std::setw(20) << r.name << std::right << " rho0 N dp^" << D
-           << " = " << format(m) << ", rho0 volume = " << format(mv) << " ("
-           << std::showpos << format(100 * (m - mv) / mv) << std::noshowpos << "%)\n";
+        os << "    " << std::left << std::setw(20) << r.name << std::right << " rho0 N dp^" << D << " = " << format(m)
+           << ", rho0 volume = " << format(mv) << " (" << std::showpos << format(100 * (m - mv) / mv) << std::noshowpos
+           << "%)\n";
     }
     for (const auto& n : s.notes) os << "Note: " << n << "\n";
     for (const auto& w : res.warnings) os << "Warning: " << w << "\n";

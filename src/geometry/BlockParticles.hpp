@@ -48,17 +48,12 @@ namespace pcisph {
 class Dictionary;
 
 /// What a region is for.
-enum class RegionRole
-{
-    fluid,
-    boundary
-};
+enum class RegionRole { fluid, boundary };
 
 /// Which side of a boundary region's surface is solid.
-enum class SolidSide
-{
-    inside,  ///< an obstacle: the layers go into the shape
-    outside  ///< a tank: the layers go outside the shape
+enum class SolidSide {
+    inside, ///< an obstacle: the layers go into the shape
+    outside ///< a tank: the layers go outside the shape
 };
 
 /// One named region of blockParticlesDict.
@@ -67,9 +62,9 @@ struct Region
     std::string name;
     std::shared_ptr<const Shape> shape;
     RegionRole role = RegionRole::fluid;
-    Vec3 U;                       ///< initial velocity, m/s (fluid)
-    bool hydrostatic = false;     ///< initialPressure hydrostatic (fluid)
-    int layers = 4;               ///< boundary layers
+    Vec3 U;                   ///< initial velocity, m/s (fluid)
+    bool hydrostatic = false; ///< initialPressure hydrostatic (fluid)
+    int layers = 4;           ///< boundary layers
     SolidSide solid = SolidSide::inside;
     /// Box wall faces xmin xmax ymin ymax zmin zmax (boundary boxes).
     std::array<bool, 6> faces{true, true, true, true, true, true};
@@ -80,18 +75,18 @@ struct Region
 struct BlockSpec
 {
     int dimension = 3;
-    double dp = 0;              ///< lattice spacing, m
-    Vec3 origin;                ///< a lattice node, m
-    double hByDp = 1.15;        ///< smoothing length over dp (system/sphSchemes)
+    double dp = 0;                ///< lattice spacing, m
+    Vec3 origin;                  ///< a lattice node, m
+    double hByDp = 1.15;          ///< smoothing length over dp (system/sphSchemes)
     std::optional<Bounds> domain; ///< particles must lie in it, when given
     std::vector<Region> regions;
 
-    double rho0 = 1000;         ///< rest density, kg/m3
-    Vec3 g{0, 0, -9.81};        ///< gravity, m/s2
-    bool haveG = false;         ///< whether constant/g was read
-    bool wcsph = false;         ///< the solver is WCSPH: hydrostatic density from Tait
-    double soundSpeed = 0;      ///< c0, m/s; 0: 10 sqrt(2 |g| H) per region
-    std::string file;           ///< the dictionary, for messages
+    double rho0 = 1000;             ///< rest density, kg/m3
+    Vec3 g{0, 0, -9.81};            ///< gravity, m/s2
+    bool haveG = false;             ///< whether constant/g was read
+    bool wcsph = false;             ///< the solver is WCSPH: hydrostatic density from Tait
+    double soundSpeed = 0;          ///< c0, m/s; 0: 10 sqrt(2 |g| H) per region
+    std::string file;               ///< the dictionary, for messages
     std::vector<std::string> notes; ///< defaults taken for absent case files (printed)
 };
 

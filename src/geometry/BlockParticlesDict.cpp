@@ -68,11 +68,8 @@ Vec3 readPoint(const Dictionary& d, const std::string& key, int dim)
     const auto t = tokens(d.valueText(key));
     std::size_t i = 0;
     std::vector<double> v;
-    const bool ok = readTuple(t, i, v) && i == t.size() &&
-                    (v.size() == 3 || (dim == 2 && v.size() == 2));
-    if (!ok)
-        d.error(key, "'" + key + "' must be a point " +
-                         std::string(dim == 2 ? "(x y) or (x y z)" : "(x y z)"));
+    const bool ok = readTuple(t, i, v) && i == t.size() && (v.size() == 3 || (dim == 2 && v.size() == 2));
+    if (!ok) d.error(key, "'" + key + "' must be a point " + std::string(dim == 2 ? "(x y) or (x y z)" : "(x y z)"));
     return {v[0], v[1], v.size() == 3 ? v[2] : 0.0};
 }
 
@@ -105,16 +102,14 @@ std::vector<PolygonShape::Point2> readVertices(const Dictionary& d, int dim)
     return out;
 }
 
-Region readRegion(const Dictionary& regions, const std::string& name, const BlockSpec& s,
-                  const fs::path& caseDir)
+Region readRegion(const Dictionary& regions, const std::string& name, const BlockSpec& s, const fs::path& caseDir)
 {
     const Dictionary& d = regions.subDict(name);
     Region r;
     r.name = name;
     r.line = regions.lineOf(name);
     const std::string where = "region '" + name + "': ";
-    const std::string type =
-        d.getWord("type", {"box", "polygon", "cylinder", "sphere", "stl"});
+    const std::string type = d.getWord("type", {"box", "polygon", "cylinder", "sphere", "stl"});
     const std::string role = d.getWord("role", {"fluid", "boundary"});
     r.role = role == "fluid" ? RegionRole::fluid : RegionRole::boundary;
 
@@ -122,8 +117,7 @@ Region readRegion(const Dictionary& regions, const std::string& name, const Bloc
     if (r.role == RegionRole::fluid) {
         known.insert(known.end(), {"U", "initialPressure"});
         if (d.found("U")) r.U = readPoint(d, "U", s.dimension);
-        r.hydrostatic =
-            d.getWordOrDefault("initialPressure", {"zero", "hydrostatic"}, "zero") == "hydrostatic";
+        r.hydrostatic = d.getWordOrDefault("initialPressure", {"zero", "hydrostatic"}, "zero") == "hydrostatic";
         if (r.hydrostatic && !s.haveG)
             d.error("initialPressure", where + "initialPressure hydrostatic needs gravity from "
                                                "constant/g, which was not found");
@@ -131,22 +125,20 @@ Region readRegion(const Dictionary& regions, const std::string& name, const Bloc
         known.insert(known.end(), {"layers", "solid"});
         r.layers = d.getOrDefault<int>("layers", 4);
         if (r.layers < 1) d.error("layers", where + "layers must be at least 1");
-        r.solid = d.getWordOrDefault("solid", {"inside", "outside"}, "inside") == "inside"
-                      ? SolidSide::inside
-                      : SolidSide::outside;
+        r.solid = d.getWordOrDefault("solid", {"inside", "outside"}, "inside") == "inside" ? SolidSide::inside
+                                                                                           : SolidSide::outside;
         if (type == "box") {
             known.push_back("faces");
             if (d.found("faces")) {
-                static const std::vector<std::string> faceNames{"xmin", "xmax", "ymin",
-                                                                "ymax", "zmin", "zmax"};
+                static const std::vector<std::string> faceNames{"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"};
                 r.faces.fill(false);
                 for (const auto& f : d.get<std::vector<std::string>>("faces")) {
                     int k = 0;
                     while (k < 6 && faceNames[k] != f) ++k;
                     if (k == 6 || (s.dimension == 2 && k >= 4))
-                        d.error("faces", where + "unknown face '" + f + "'; expected " +
-                                             (s.dimension == 2 ? "xmin xmax ymin ymax"
-                                                               : "xmin xmax ymin ymax zmin zmax"));
+                        d.error("faces",
+                                where + "unknown face '" + f + "'; expected " +
+                                    (s.dimension == 2 ? "xmin xmax ymin ymax" : "xmin xmax ymin ymax zmin zmax"));
                     r.faces[k] = true;
                 }
                 if (std::none_of(r.faces.begin(), r.faces.end(), [](bool b) { return b; }))
@@ -159,19 +151,19 @@ Region readRegion(const Dictionary& regions, const std::string& name, const Bloc
         if (type == "box") {
             known.insert(known.end(), {"min", "max"});
             d.checkKeywords(known);
-            r.shape = std::make_shared<BoxShape>(readPoint(d, "min", s.dimension),
-                                                 readPoint(d, "max", s.dimension), s.dimension);
+            r.shape = std::make_shared<BoxShape>(readPoint(d, "min", s.dimension), readPoint(d, "max", s.dimension),
+                                                 s.dimension);
         } else if (type == "sphere") {
             known.insert(known.end(), {"centre", "radius"});
             d.checkKeywords(known);
-            r.shape = std::make_shared<SphereShape>(readPoint(d, "centre", s.dimension),
-                                                    readPositive(d, "radius"), s.dimension);
+            r.shape = std::make_shared<SphereShape>(readPoint(d, "centre", s.dimension), readPositive(d, "radius"),
+                                                    s.dimension);
         } else if (type == "cylinder") {
             known.insert(known.end(), {"point1", "point2", "radius"});
             d.checkKeywords(known);
             r.shape = std::make_shared<CylinderShape>(readPoint(d, "point1", s.dimension),
-                                                      readPoint(d, "point2", s.dimension),
-                                                      readPositive(d, "radius"), s.dimension);
+                                                      readPoint(d, "point2", s.dimension), readPositive(d, "radius"),
+                                                      s.dimension);
         } else if (type == "polygon") {
             known.insert(known.end(), {"vertices", "axis", "extent"});
             d.checkKeywords(known);
@@ -182,8 +174,7 @@ Region readRegion(const Dictionary& regions, const std::string& name, const Bloc
                 const std::string a = d.getWord("axis", {"x", "y", "z"});
                 axis = a == "x" ? 0 : (a == "y" ? 1 : 2);
                 const auto e = d.get<std::vector<double>>("extent");
-                if (e.size() != 2 || !(e[1] > e[0]))
-                    d.error("extent", where + "'extent' must be (lo hi) with hi > lo");
+                if (e.size() != 2 || !(e[1] > e[0])) d.error("extent", where + "'extent' must be (lo hi) with hi > lo");
                 lo = e[0];
                 hi = e[1];
             }
@@ -282,8 +273,7 @@ BlockSpec readBlockSpec(const std::string& caseDirName, const std::string& dictF
             if (e.message().rfind(where, 0) == 0) throw;
             std::string hint;
             const std::string w = e.what(), head = InputError(e.file(), e.line(), e.message()).what();
-            if (w.size() > head.size() + 2 && w.compare(0, head.size(), head) == 0)
-                hint = w.substr(head.size() + 2);
+            if (w.size() > head.size() + 2 && w.compare(0, head.size(), head) == 0) hint = w.substr(head.size() + 2);
             throw InputError(e.file(), e.line(), where + e.message(), hint);
         }
     }

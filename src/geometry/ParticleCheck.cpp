@@ -13,9 +13,8 @@ namespace pcisph {
 namespace {
 bool finite(const ParticleSet& ps, std::size_t i)
 {
-    return std::isfinite(ps.x[i]) && std::isfinite(ps.y[i]) && std::isfinite(ps.z[i]) &&
-           std::isfinite(ps.ux[i]) && std::isfinite(ps.uy[i]) && std::isfinite(ps.uz[i]) &&
-           std::isfinite(ps.p[i]) && std::isfinite(ps.rho[i]);
+    return std::isfinite(ps.x[i]) && std::isfinite(ps.y[i]) && std::isfinite(ps.z[i]) && std::isfinite(ps.ux[i]) &&
+           std::isfinite(ps.uy[i]) && std::isfinite(ps.uz[i]) && std::isfinite(ps.p[i]) && std::isfinite(ps.rho[i]);
 }
 } // namespace
 
@@ -109,12 +108,11 @@ void printHistogram(std::ostream& os, const char* what, const std::map<int, std:
     std::size_t maxCount = 0, total = 0;
     double sum = 0;
     for (const auto& [k, c] : h) maxCount = std::max(maxCount, c), total += c, sum += double(k) * double(c);
-    os << "    min " << h.begin()->first << ", mean " << sum / double(total) << ", max "
-       << h.rbegin()->first << "\n";
+    os << "    min " << h.begin()->first << ", mean " << sum / double(total) << ", max " << h.rbegin()->first << "\n";
     for (const auto& [k, c] : h) {
         const int bar = int(std::lround(40.0 * double(c) / double(maxCount)));
-        os << "    " << std::setw(4) << k << " " << std::setw(10) << c << " "
-           << std::string(std::max(bar, 1), '#') << "\n";
+        os << "    " << std::setw(4) << k << " " << std::setw(10) << c << " " << std::string(std::max(bar, 1), '#')
+           << "\n";
     }
 }
 } // namespace
@@ -125,16 +123,14 @@ void printCheckReport(std::ostream& os, const ParticleSet& ps, const CheckReport
     os << "Particles: " << ps.size() << " (fluid " << r.fluid << ", boundary " << r.boundary;
     if (r.other) os << ", other types " << r.other;
     os << ")\n";
-    os << "dp " << ps.dp << " m, h " << ps.h << " m, dimension " << ps.dimension << ", time "
-       << ps.time << " s\n";
+    os << "dp " << ps.dp << " m, h " << ps.h << " m, dimension " << ps.dimension << ", time " << ps.time << " s\n";
     if (!r.dpValid) {
         os << "***Error: dp and h in the file's field data must be positive\n";
         ++failed;
     }
     if (ps.size() > r.nonFiniteCount) os << "Bounding box " << r.bounds.min << " " << r.bounds.max << "\n";
     if (r.minDistance >= 0) {
-        os << "Minimum particle distance " << r.minDistance << " m (" << r.minDistance / ps.dp
-           << " dp) between ";
+        os << "Minimum particle distance " << r.minDistance << " m (" << r.minDistance / ps.dp << " dp) between ";
         printParticle(os, ps, r.minPair.first);
         os << " and ";
         printParticle(os, ps, r.minPair.second);
@@ -142,8 +138,7 @@ void printCheckReport(std::ostream& os, const ParticleSet& ps, const CheckReport
     }
     if (r.overlapCount) {
         ++failed;
-        os << "***Error: " << r.overlapCount << " particle pairs closer than dp/2 = " << 0.5 * ps.dp
-           << " m:\n";
+        os << "***Error: " << r.overlapCount << " particle pairs closer than dp/2 = " << 0.5 * ps.dp << " m:\n";
         for (const auto& [i, j] : r.overlaps) {
             os << "    ";
             printParticle(os, ps, i);
@@ -158,8 +153,8 @@ void printCheckReport(std::ostream& os, const ParticleSet& ps, const CheckReport
         for (auto i : r.nonFinite) {
             os << "    ";
             printParticle(os, ps, i);
-            os << " U (" << ps.ux[i] << ' ' << ps.uy[i] << ' ' << ps.uz[i] << ") p " << ps.p[i]
-               << " rho " << ps.rho[i] << "\n";
+            os << " U (" << ps.ux[i] << ' ' << ps.uy[i] << ' ' << ps.uz[i] << ") p " << ps.p[i] << " rho " << ps.rho[i]
+               << "\n";
         }
     }
     if (r.outOfDomainCount) {
@@ -176,8 +171,7 @@ void printCheckReport(std::ostream& os, const ParticleSet& ps, const CheckReport
     if (r.dtEstimate > 0)
         os << "Fluid height along g H = " << r.fluidHeight << " m; CFL time step estimate "
            << "0.4 h / sqrt(2 |g| H) = " << r.dtEstimate << " s\n";
-    else
-        os << "CFL time step estimate: no fluid height along g\n";
+    else os << "CFL time step estimate: no fluid height along g\n";
     if (failed) os << "\nFailed " << failed << " check(s)\n";
     else os << "\nParticles OK.\n";
 }

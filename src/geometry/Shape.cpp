@@ -13,8 +13,7 @@ namespace {
 constexpr double pi = 3.14159265358979323846;
 }
 
-double extrusionDistance(double d2, double t, double lo, double hi, bool& useSectionPoint,
-                         double& closestT)
+double extrusionDistance(double d2, double t, double lo, double hi, bool& useSectionPoint, double& closestT)
 {
     const double d1 = std::max(lo - t, t - hi);
     if (d2 > 0) {
@@ -43,8 +42,7 @@ BoxShape::BoxShape(Vec3 min, Vec3 max, int dimension) : Shape(dimension), min_(m
 {
     if (dimension == 2) min_.z = max_.z = 0;
     for (int a = 0; a < dimension; ++a)
-        if (!(max_[a] > min_[a]))
-            throw std::invalid_argument("box max must be above min on every axis");
+        if (!(max_[a] > min_[a])) throw std::invalid_argument("box max must be above min on every axis");
 }
 
 double BoxShape::signedDistance(const Vec3& p) const
@@ -133,8 +131,7 @@ CylinderShape::CylinderShape(Vec3 point1, Vec3 point2, double radius, int dimens
             return;
         }
         if (point1.z != point2.z)
-            throw std::invalid_argument(
-                "in 2D a cylinder's axis must lie in the x-y plane or run along z");
+            throw std::invalid_argument("in 2D a cylinder's axis must lie in the x-y plane or run along z");
         point1 = a;
         point2 = b;
         p1_ = a;
@@ -200,8 +197,7 @@ double CylinderShape::volume() const
 
 // ---- polygon -----------------------------------------------------------------------------
 
-PolygonShape::PolygonShape(std::vector<Point2> vertices, int dimension, int axis, double lo,
-                           double hi)
+PolygonShape::PolygonShape(std::vector<Point2> vertices, int dimension, int axis, double lo, double hi)
     : Shape(dimension), v_(std::move(vertices)), axis_(dimension == 2 ? 2 : axis), lo_(lo), hi_(hi)
 {
     if (axis_ < 0 || axis_ > 2) throw std::invalid_argument("polygon axis must be x, y or z");

@@ -112,8 +112,7 @@ class PolygonShape : public Shape
 public:
     using Point2 = std::array<double, 2>;
     /// Throws std::invalid_argument for fewer than 3 vertices, zero area or hi <= lo.
-    PolygonShape(std::vector<Point2> vertices, int dimension, int axis = 2, double lo = 0,
-                 double hi = 0);
+    PolygonShape(std::vector<Point2> vertices, int dimension, int axis = 2, double lo = 0, double hi = 0);
     double signedDistance(const Vec3& p) const override;
     Vec3 closestPoint(const Vec3& p) const override;
     Bounds bounds() const override;
@@ -161,7 +160,6 @@ private:
 /// coordinate t. Sets `useSectionPoint` when the closest surface point has the section's
 /// closest point as its cross-section coordinates (else the point's own), and `closestT`
 /// to the closest point's axial coordinate.
-double extrusionDistance(double d2, double t, double lo, double hi, bool& useSectionPoint,
-                         double& closestT);
+double extrusionDistance(double d2, double t, double lo, double hi, bool& useSectionPoint, double& closestT);
 
 } // namespace pcisph

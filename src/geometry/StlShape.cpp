@@ -26,8 +26,7 @@ struct StlShape::Impl
 
 StlShape::StlShape(const std::string& file) : Shape(3), impl_(std::make_unique<Impl>())
 {
-    if (!std::filesystem::is_regular_file(file))
-        throw std::invalid_argument("cannot read STL file '" + file + "'");
+    if (!std::filesystem::is_regular_file(file)) throw std::invalid_argument("cannot read STL file '" + file + "'");
     vtkNew<vtkSTLReader> reader;
     reader->SetFileName(file.c_str());
     reader->Update();
@@ -40,8 +39,7 @@ StlShape::StlShape(const std::string& file) : Shape(3), impl_(std::make_unique<I
     triangles->SetInputConnection(clean->GetOutputPort());
     triangles->Update();
     vtkPolyData* tri = triangles->GetOutput();
-    if (tri->GetNumberOfCells() == 0)
-        throw std::invalid_argument("STL file '" + file + "' holds no triangles");
+    if (tri->GetNumberOfCells() == 0) throw std::invalid_argument("STL file '" + file + "' holds no triangles");
 
     // A closed surface has no boundary edges (used by one triangle) and no non-manifold
     // edges (used by more than two).
@@ -54,8 +52,7 @@ StlShape::StlShape(const std::string& file) : Shape(3), impl_(std::make_unique<I
     edges->Update();
     const vtkIdType open = edges->GetOutput()->GetNumberOfCells();
     if (open > 0)
-        throw std::invalid_argument("STL surface '" + file + "' is not closed: " +
-                                    std::to_string(open) +
+        throw std::invalid_argument("STL surface '" + file + "' is not closed: " + std::to_string(open) +
                                     " open or non-manifold edges (every edge must belong to "
                                     "exactly two triangles)");
 

@@ -63,8 +63,7 @@ protected:
             // Raw deflate (negative window bits): the header and trailer are written once.
             if (deflateInit2(&z, GetCompressionLevel(), Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) return;
             const std::size_t dictionary = std::min<std::size_t>(offset, 32768);
-            if (dictionary > 0 && deflateSetDictionary(&z, in + offset - dictionary, uInt(dictionary)) != Z_OK)
-            {
+            if (dictionary > 0 && deflateSetDictionary(&z, in + offset - dictionary, uInt(dictionary)) != Z_OK) {
                 deflateEnd(&z);
                 return;
             }
@@ -81,14 +80,10 @@ protected:
         };
         std::vector<std::thread> helpers;
         std::size_t onThisThread = chunks.size(); // from this chunk on, when a thread cannot start
-        for (std::size_t k = 1; k < chunks.size() && onThisThread == chunks.size(); ++k)
-        {
-            try
-            {
+        for (std::size_t k = 1; k < chunks.size() && onThisThread == chunks.size(); ++k) {
+            try {
                 helpers.emplace_back(deflateChunk, k);
-            }
-            catch (const std::system_error&)
-            {
+            } catch (const std::system_error&) {
                 onThisThread = k;
             }
         }
@@ -101,8 +96,7 @@ protected:
         put(0x78); // deflate, 32 kB window
         put(0x01); // no preset dictionary; (0x78 * 256 + 0x01) % 31 == 0
         uLong adler = 1L;
-        for (std::size_t k = 0; k < parts.size(); ++k)
-        {
+        for (std::size_t k = 0; k < parts.size(); ++k) {
             if (!parts[k].ok || n + parts[k].bytes.size() + 4 > space) return 0; // VTK reports it
             std::memcpy(out + n, parts[k].bytes.data(), parts[k].bytes.size());
             n += parts[k].bytes.size();

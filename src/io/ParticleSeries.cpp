@@ -63,8 +63,8 @@ public:
         enum Kind { null, boolean, number, string, array, object } kind = null;
         double num = 0;
         std::string str;
-        std::vector<Value> items;                               // array
-        std::vector<std::pair<std::string, Value>> members;    // object
+        std::vector<Value> items;                           // array
+        std::vector<std::pair<std::string, Value>> members; // object
         int line = 0;
 
         const Value* member(const std::string& key) const
@@ -104,7 +104,8 @@ private:
     }
     void expect(char c)
     {
-        if (peek() != c) error(std::string("expected '") + c + "' but found '" + shown(std::string_view(&text_[pos_], 1)) + "'");
+        if (peek() != c)
+            error(std::string("expected '") + c + "' but found '" + shown(std::string_view(&text_[pos_], 1)) + "'");
         ++pos_;
     }
 
@@ -120,13 +121,19 @@ private:
         if (c == '{') {
             v.kind = Value::object;
             ++pos_;
-            if (peek() == '}') { ++pos_; return v; }
+            if (peek() == '}') {
+                ++pos_;
+                return v;
+            }
             for (;;) {
                 if (peek() != '"') error("expected a quoted key in a JSON object");
                 std::string key = stringLiteral();
                 expect(':');
                 v.members.emplace_back(std::move(key), value(depth + 1));
-                if (peek() == ',') { ++pos_; continue; }
+                if (peek() == ',') {
+                    ++pos_;
+                    continue;
+                }
                 expect('}');
                 return v;
             }
@@ -134,10 +141,16 @@ private:
         if (c == '[') {
             v.kind = Value::array;
             ++pos_;
-            if (peek() == ']') { ++pos_; return v; }
+            if (peek() == ']') {
+                ++pos_;
+                return v;
+            }
             for (;;) {
                 v.items.push_back(value(depth + 1));
-                if (peek() == ',') { ++pos_; continue; }
+                if (peek() == ',') {
+                    ++pos_;
+                    continue;
+                }
                 expect(']');
                 return v;
             }
@@ -196,8 +209,14 @@ private:
                     pos_ += 4;
                     // UTF-8 of a BMP code point (file names are ASCII in practice).
                     if (code < 0x80) s += char(code);
-                    else if (code < 0x800) { s += char(0xC0 | (code >> 6)); s += char(0x80 | (code & 0x3F)); }
-                    else { s += char(0xE0 | (code >> 12)); s += char(0x80 | ((code >> 6) & 0x3F)); s += char(0x80 | (code & 0x3F)); }
+                    else if (code < 0x800) {
+                        s += char(0xC0 | (code >> 6));
+                        s += char(0x80 | (code & 0x3F));
+                    } else {
+                        s += char(0xE0 | (code >> 12));
+                        s += char(0x80 | ((code >> 6) & 0x3F));
+                        s += char(0x80 | (code & 0x3F));
+                    }
                     break;
                 }
                 default: s += e;
@@ -216,10 +235,7 @@ private:
     int line_ = 1;
 };
 
-bool sameTime(double a, double b)
-{
-    return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
-}
+bool sameTime(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
 
 } // namespace
 
@@ -244,8 +260,7 @@ ParticleSeries ParticleSeries::read(const fs::path& caseDir)
     for (const auto& f : files->items) {
         const auto* name = f.kind == JsonReader::Value::object ? f.member("name") : nullptr;
         const auto* time = f.kind == JsonReader::Value::object ? f.member("time") : nullptr;
-        if (!name || name->kind != JsonReader::Value::string || !time ||
-            time->kind != JsonReader::Value::number)
+        if (!name || name->kind != JsonReader::Value::string || !time || time->kind != JsonReader::Value::number)
             json.error("expected {\"name\": \"<time>/particles.vtu\", \"time\": <number>}", f.line);
         series.entries_.push_back({name->str, time->num});
     }
@@ -275,8 +290,7 @@ void ParticleSeries::dropAfter(double time)
 void ParticleSeries::remove(const std::string& timeName)
 {
     const std::string name = timeName + "/particles.vtu";
-    entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
-                                  [&](const Entry& e) { return e.name == name; }),
+    entries_.erase(std::remove_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.name == name; }),
                    entries_.end());
 }
 

@@ -4,8 +4,8 @@
 
 #include <cerrno>
 #include <cstdint>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -41,8 +41,7 @@ template <class Array> vtkSmartPointer<Array> wrap(const char* name, const void*
     a->SetName(name);
     a->SetNumberOfComponents(components);
     // save=1: VTK must not free the particle set's memory; the array only lives during Write().
-    a->SetArray(const_cast<typename Array::ValueType*>(
-                    static_cast<const typename Array::ValueType*>(data)),
+    a->SetArray(const_cast<typename Array::ValueType*>(static_cast<const typename Array::ValueType*>(data)),
                 n * components, 1);
     return a;
 }
@@ -74,12 +73,11 @@ void replaceAll(std::string& s, const std::string& from, const std::string& to)
 
 } // namespace
 
-void writeParticles(const fs::path& file, const ParticleSet& particles, int compressionThreads,
-                    const fs::path& shownAs)
+void writeParticles(const fs::path& file, const ParticleSet& particles, int compressionThreads, const fs::path& shownAs)
 {
     const vtkIdType n = vtkIdType(particles.size());
-    for (auto* v : {&particles.y, &particles.z, &particles.ux, &particles.uy, &particles.uz,
-                    &particles.p, &particles.rho})
+    for (auto* v :
+         {&particles.y, &particles.z, &particles.ux, &particles.uy, &particles.uz, &particles.p, &particles.rho})
         if (vtkIdType(v->size()) != n)
             throw std::logic_error("writeParticles: arrays of unequal length for " + file.string());
     if (vtkIdType(particles.type.size()) != n || vtkIdType(particles.id.size()) != n)
@@ -133,10 +131,8 @@ void writeParticles(const fs::path& file, const ParticleSet& particles, int comp
         cells->SetData(offsets, connectivity);
     };
     const bool small = n < vtkIdType(std::numeric_limits<std::int32_t>::max());
-    if (small)
-        fillCells(vtkSmartPointer<vtkTypeInt32Array>::New(), vtkSmartPointer<vtkTypeInt32Array>::New());
-    else
-        fillCells(vtkSmartPointer<vtkIdTypeArray>::New(), vtkSmartPointer<vtkIdTypeArray>::New());
+    if (small) fillCells(vtkSmartPointer<vtkTypeInt32Array>::New(), vtkSmartPointer<vtkTypeInt32Array>::New());
+    else fillCells(vtkSmartPointer<vtkIdTypeArray>::New(), vtkSmartPointer<vtkIdTypeArray>::New());
     grid->SetCells(VTK_VERTEX, cells);
 
     vtkPointData* pd = grid->GetPointData();

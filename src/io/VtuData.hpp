@@ -17,9 +17,9 @@ enum class ValueType { int8, uint8, int16, uint16, int32, uint32, int64, uint64,
 inline ValueType valueType(const std::string& s)
 {
     static const std::pair<const char*, ValueType> names[] = {
-        {"Int8", ValueType::int8},       {"UInt8", ValueType::uint8},     {"Int16", ValueType::int16},
-        {"UInt16", ValueType::uint16},   {"Int32", ValueType::int32},     {"UInt32", ValueType::uint32},
-        {"Int64", ValueType::int64},     {"UInt64", ValueType::uint64},   {"Float32", ValueType::float32},
+        {"Int8", ValueType::int8},      {"UInt8", ValueType::uint8},   {"Int16", ValueType::int16},
+        {"UInt16", ValueType::uint16},  {"Int32", ValueType::int32},   {"UInt32", ValueType::uint32},
+        {"Int64", ValueType::int64},    {"UInt64", ValueType::uint64}, {"Float32", ValueType::float32},
         {"Float64", ValueType::float64}};
     for (const auto& [name, t] : names)
         if (s == name) return t;
@@ -29,15 +29,24 @@ inline ValueType valueType(const std::string& s)
 inline std::size_t sizeOf(ValueType t)
 {
     switch (t) {
-    case ValueType::int8: case ValueType::uint8: return 1;
-    case ValueType::int16: case ValueType::uint16: return 2;
-    case ValueType::int32: case ValueType::uint32: case ValueType::float32: return 4;
-    case ValueType::int64: case ValueType::uint64: case ValueType::float64: return 8;
+    case ValueType::int8:
+    case ValueType::uint8: return 1;
+    case ValueType::int16:
+    case ValueType::uint16: return 2;
+    case ValueType::int32:
+    case ValueType::uint32:
+    case ValueType::float32: return 4;
+    case ValueType::int64:
+    case ValueType::uint64:
+    case ValueType::float64: return 8;
     default: return 0;
     }
 }
 
-inline bool isInteger(ValueType t) { return t != ValueType::float32 && t != ValueType::float64 && t != ValueType::unknown; }
+inline bool isInteger(ValueType t)
+{
+    return t != ValueType::float32 && t != ValueType::float64 && t != ValueType::unknown;
+}
 
 /// Value i of little-endian bytes of type t, as a double / as an integer.
 template <class T> inline T load(const unsigned char* p)
@@ -78,7 +87,7 @@ inline std::int64_t integerAt(ValueType t, const unsigned char* b, std::size_t i
     case ValueType::uint64: {
         const auto v = load<std::uint64_t>(b + 8 * i);
         return v > std::uint64_t(std::numeric_limits<std::int64_t>::max()) ? std::numeric_limits<std::int64_t>::max()
-                                                                            : std::int64_t(v);
+                                                                           : std::int64_t(v);
     }
     default: return 0;
     }
@@ -125,10 +134,18 @@ private:
             while (p_ < end_ && (*p_ == ' ' || *p_ == '\n' || *p_ == '\r' || *p_ == '\t')) ++p_;
             if (p_ == end_) return false;
             const char c = *p_++;
-            if (c == '=' && k >= 2) { v[k] = 0; ++pad; continue; }
-            if (pad || (v[k] = value(c)) < 0) { bad_ = true; return false; }
+            if (c == '=' && k >= 2) {
+                v[k] = 0;
+                ++pad;
+                continue;
+            }
+            if (pad || (v[k] = value(c)) < 0) {
+                bad_ = true;
+                return false;
+            }
         }
-        const std::uint32_t w = std::uint32_t(v[0]) << 18 | std::uint32_t(v[1]) << 12 | std::uint32_t(v[2]) << 6 | std::uint32_t(v[3]);
+        const std::uint32_t w = std::uint32_t(v[0]) << 18 | std::uint32_t(v[1]) << 12 | std::uint32_t(v[2]) << 6 |
+                                std::uint32_t(v[3]);
         buf_[0] = (unsigned char)(w >> 16);
         buf_[1] = (unsigned char)(w >> 8);
         buf_[2] = (unsigned char)w;
@@ -147,7 +164,10 @@ private:
 class DataSource
 {
 public:
-    DataSource(const unsigned char* begin, const unsigned char* end) : raw_(true), p_(begin), end_(end), b64_(nullptr, nullptr) {}
+    DataSource(const unsigned char* begin, const unsigned char* end)
+        : raw_(true), p_(begin), end_(end), b64_(nullptr, nullptr)
+    {
+    }
     DataSource(const char* begin, const char* end) : raw_(false), b64_(begin, end) {}
 
     std::uint64_t bound() const { return raw_ ? std::uint64_t(end_ - p_) : b64_.bound(); }
@@ -178,7 +198,7 @@ struct ArrayData
 {
     ValueType type = ValueType::unknown;
     std::size_t count = 0;
-    unsigned char* ptr = nullptr;             // the caller's memory, or own's
+    unsigned char* ptr = nullptr; // the caller's memory, or own's
     std::unique_ptr<unsigned char[]> own;
     const unsigned char* data() const { return ptr; }
     /// Memory for the values, once their size is checked: the caller's, or new (untouched,

@@ -80,7 +80,6 @@ void checkVtuShape(const fs::path& file)
 // (base64, inline) and appended (raw or base64) arrays, UInt32/UInt64 headers, no compressor
 // or vtkZLibDataCompressor, little-endian.
 
-
 class VtuReader
 {
 public:
@@ -152,7 +151,8 @@ ArrayData VtuReader::decode(const XmlElement& e, const std::string& where, Value
     }
     if (f == "appended") {
         if (!appended_) dataError(where, "format=\"appended\" but the file has no <AppendedData>");
-        const std::uint64_t offset = countAttribute(file_, e, "offset", where, std::numeric_limits<std::uint64_t>::max() / 2);
+        const std::uint64_t offset = countAttribute(file_, e, "offset", where,
+                                                    std::numeric_limits<std::uint64_t>::max() / 2);
         if (offset >= appendedEnd_ - appendedBegin_)
             dataError(where, "offset " + std::to_string(offset) + " is past the end of the appended data (" +
                                  std::to_string(appendedEnd_ - appendedBegin_) + " bytes)");
@@ -274,8 +274,9 @@ void VtuReader::decodeBinary(DataSource& src, const std::string& where, ArrayDat
         dataError(where, "the last block (" + std::to_string(last) + " bytes) is larger than the block size (" +
                              std::to_string(blockSize) + ")");
     if (last > expected || (expected - last) % blockSize != 0 || (expected - last) / blockSize != blocks - 1)
-        dataError(where, "the block header gives " + std::to_string(blocks) + " blocks of " + std::to_string(blockSize) +
-                             " bytes, the last of " + std::to_string(last) + ", expected " + expectedText);
+        dataError(where, "the block header gives " + std::to_string(blocks) + " blocks of " +
+                             std::to_string(blockSize) + " bytes, the last of " + std::to_string(last) + ", expected " +
+                             expectedText);
     std::uint64_t total = 0;
     for (std::size_t b = 0; b < compressed.size(); ++b) {
         const std::uint64_t size = b + 1 == compressed.size() ? last : blockSize;
@@ -293,16 +294,16 @@ void VtuReader::decodeBinary(DataSource& src, const std::string& where, ArrayDat
         const std::uint64_t size = b + 1 == compressed.size() ? last : blockSize;
         const unsigned char* p = src.take(std::size_t(compressed[b]), scratch);
         if (!p) dataError(where, "compressed block " + std::to_string(b) + " runs past the end of the data");
-        const std::size_t got = inflater_->Uncompress(p, std::size_t(compressed[b]),
-                                                      dst + std::size_t(b * blockSize), std::size_t(size));
+        const std::size_t got = inflater_->Uncompress(p, std::size_t(compressed[b]), dst + std::size_t(b * blockSize),
+                                                      std::size_t(size));
         if (got != size)
             dataError(where, "compressed block " + std::to_string(b) + " does not inflate to its " +
                                  std::to_string(size) + " bytes (corrupted zlib data)");
     }
 }
 
-ArrayData VtuReader::pointArray(const XmlElement* pointData, const char* name, ValueType type,
-                                const char* typeName, int components, void* into) const
+ArrayData VtuReader::pointArray(const XmlElement* pointData, const char* name, ValueType type, const char* typeName,
+                                int components, void* into) const
 {
     const std::string where = std::string("point-data array '") + name + "'";
     const XmlElement* a = array(pointData, name, "point-data");
@@ -331,8 +332,7 @@ double VtuReader::fieldValue(const XmlElement* fieldData, const char* name) cons
     const std::uint64_t one = 1;
     const std::uint64_t tuples = countAttribute(file_, *a, "NumberOfTuples", where, std::uint64_t(1) << 40, &one);
     const std::uint64_t comps = countAttribute(file_, *a, "NumberOfComponents", where, 1024, &one);
-    if (tuples * comps != 1)
-        error(where + " has " + std::to_string(tuples * comps) + " values, expected one");
+    if (tuples * comps != 1) error(where + " has " + std::to_string(tuples * comps) + " values, expected one");
     const ArrayData d = decode(*a, where, type, 1);
     const double v = doubleAt(type, d.data(), 0);
     if (!std::isfinite(v)) error(where + " is not a finite number");
@@ -424,7 +424,8 @@ ParticleSet VtuReader::read()
     // Points: Float32 x 3.
     ArrayData xyz;
     if (n > 0 || pointsElement) {
-        const auto arrays = pointsElement ? pointsElement->childrenNamed("DataArray") : std::vector<const XmlElement*>{};
+        const auto arrays = pointsElement ? pointsElement->childrenNamed("DataArray")
+                                          : std::vector<const XmlElement*>{};
         if (arrays.size() != 1) error("no Points (expected Float32 x 3 positions)");
         const std::string* t = arrays[0]->attribute("type");
         if (!t || valueType(*t) != ValueType::float32)
@@ -447,7 +448,8 @@ ParticleSet VtuReader::read()
                 error(std::string("cell array '") + name + "' is " + (t ? shown(*t) : std::string("untyped")) +
                       ", expected an integer type (Int32, Int64, UInt8)");
             const std::uint64_t one = 1;
-            if (countAttribute(file_, *a, "NumberOfComponents", std::string("cell array '") + name + "'", 1024, &one) != 1)
+            if (countAttribute(file_, *a, "NumberOfComponents", std::string("cell array '") + name + "'", 1024, &one) !=
+                1)
                 error(std::string("cell array '") + name + "' has several components, expected 1");
             return a;
         };
@@ -457,8 +459,9 @@ ParticleSet VtuReader::read()
         const ArrayData o = decode(*offsets, "cell array 'offsets'", valueType(*offsets->attribute("type")), n);
         for (std::size_t i = 0; i < n; ++i)
             if (integerAt(o.type, o.data(), i) != std::int64_t(i + 1))
-                error("cell " + std::to_string(i) + " ends at offset " + std::to_string(integerAt(o.type, o.data(), i)) +
-                      ", expected " + std::to_string(i + 1) + " (one vertex per particle)");
+                error("cell " + std::to_string(i) + " ends at offset " +
+                      std::to_string(integerAt(o.type, o.data(), i)) + ", expected " + std::to_string(i + 1) +
+                      " (one vertex per particle)");
         const ArrayData t = decode(*types, "cell array 'types'", valueType(*types->attribute("type")), n);
         for (std::size_t i = 0; i < n; ++i)
             if (integerAt(t.type, t.data(), i) != VTK_VERTEX)

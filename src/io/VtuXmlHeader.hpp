@@ -85,8 +85,14 @@ public:
                 pos_ = stop;
                 continue;
             }
-            if (startsWith("<!--")) { skipPast("-->", "an unterminated comment"); continue; }
-            if (startsWith("<?")) { skipPast("?>", "an unterminated processing instruction"); continue; }
+            if (startsWith("<!--")) {
+                skipPast("-->", "an unterminated comment");
+                continue;
+            }
+            if (startsWith("<?")) {
+                skipPast("?>", "an unterminated processing instruction");
+                continue;
+            }
             if (startsWith("<!")) error("CDATA sections and declarations are not supported in particle files");
             if (startsWith("</")) {
                 pos_ += 2;
@@ -163,8 +169,14 @@ private:
             const std::size_t before = pos_;
             skipSpace();
             if (pos_ >= s_.size()) error("unterminated <" + e.name + "> tag");
-            if (s_[pos_] == '>') { ++pos_; return false; }
-            if (startsWith("/>")) { pos_ += 2; return true; }
+            if (s_[pos_] == '>') {
+                ++pos_;
+                return false;
+            }
+            if (startsWith("/>")) {
+                pos_ += 2;
+                return true;
+            }
             if (pos_ == before) error("expected white space between the attributes of <" + e.name + ">");
             std::string key = xmlName();
             skipSpace();
@@ -187,7 +199,10 @@ private:
         if (v.find('&') == std::string::npos) return v;
         std::string out;
         for (std::size_t i = 0; i < v.size(); ++i) {
-            if (v[i] != '&') { out += v[i]; continue; }
+            if (v[i] != '&') {
+                out += v[i];
+                continue;
+            }
             static const std::pair<const char*, char> entities[] = {
                 {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}};
             bool known = false;
@@ -209,8 +224,9 @@ private:
 };
 
 /// A non-negative integer attribute (counts, offsets); `limit` bounds it.
-inline std::uint64_t countAttribute(const fs::path& file, const XmlElement& e, const char* key, const std::string& where,
-                             std::uint64_t limit, const std::uint64_t* fallback = nullptr)
+inline std::uint64_t countAttribute(const fs::path& file, const XmlElement& e, const char* key,
+                                    const std::string& where, std::uint64_t limit,
+                                    const std::uint64_t* fallback = nullptr)
 {
     const std::string* v = e.attribute(key);
     if (!v) {
@@ -220,7 +236,10 @@ inline std::uint64_t countAttribute(const fs::path& file, const XmlElement& e, c
     std::uint64_t n = 0;
     bool ok = !v->empty() && v->size() <= 20;
     for (char c : *v) {
-        if (c < '0' || c > '9') { ok = false; break; }
+        if (c < '0' || c > '9') {
+            ok = false;
+            break;
+        }
         n = n * 10 + std::uint64_t(c - '0');
     }
     if (!ok || n > limit)

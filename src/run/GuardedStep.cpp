@@ -22,10 +22,7 @@ std::string number(double v)
     return os.str();
 }
 
-std::string plural(std::size_t n, const char* word)
-{
-    return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
-}
+std::string plural(std::size_t n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 
 /// Enough tries to halve dt from deltaT to the smallest step (1/1000) several times over:
 /// a bound, so that no combination of limits can loop for ever.
@@ -34,10 +31,9 @@ constexpr int maxTries = 64;
 } // namespace
 
 GuardedStep::GuardedStep(ParticleSolver& solver, TimeStepControl& dtControl, const SphSettings& settings,
-                         std::ostream& log, std::function<void(ParticleSet&)> writeLastGood,
-                         GuardedStepOptions options)
-    : solver_(solver), dtControl_(dtControl), settings_(settings), log_(log),
-      writeLastGood_(std::move(writeLastGood)), options_(options), fluidAtStart_(solver.fluidCount())
+                         std::ostream& log, std::function<void(ParticleSet&)> writeLastGood, GuardedStepOptions options)
+    : solver_(solver), dtControl_(dtControl), settings_(settings), log_(log), writeLastGood_(std::move(writeLastGood)),
+      options_(options), fluidAtStart_(solver.fluidCount())
 {
 }
 
@@ -51,8 +47,9 @@ void GuardedStep::checkStart(const ParticleSet& initial)
     const int latticeWidth = initialListWidth(latticePrototype(kernel, settings_.dimension, settings_.dp));
     if (inspect->neighbourListWidth() <= latticeWidth) return;
     log_ << "Neighbours: the list grew at the start from room for " << latticeWidth - 1 << " to "
-         << inspect->neighbourListWidth() - 1 << " neighbours a particle; the most crowded:"
-         << describe(mostCrowded(initial, 2 * settings_.h(), 3), 3) << "\n";
+         << inspect->neighbourListWidth() - 1
+         << " neighbours a particle; the most crowded:" << describe(mostCrowded(initial, 2 * settings_.h(), 3), 3)
+         << "\n";
 }
 
 GuardedStep::Result GuardedStep::take(const TimeControl& runTime)
@@ -87,8 +84,8 @@ GuardedStep::Result GuardedStep::take(const TimeControl& runTime)
                 if (r.neighbourListGrew) nameCrowding(r);
                 return {dt, r, notes_.str()};
             }
-            notes_ << "    deltaT = " << dt << ": not converged (max density error "
-                   << percent(r.maxDensityError) << "), retrying with a smaller step\n";
+            notes_ << "    deltaT = " << dt << ": not converged (max density error " << percent(r.maxDensityError)
+                   << "), retrying with a smaller step\n";
             solver_.restoreState();
             continue;
         }
@@ -112,7 +109,7 @@ GuardedStep::Result GuardedStep::take(const TimeControl& runTime)
             solver_.download(before);
             bad = missingParticles(before, failed);
             what << " shot " << plural(bad.size(), "fluid particle") << " of " << fluidBefore
-                 << (r.removedInWalls == 0 ? " out of the domain"
+                 << (r.removedInWalls == 0                    ? " out of the domain"
                      : r.removedInWalls == r.removedParticles ? " into the walls"
                                                               : " out of the domain or into the walls")
                  << ", more than " << percent(options_.lostFluidFraction) << " (their state before the step listed)";
@@ -163,16 +160,15 @@ void GuardedStep::nameEscapes()
     };
     if (leftDomain.size() > 0)
         notes_ << "    " << plural(leftDomain.size(), "particle") << " left the domain and "
-               << (leftDomain.size() == 1 ? "was" : "were") << " removed (as they left):"
-               << describe(notes(leftDomain), options_.named) << '\n';
+               << (leftDomain.size() == 1 ? "was" : "were")
+               << " removed (as they left):" << describe(notes(leftDomain), options_.named) << '\n';
     if (inWalls.size() > 0)
         notes_ << "    " << plural(inWalls.size(), "fluid particle") << " got inside a wall and "
                << (inWalls.size() == 1 ? "was" : "were")
                << " removed: past the wall's surface layer, where no pressure pushes fluid out "
                   "and it stays compressed (density from boundary particles alone at least "
                << percent(double(inWallShare)) << " of rho0):" << describe(notes(inWalls), options_.named) << '\n';
-    if (escapesNamed_ == options_.namedEscapes)
-        notes_ << "    (later removals are counted in the step log only)\n";
+    if (escapesNamed_ == options_.namedEscapes) notes_ << "    (later removals are counted in the step log only)\n";
 }
 
 void GuardedStep::warnOfLosses()

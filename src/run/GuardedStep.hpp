@@ -40,9 +40,9 @@ class GuardedStep
 public:
     struct Result
     {
-        double dt = 0;      ///< s, the step taken
-        StepReport report;  ///< of the step taken
-        std::string notes;  ///< log lines about the step: retries, escaped particles, list growth
+        double dt = 0;     ///< s, the step taken
+        StepReport report; ///< of the step taken
+        std::string notes; ///< log lines about the step: retries, escaped particles, list growth
     };
 
     /// `writeLastGood` writes the state at the current time of the run (before the failed

@@ -26,10 +26,9 @@ std::vector<std::size_t> largest(const std::vector<double>& score, std::size_t m
     std::vector<std::size_t> order(score.size());
     std::iota(order.begin(), order.end(), std::size_t(0));
     const std::size_t k = std::min(maxCount, order.size());
-    std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(k), order.end(),
-                      [&](std::size_t a, std::size_t b) {
-                          return score[a] > score[b] || (score[a] == score[b] && a < b);
-                      });
+    std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(k), order.end(), [&](std::size_t a, std::size_t b) {
+        return score[a] > score[b] || (score[a] == score[b] && a < b);
+    });
     order.resize(k);
     return order;
 }
@@ -76,8 +75,7 @@ std::vector<ParticleNote> largestDensityErrors(const ParticleSet& ps, double rho
     std::vector<ParticleNote> out;
     for (std::size_t i : largest(error, maxCount))
         if (error[i] >= 0)
-            out.push_back(noteOf(ps, i, "density " + std::to_string(ps.rho[i]) + " kg/m3, error " +
-                                            percent(error[i])));
+            out.push_back(noteOf(ps, i, "density " + std::to_string(ps.rho[i]) + " kg/m3, error " + percent(error[i])));
     return out;
 }
 
@@ -97,8 +95,7 @@ std::vector<ParticleNote> mostCrowded(const ParticleSet& ps, double radius, std:
     std::vector<bool> usable(ps.size(), false);
     for (std::size_t i = 0; i < ps.size(); ++i) {
         const Vec3 x = ps.position(i);
-        if (!finite(x) || std::abs(x.x * inv) > 1e15 || std::abs(x.y * inv) > 1e15 ||
-            std::abs(x.z * inv) > 1e15)
+        if (!finite(x) || std::abs(x.x * inv) > 1e15 || std::abs(x.y * inv) > 1e15 || std::abs(x.z * inv) > 1e15)
             continue;
         cellOf[i] = {(long long)std::floor(x.x * inv), (long long)std::floor(x.y * inv),
                      (long long)std::floor(x.z * inv)};

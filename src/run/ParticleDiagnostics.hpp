@@ -18,8 +18,8 @@ namespace pcisph {
 struct ParticleNote
 {
     std::int64_t id = -1;
-    Vec3 position;   ///< m
-    Vec3 velocity;   ///< m/s
+    Vec3 position;    ///< m
+    Vec3 velocity;    ///< m/s
     std::string what; ///< e.g. "velocity is not finite", "density error 340%", "61 neighbours"
 };
 

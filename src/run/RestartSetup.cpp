@@ -17,15 +17,16 @@ std::string keepFirstTimeSetup(SphSettings& settings, const fs::path& caseDir, c
 {
     const bool needDomain = !settings.domainGiven;
     // c0 matters to WCSPH and to artificial viscosity only.
-    const bool needSoundSpeed = !(settings.soundSpeed > 0) &&
-                                (settings.solver == SolverMethod::WCSPH || settings.viscosity == ViscosityModel::artificial);
+    const bool needSoundSpeed = !(settings.soundSpeed > 0) && (settings.solver == SolverMethod::WCSPH ||
+                                                               settings.viscosity == ViscosityModel::artificial);
     if (!needDomain && !needSoundSpeed) return "";
     const auto times = listParticleTimes(caseDir);
     if (times.empty() || times.front().name == startTimeName) return "";
     const std::string firstName = times.front().name;
     const ParticleSet first = readParticles(caseDir / firstName / "particles.vtu");
     if (first.dimension != settings.dimension || std::abs(first.dp - settings.dp) > 1e-6 * settings.dp)
-        return "the first time " + firstName + " has another spacing or dimension: the domain and the "
+        return "the first time " + firstName +
+               " has another spacing or dimension: the domain and the "
                "speed of sound follow the start time";
     if (first.empty()) return "";
 

@@ -9,12 +9,10 @@
 
 namespace pcisph {
 
-void logSetup(std::ostream& os, const ParticleSolver& solver, const SphSettings& settings,
-              const TimeControl& runTime, std::size_t particlesRead, const std::string& backendNote,
-              const std::string& restart)
+void logSetup(std::ostream& os, const ParticleSolver& solver, const SphSettings& settings, const TimeControl& runTime,
+              std::size_t particlesRead, const std::string& backendNote, const std::string& restart)
 {
-    os << "Backend  : " << solver.backendDescription()
-       << (backendNote.empty() ? "" : " (" + backendNote + ")") << '\n'
+    os << "Backend  : " << solver.backendDescription() << (backendNote.empty() ? "" : " (" + backendNote + ")") << '\n'
        << "Solver   : " << nameOf(settings.solver) << ", kernel " << nameOf(settings.kernel) << ", h = " << settings.h()
        << " m, particle mass " << solver.particleMass() << " kg\n"
        << "Particles: " << solver.fluidCount() << " fluid, " << solver.boundaryCount() << " boundary, from "
@@ -24,17 +22,16 @@ void logSetup(std::ostream& os, const ParticleSolver& solver, const SphSettings&
     if (!restart.empty()) os << "Restart  : " << restart << '\n';
 }
 
-void logStep(std::ostream& os, const TimeControl& runTime, const SphSettings& settings,
-             const ParticleSolver& solver, const StepReport& r, const std::string& notes)
+void logStep(std::ostream& os, const TimeControl& runTime, const SphSettings& settings, const ParticleSolver& solver,
+             const StepReport& r, const std::string& notes)
 {
     os << "Time = " << runTime.timeName() << "  deltaT = " << runTime.deltaT() << "  ";
     if (settings.solver == SolverMethod::PCISPH) {
         os << "PCISPH: iterations " << r.iterations << ", max density error " << percent(r.maxDensityError);
         if (!r.converged)
-            os << " (not converged; compression at the start " << percent(r.startDensityError)
-               << "; largest error: id " << r.worstId << " at " << r.worstPosition << ")";
-    } else
-        os << "WCSPH: max density error " << percent(r.maxDensityError);
+            os << " (not converged; compression at the start " << percent(r.startDensityError) << "; largest error: id "
+               << r.worstId << " at " << r.worstPosition << ")";
+    } else os << "WCSPH: max density error " << percent(r.maxDensityError);
     os << "\n    particles " << solver.fluidCount() << " fluid, " << solver.boundaryCount() << " boundary";
     if (r.removedParticles > r.removedInWalls)
         os << ", " << r.removedParticles - r.removedInWalls << " left the domain";
@@ -47,8 +44,7 @@ void logStep(std::ostream& os, const TimeControl& runTime, const SphSettings& se
     const double clock = runTime.elapsedClockTime();
     const double done = runTime.value() - runTime.startTime();
     const double left = runTime.endTime() - runTime.value();
-    os << "    ExecutionTime = " << runTime.elapsedCpuTime() << " s  ClockTime = " << std::lround(clock)
-       << " s";
+    os << "    ExecutionTime = " << runTime.elapsedCpuTime() << " s  ClockTime = " << std::lround(clock) << " s";
     if (done > 0 && left > 0) os << "  (about " << std::lround(clock * left / done) << " s left)";
     os << "\n\n";
 }

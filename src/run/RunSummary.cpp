@@ -26,21 +26,20 @@ void RunSummary::print(std::ostream& os, const GuardedStep& guardedStep, bool pc
 {
     if (steps_ == 0) return;
     std::ostringstream summary;
-    summary << std::setprecision(4) << "Wall time: " << secondsSince(started_) << " s in all: start "
-            << startSeconds_ << " s, steps " << stepSeconds_ << " s (" << steps_ << " steps, "
-            << 1e3 * stepSeconds_ / double(steps_) << " ms each), function objects " << sampleSeconds_
-            << " s, writing " << writeSeconds_ << " s\n";
+    summary << std::setprecision(4) << "Wall time: " << secondsSince(started_) << " s in all: start " << startSeconds_
+            << " s, steps " << stepSeconds_ << " s (" << steps_ << " steps, " << 1e3 * stepSeconds_ / double(steps_)
+            << " ms each), function objects " << sampleSeconds_ << " s, writing " << writeSeconds_ << " s\n";
     const std::size_t lost = guardedStep.fluidLost(), inWalls = guardedStep.fluidInWalls();
     if (lost > 0 && inWalls == 0)
         summary << "Fluid: " << lost << " of " << guardedStep.fluidAtStart() << " particles left the domain\n";
     else if (lost > 0)
-        summary << "Fluid: " << lost << " of " << guardedStep.fluidAtStart() << " particles removed: "
-                << lost - inWalls << " left the domain, " << inWalls << " got inside walls\n";
+        summary << "Fluid: " << lost << " of " << guardedStep.fluidAtStart() << " particles removed: " << lost - inWalls
+                << " left the domain, " << inWalls << " got inside walls\n";
     if (pcisph)
         summary << "PCISPH: " << notConverged_ << " of " << steps_ << " steps did not converge"
-                << (notConverged_ > 0 ? " (the largest density error left " + percent(worstError_) +
-                                            ", at t = " + worstTime_ + ")"
-                                      : "")
+                << (notConverged_ > 0
+                        ? " (the largest density error left " + percent(worstError_) + ", at t = " + worstTime_ + ")"
+                        : "")
                 << '\n';
     os << summary.str();
 }

@@ -28,9 +28,9 @@ public:
     /// Installs the stop signals (StopSignals) and prints "Starting time loop". `started`
     /// is when the application started, for the wall-time summary. Everything passed in
     /// outlives the run.
-    SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver,
-              FunctionObjectList& functions, TimeWriter& writer, ParticleSet& particles,
-              std::chrono::steady_clock::time_point started, std::ostream& log);
+    SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver, FunctionObjectList& functions,
+              TimeWriter& writer, ParticleSet& particles, std::chrono::steady_clock::time_point started,
+              std::ostream& log);
     SolverRun(const SolverRun&) = delete;
     SolverRun& operator=(const SolverRun&) = delete;
 

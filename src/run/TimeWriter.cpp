@@ -27,10 +27,7 @@ const std::string purgingPrefix = ".pcisphFoam-purging-";
 
 std::string TimeWriter::stagingName(const std::string& timeName) { return stagingPrefix + timeName; }
 
-int TimeWriter::defaultConcurrentWrites()
-{
-    return std::clamp(int(std::thread::hardware_concurrency()) / 4, 1, 4);
-}
+int TimeWriter::defaultConcurrentWrites() { return std::clamp(int(std::thread::hardware_concurrency()) / 4, 1, 4); }
 
 TimeWriter::TimeWriter(const fs::path& caseDir, const std::string& startTimeName, double startTime,
                        int maxConcurrentWrites)
@@ -71,8 +68,7 @@ TimeWriter::TimeWriter(const fs::path& caseDir, const std::string& startTimeName
         const fs::path name(e.name);
         if (name.filename() == "particles.vtu" && fs::is_regular_file(caseDir_ / name, ec))
             kept.add(name.parent_path().string(), e.time);
-        else
-            tidied_.push_back("dropped " + e.name + " from particles.vtu.series: no such particle file");
+        else tidied_.push_back("dropped " + e.name + " from particles.vtu.series: no such particle file");
     }
     series_ = kept;
     series_.dropAfter(startTime); // a restart forgets the times it will compute again

@@ -16,16 +16,14 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string>& FunctionObject::commonKeys()
 {
-    static const std::vector<std::string> keys{"type",      "libs",     "enabled",
-                                               "writeControl", "writeInterval", "timeStart",
-                                               "timeEnd"};
+    static const std::vector<std::string> keys{"type",          "libs",      "enabled", "writeControl",
+                                               "writeInterval", "timeStart", "timeEnd"};
     return keys;
 }
 
-FunctionObject::FunctionObject(const std::string& name, const Dictionary& dict,
-                               const fs::path& caseDir, const std::string& startTimeName)
-    : name_(name),
-      enabled_(dict.getOrDefault<bool>("enabled", true)),
+FunctionObject::FunctionObject(const std::string& name, const Dictionary& dict, const fs::path& caseDir,
+                               const std::string& startTimeName)
+    : name_(name), enabled_(dict.getOrDefault<bool>("enabled", true)),
       control_(dict, std::strtod(startTimeName.c_str(), nullptr)),
       dir_(caseDir / "postProcessing" / name / startTimeName)
 {
@@ -65,10 +63,8 @@ void writeTimeValue(std::ostream& os, double t)
 void writeScalar(std::ostream& os, double v)
 {
     std::ostringstream s;
-    if (std::isnan(v))
-        s << "nan";
-    else
-        s << std::setprecision(8) << v + 0.0; // no "-0"
+    if (std::isnan(v)) s << "nan";
+    else s << std::setprecision(8) << v + 0.0; // no "-0"
     os << std::setw(15) << s.str();
 }
 
@@ -77,10 +73,8 @@ void writeVector(std::ostream& os, Vec3 v)
     os << " (";
     for (int a = 0; a < 3; ++a) {
         if (a) os << ' ';
-        if (std::isnan(v[a]))
-            os << "nan";
-        else
-            os << std::setprecision(8) << v[a] + 0.0; // no "-0"
+        if (std::isnan(v[a])) os << "nan";
+        else os << std::setprecision(8) << v[a] + 0.0; // no "-0"
     }
     os << ')';
 }

@@ -19,15 +19,14 @@ class FunctionObject
 public:
     /// Reads the keys every type shares (type, libs, enabled, writeControl, writeInterval,
     /// timeStart, timeEnd); output goes to caseDir/postProcessing/<name>/<startTimeName>/.
-    FunctionObject(const std::string& name, const Dictionary& dict,
-                   const std::filesystem::path& caseDir, const std::string& startTimeName);
+    FunctionObject(const std::string& name, const Dictionary& dict, const std::filesystem::path& caseDir,
+                   const std::string& startTimeName);
     virtual ~FunctionObject() = default;
 
     /// probes | interfaceHeight | surgeFront, reads the type's keys and checks that no key
     /// is unknown. InputError naming the file and line for an unknown type or a bad key.
     static std::unique_ptr<FunctionObject> make(const std::string& name, const Dictionary& dict,
-                                                const std::filesystem::path& caseDir,
-                                                const std::string& startTimeName,
+                                                const std::filesystem::path& caseDir, const std::string& startTimeName,
                                                 const SampleContext& context);
 
     const std::string& name() const { return name_; }

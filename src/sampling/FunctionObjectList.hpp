@@ -17,9 +17,9 @@
 
 namespace pcisph {
 
-class FunctionObject;    // one function object; defined in FunctionObject.hpp
-struct ParticleRequest;  // what a sampler asks the solver for (sph/ParticleSolver.hpp)
-class ParticleTransfer;  // a copy from the solver that completes later (sph/ParticleSolver.hpp)
+class FunctionObject;   // one function object; defined in FunctionObject.hpp
+struct ParticleRequest; // what a sampler asks the solver for (sph/ParticleSolver.hpp)
+class ParticleTransfer; // a copy from the solver that completes later (sph/ParticleSolver.hpp)
 
 class FunctionObjectList
 {
@@ -66,8 +66,7 @@ public:
     void executeInBackground(ParticleSet& particles, long timeIndex, double time, bool writeTime);
     /// The same with the particles of a copy from the solver that completes on that thread
     /// (ParticleSolver::downloadLater of request()), so that the loop does not wait for it.
-    void executeInBackground(std::unique_ptr<ParticleTransfer> transfer, long timeIndex, double time,
-                             bool writeTime);
+    void executeInBackground(std::unique_ptr<ParticleTransfer> transfer, long timeIndex, double time, bool writeTime);
     /// Waits for the evaluation in the background, if any; throws its error.
     void finish();
     /// Evaluates every function object whatever its writeControl (sampleGauges on written

@@ -55,8 +55,8 @@ std::string vectorText(Vec3 v)
 class Probes : public FunctionObject
 {
 public:
-    Probes(const std::string& name, const Dictionary& dict, const fs::path& caseDir,
-           const std::string& startTimeName, const SampleContext& context)
+    Probes(const std::string& name, const Dictionary& dict, const fs::path& caseDir, const std::string& startTimeName,
+           const SampleContext& context)
         : FunctionObject(name, dict, caseDir, startTimeName),
           support_(2.001 * context.h), // the kernel support, with room for float rounding
           twoD_(context.dimension == 2)
@@ -80,12 +80,9 @@ public:
             std::ofstream& os = file(f);
             writeTimeValue(os, time);
             for (const PointSample& s : samples) {
-                if (f == "p")
-                    writeScalar(os, s.p);
-                else if (f == "rho")
-                    writeScalar(os, s.rho);
-                else
-                    writeVector(os, s.U);
+                if (f == "p") writeScalar(os, s.p);
+                else if (f == "rho") writeScalar(os, s.rho);
+                else writeVector(os, s.U);
             }
             endRow(os);
         }
@@ -173,17 +170,14 @@ protected:
     {
         if (fileName == "height.dat")
             os << "# Interface height above the boundary (hB) and above the location (hL), m\n";
-        else
-            os << "# Interface position on the line through each location, m\n";
+        else os << "# Interface position on the line through each location, m\n";
         os << "# Direction " << vectorText(direction_) << '\n';
         for (std::size_t i = 0; i < locations_.size(); ++i)
             os << "# Location " << i << ' ' << vectorText(locations_[i]) << '\n';
         os << "# Time";
         for (std::size_t i = 0; i < locations_.size(); ++i) {
-            if (fileName == "height.dat")
-                os << " hB" << i << " hL" << i;
-            else
-                os << " p" << i;
+            if (fileName == "height.dat") os << " hB" << i << " hL" << i;
+            else os << " p" << i;
         }
         os << '\n';
     }
@@ -212,8 +206,7 @@ public:
         if (!(settings_.linkDistance > 0))
             dict.error("linkDistance", "linkDistance must be a positive length in metres");
         settings_.stripWidth = dict.getOrDefault<double>("stripWidth", 2.0 * context.h);
-        if (!(settings_.stripWidth > 0))
-            dict.error("stripWidth", "stripWidth must be a positive length in metres");
+        if (!(settings_.stripWidth > 0)) dict.error("stripWidth", "stripWidth must be a positive length in metres");
     }
 
     void write(const ParticleSampler& sampler, double time) override
@@ -232,9 +225,8 @@ protected:
     void writeHeader(const std::string&, std::ostream& os) const override
     {
         os << "# Surge front of the main fluid body and column height at the wall, m\n"
-           << "# direction " << vectorText(settings_.direction) << " origin "
-           << vectorText(settings_.origin) << " linkDistance " << settings_.linkDistance
-           << " stripWidth " << settings_.stripWidth << '\n'
+           << "# direction " << vectorText(settings_.direction) << " origin " << vectorText(settings_.origin)
+           << " linkDistance " << settings_.linkDistance << " stripWidth " << settings_.stripWidth << '\n'
            << "# Splashes farther than linkDistance from the main body are ignored\n"
            << "# Time front columnHeight\n";
     }
@@ -246,18 +238,15 @@ private:
 } // namespace
 
 std::unique_ptr<FunctionObject> FunctionObject::make(const std::string& name, const Dictionary& dict,
-                                                     const fs::path& caseDir,
-                                                     const std::string& startTimeName,
+                                                     const fs::path& caseDir, const std::string& startTimeName,
                                                      const SampleContext& context)
 {
     const std::string type = dict.get<std::string>("type");
     if (type == "probes") return std::make_unique<Probes>(name, dict, caseDir, startTimeName, context);
     if (type == "interfaceHeight")
         return std::make_unique<InterfaceHeightObject>(name, dict, caseDir, startTimeName, context);
-    if (type == "surgeFront")
-        return std::make_unique<SurgeFrontObject>(name, dict, caseDir, startTimeName, context);
-    dict.error("type", "unknown function object type '" + type +
-                           "'; expected probes, interfaceHeight or surgeFront");
+    if (type == "surgeFront") return std::make_unique<SurgeFrontObject>(name, dict, caseDir, startTimeName, context);
+    dict.error("type", "unknown function object type '" + type + "'; expected probes, interfaceHeight or surgeFront");
 }
 
 // ---- the list ----------------------------------------------------------------------------
@@ -268,8 +257,7 @@ FunctionObjectList::FunctionObjectList(FunctionObjectList&&) noexcept = default;
 FunctionObjectList& FunctionObjectList::operator=(FunctionObjectList&&) noexcept = default;
 
 FunctionObjectList::FunctionObjectList(const Dictionary& controlDict, const fs::path& caseDir,
-                                       const std::string& startTimeName,
-                                       const SampleContext& context)
+                                       const std::string& startTimeName, const SampleContext& context)
     : context_(context)
 {
     if (!controlDict.found("functions")) return;
@@ -282,8 +270,7 @@ FunctionObjectList::FunctionObjectList(const Dictionary& controlDict, const fs::
             functions.error(name, "'" + name +
                                       "' is not a function object; expected 'name { type probes|"
                                       "interfaceHeight|surgeFront; ... }'");
-        auto object = FunctionObject::make(name, functions.subDict(name), caseDir, startTimeName,
-                                           context);
+        auto object = FunctionObject::make(name, functions.subDict(name), caseDir, startTimeName, context);
         if (object->enabled()) objects_.push_back(std::move(object));
     }
 }
@@ -304,16 +291,13 @@ void FunctionObjectList::select(const std::vector<std::string>& names)
             std::string list;
             for (const auto& o : objects_) list += (list.empty() ? "" : ", ") + o->name();
             throw InputError("no function object '" + wanted + "' in the functions of the case" +
-                             (list.empty() ? std::string(" (there are none)")
-                                           : "; there are: " + list));
+                             (list.empty() ? std::string(" (there are none)") : "; there are: " + list));
         }
     }
-    objects_.erase(std::remove_if(objects_.begin(), objects_.end(),
-                                  [&](const auto& o) {
-                                      return std::find(names.begin(), names.end(), o->name()) ==
-                                             names.end();
-                                  }),
-                   objects_.end());
+    objects_.erase(
+        std::remove_if(objects_.begin(), objects_.end(),
+                       [&](const auto& o) { return std::find(names.begin(), names.end(), o->name()) == names.end(); }),
+        objects_.end());
 }
 
 bool FunctionObjectList::due(long timeIndex, double time, bool writeTime) const
@@ -352,8 +336,7 @@ std::vector<FunctionObject*> FunctionObjectList::takeDue(long timeIndex, double 
     return due;
 }
 
-void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, double time,
-                                 bool writeTime)
+void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, double time, bool writeTime)
 {
     finish();
     const std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
@@ -363,8 +346,7 @@ void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, d
     for (FunctionObject* o : due) o->write(sampler, time);
 }
 
-void FunctionObjectList::executeInBackground(ParticleSet& particles, long timeIndex, double time,
-                                             bool writeTime)
+void FunctionObjectList::executeInBackground(ParticleSet& particles, long timeIndex, double time, bool writeTime)
 {
     finish();
     std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
@@ -375,8 +357,8 @@ void FunctionObjectList::executeInBackground(ParticleSet& particles, long timeIn
     submit(std::move(due), nullptr, time);
 }
 
-void FunctionObjectList::executeInBackground(std::unique_ptr<ParticleTransfer> transfer, long timeIndex,
-                                             double time, bool writeTime)
+void FunctionObjectList::executeInBackground(std::unique_ptr<ParticleTransfer> transfer, long timeIndex, double time,
+                                             bool writeTime)
 {
     finish();
     std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
@@ -392,8 +374,7 @@ void FunctionObjectList::submit(std::vector<FunctionObject*> due, std::shared_pt
     // The job holds what it reads by value or by stable pointer (the objects and the set
     // live on the heap), so the list may be moved meanwhile.
     OrderedBackgroundQueue::Job job;
-    job.work = [transfer = std::move(transfer), set = sampled_.get(), context = context_, due = std::move(due),
-                time] {
+    job.work = [transfer = std::move(transfer), set = sampled_.get(), context = context_, due = std::move(due), time] {
         if (transfer) transfer->complete(*set);
         const ParticleSampler sampler(*set, context, regionOf(due));
         for (FunctionObject* o : due) o->write(sampler, time);

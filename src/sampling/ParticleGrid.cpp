@@ -23,15 +23,13 @@ bool ParticleGrid::cellRange(const Box& box, std::array<long, 3>& lo, std::array
     return true;
 }
 
-ParticleGrid::ParticleGrid(const ParticleSet& set, ParticleType type, double cellSize,
-                           const std::vector<Box>& region)
+ParticleGrid::ParticleGrid(const ParticleSet& set, ParticleType type, double cellSize, const std::vector<Box>& region)
     : set_(&set), cell_(cellSize)
 {
     if (!(cellSize > 0)) throw std::invalid_argument("ParticleGrid: cell size must be positive");
     const std::int32_t wanted = std::int32_t(type);
     std::size_t count = 0;
-    Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-            std::numeric_limits<double>::max()};
+    Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
     Vec3 hi = -lo;
     for (std::size_t i = 0; i < set.size(); ++i) {
         if (set.type[i] != wanted) continue;
@@ -83,8 +81,7 @@ ParticleGrid::ParticleGrid(const ParticleSet& set, ParticleType type, double cel
         const Vec3 x = set.position(i);
         if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z)) continue;
         long c[3];
-        for (int a = 0; a < 3; ++a)
-            c[a] = std::min(dims_[a] - 1, long(std::floor((x[a] - origin_[a]) / cell_)));
+        for (int a = 0; a < 3; ++a) c[a] = std::min(dims_[a] - 1, long(std::floor((x[a] - origin_[a]) / cell_)));
         const std::size_t cell = std::size_t((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
         if (!wantedCell.empty() && !wantedCell[cell]) continue;
         members.push_back(i);

@@ -22,8 +22,7 @@ public:
     /// only the particles in cells that touch one of its boxes are binned (a superset of
     /// the particles inside the boxes): sampling a few gauges of a large set then costs a
     /// pass over the positions, not a sort of them all.
-    ParticleGrid(const ParticleSet& set, ParticleType type, double cellSize,
-                 const std::vector<Box>& region = {});
+    ParticleGrid(const ParticleSet& set, ParticleType type, double cellSize, const std::vector<Box>& region = {});
 
     /// Indices (into the ParticleSet) of the binned particles.
     const std::vector<std::size_t>& members() const { return sorted_; }

@@ -47,12 +47,8 @@ double kernelSumOnLine(const std::vector<OnLine>& near, std::size_t& first, doub
 
 ParticleSampler::ParticleSampler(const ParticleSet& particles, const SampleContext& context,
                                  const std::vector<Box>& region)
-    : particles_(&particles),
-      context_(context),
-      kernel_(context.smoothingKernel()),
-      mass_(context.mass()),
-      support_(kernel_.support()),
-      cellVolume_(std::pow(context.dp, context.dimension)),
+    : particles_(&particles), context_(context), kernel_(context.smoothingKernel()), mass_(context.mass()),
+      support_(kernel_.support()), cellVolume_(std::pow(context.dp, context.dimension)),
       fluid_(particles, ParticleType::fluid, support_, region),
       boundary_(particles, ParticleType::boundary, support_, region)
 {
@@ -115,9 +111,8 @@ PointSample ParticleSampler::sample(Vec3 x, double dryThreshold) const
         rho += vw * ps.rho[j];
         U = U + vw * ps.velocity(j);
     });
-    boundary_.forEachWithin(x, support_, [&](std::size_t, double r) {
-        s.boundarySum += cellVolume_ * double(kernel_.W(float(r)));
-    });
+    boundary_.forEachWithin(x, support_,
+                            [&](std::size_t, double r) { s.boundarySum += cellVolume_ * double(kernel_.W(float(r))); });
     s.wetness = s.kernelSum / std::max(1.0 - s.boundarySum, minFreeFraction);
     s.wet = s.kernelSum > 0 && s.wetness >= dryThreshold;
     if (s.wet) {
@@ -136,8 +131,7 @@ double ParticleSampler::liquidFraction(Vec3 x) const
     x = inPlane(x);
     double fluidW = 0, boundaryW = 0;
     fluid_.forEachWithin(x, support_, [&](std::size_t, double r) { fluidW += kernel_.W(float(r)); });
-    boundary_.forEachWithin(x, support_,
-                            [&](std::size_t, double r) { boundaryW += kernel_.W(float(r)); });
+    boundary_.forEachWithin(x, support_, [&](std::size_t, double r) { boundaryW += kernel_.W(float(r)); });
     const double free = std::max(1.0 - cellVolume_ * boundaryW, minFreeFraction);
     return std::min(1.0, cellVolume_ * fluidW / free);
 }
@@ -199,10 +193,8 @@ InterfaceHeight ParticleSampler::interfaceHeight(Vec3 location, Vec3 up) const
     };
 
     InterfaceHeight result;
-    if (std::isfinite(start))
-        start += 0.5 * dp;
-    else
-        start = std::isfinite(lowest) ? std::min(lowest, 0.0) : 0.0;
+    if (std::isfinite(start)) start += 0.5 * dp;
+    else start = std::isfinite(lowest) ? std::min(lowest, 0.0) : 0.0;
 
     // The integral of the liquid fraction, trapezoidal in steps of at most dp/4 (the
     // fraction varies over h, so this resolves the surface to well under dp/10).
@@ -259,8 +251,7 @@ SurgeFront ParticleSampler::surgeFront(const SurgeFrontSettings& settings) const
     std::size_t mainRoot = body[fluid.front()];
     for (std::size_t i : fluid) {
         const std::size_t r = body[i];
-        if (++bodySize[r] > bodySize[mainRoot] || (bodySize[r] == bodySize[mainRoot] && r < mainRoot))
-            mainRoot = r;
+        if (++bodySize[r] > bodySize[mainRoot] || (bodySize[r] == bodySize[mainRoot] && r < mainRoot)) mainRoot = r;
     }
     result.mainBody = bodySize[mainRoot];
     result.detached = fluid.size() - result.mainBody;

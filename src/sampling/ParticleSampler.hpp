@@ -48,9 +48,9 @@ struct PointSample
 /// Free-surface height along a line (OpenFOAM's interfaceHeight).
 struct InterfaceHeight
 {
-    double hB = 0;  ///< height of the free surface above the boundary below the location, m
-    double hL = 0;  ///< height above the location itself (negative below it), m
-    Vec3 position;  ///< the interface point on the line, m
+    double hB = 0; ///< height of the free surface above the boundary below the location, m
+    double hL = 0; ///< height above the location itself (negative below it), m
+    Vec3 position; ///< the interface point on the line, m
 };
 
 /// Settings of the surge front of a 2D dam break.
@@ -65,10 +65,10 @@ struct SurgeFrontSettings
 /// Front position and column height of a collapsing column.
 struct SurgeFront
 {
-    double front = 0;        ///< largest coordinate of the main body along the direction, m
-    double columnHeight = 0; ///< highest point of the main body in the strip at the wall, m
-    std::size_t mainBody = 0;  ///< particles in the main body
-    std::size_t detached = 0;  ///< fluid particles in other bodies (splashes), ignored
+    double front = 0;         ///< largest coordinate of the main body along the direction, m
+    double columnHeight = 0;  ///< highest point of the main body in the strip at the wall, m
+    std::size_t mainBody = 0; ///< particles in the main body
+    std::size_t detached = 0; ///< fluid particles in other bodies (splashes), ignored
 };
 
 class ParticleSampler
@@ -78,8 +78,7 @@ public:
     /// outlive the sampler. With a `region`, only the particles near its boxes are binned;
     /// then every sample point, with its support, and every interface line, with 2h around
     /// it, must lie inside the boxes (columnBox() gives a line's). surgeFront needs all.
-    ParticleSampler(const ParticleSet& particles, const SampleContext& context,
-                    const std::vector<Box>& region = {});
+    ParticleSampler(const ParticleSet& particles, const SampleContext& context, const std::vector<Box>& region = {});
 
     /// The box around the line through `location` along `up` within `radius` (m) of it,
     /// unbounded along the line when it runs along an axis, else unbounded everywhere.

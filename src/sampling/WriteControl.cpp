@@ -13,8 +13,7 @@ constexpr double onTimeTolerance = 1e-6;
 
 std::string WriteControl::name(Kind k)
 {
-    switch (k)
-    {
+    switch (k) {
     case Kind::timeStep: return "timeStep";
     case Kind::writeTime: return "writeTime";
     case Kind::runTime: return "runTime";
@@ -34,11 +33,9 @@ WriteControl::WriteControl(const Dictionary& dict, double startTime) : startTime
         steps_ = dict.getInRangeOrDefault<long>("writeInterval", 1, 1000000000L, 1);
     } else {
         if (!dict.found("writeInterval"))
-            dict.error("writeControl", "writeControl " + word +
-                                           " needs writeInterval (the interval in seconds)");
+            dict.error("writeControl", "writeControl " + word + " needs writeInterval (the interval in seconds)");
         interval_ = dict.get<double>("writeInterval");
-        if (!(interval_ > 0))
-            dict.error("writeInterval", "writeInterval must be a positive time in seconds");
+        if (!(interval_ > 0)) dict.error("writeInterval", "writeInterval must be a positive time in seconds");
     }
     timeStart_ = dict.getOrDefault<double>("timeStart", timeStart_);
     timeEnd_ = dict.getOrDefault<double>("timeEnd", timeEnd_);
@@ -54,8 +51,7 @@ long WriteControl::runTimeIndex(double time) const
 bool WriteControl::due(long timeIndex, double time, bool writeTime) const
 {
     if (time < timeStart_ || time > timeEnd_) return false;
-    switch (kind_)
-    {
+    switch (kind_) {
     case Kind::timeStep: return timeIndex % steps_ == 0;
     case Kind::writeTime:
         if (!writeTime) return false;

@@ -12,12 +12,11 @@ namespace pcisph {
 class WriteControl
 {
 public:
-    enum class Kind
-    {
-        timeStep,          ///< every writeInterval-th time step (default: every step)
-        writeTime,         ///< every writeInterval-th write time of the run
-        runTime,           ///< the first step at or after each multiple of writeInterval (s)
-        adjustableRunTime  ///< as runTime; nextTime() tells the solver where to land
+    enum class Kind {
+        timeStep,         ///< every writeInterval-th time step (default: every step)
+        writeTime,        ///< every writeInterval-th write time of the run
+        runTime,          ///< the first step at or after each multiple of writeInterval (s)
+        adjustableRunTime ///< as runTime; nextTime() tells the solver where to land
     };
 
     /// Every step.
@@ -45,14 +44,14 @@ private:
     long runTimeIndex(double time) const;
 
     Kind kind_ = Kind::timeStep;
-    long steps_ = 1;          ///< writeInterval for timeStep / writeTime
-    double interval_ = 0;     ///< writeInterval for runTime / adjustableRunTime, s
-    double startTime_ = 0;    ///< s
+    long steps_ = 1;       ///< writeInterval for timeStep / writeTime
+    double interval_ = 0;  ///< writeInterval for runTime / adjustableRunTime, s
+    double startTime_ = 0; ///< s
     double timeStart_ = -std::numeric_limits<double>::infinity();
     double timeEnd_ = std::numeric_limits<double>::infinity();
     long lastRunTimeIndex_ = 0;
-    mutable long writeTimesSeen_ = 0;      ///< write times counted so far
-    mutable long lastCountedIndex_ = -1;   ///< the timeIndex last counted
+    mutable long writeTimesSeen_ = 0;    ///< write times counted so far
+    mutable long lastCountedIndex_ = -1; ///< the timeIndex last counted
 };
 
 } // namespace pcisph

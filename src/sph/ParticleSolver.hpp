@@ -23,26 +23,26 @@ namespace pcisph {
 struct SphSettings
 {
     int dimension = 3;
-    double dp = 0;             ///< lattice spacing, m
-    double hByDp = 1.15;       ///< h = hByDp dp
+    double dp = 0;       ///< lattice spacing, m
+    double hByDp = 1.15; ///< h = hByDp dp
     double h() const { return hByDp * dp; }
 
     KernelType kernel = KernelType::LiuQuartic;
 
-    double rho0 = 1000;        ///< rest density, kg/m3
-    double nu = 1e-6;          ///< kinematic viscosity, m2/s
-    Vec3 g{0, -9.81, 0};       ///< gravity, m/s2
+    double rho0 = 1000;  ///< rest density, kg/m3
+    double nu = 1e-6;    ///< kinematic viscosity, m2/s
+    Vec3 g{0, -9.81, 0}; ///< gravity, m/s2
 
     ViscosityModel viscosity = ViscosityModel::laminar;
-    double artificialAlpha = 0.02;     ///< Monaghan alpha, when viscosity is artificial
+    double artificialAlpha = 0.02; ///< Monaghan alpha, when viscosity is artificial
 
     SolverMethod solver = SolverMethod::PCISPH;
     // PCISPH
     int minIterations = 3;
     int maxIterations = 18;
-    double maxDensityError = 0.01;     ///< fraction of rho0
+    double maxDensityError = 0.01; ///< fraction of rho0
     // WCSPH (Tait)
-    double soundSpeed = 0;             ///< c0, m/s; 0: 10 sqrt(2 g H) from the particle set
+    double soundSpeed = 0; ///< c0, m/s; 0: 10 sqrt(2 g H) from the particle set
     double gamma = 7;
 
     /// Mass calibration: lattice (interior lattice particle has rho0) or volume
@@ -75,38 +75,38 @@ struct SphSettings
 /// What one step did.
 struct StepReport
 {
-    int iterations = 0;            ///< PCISPH prediction-correction iterations (0 for WCSPH)
-    double maxDensityError = 0;    ///< max |rho* - rho0| / rho0 over fluid, final iteration
+    int iterations = 0;         ///< PCISPH prediction-correction iterations (0 for WCSPH)
+    double maxDensityError = 0; ///< max |rho* - rho0| / rho0 over fluid, final iteration
     /// max (rho - rho0) / rho0 over fluid at the start of the step, before any correction:
     /// the compression the step inherited. PCISPH removes it within the step, so the speeds
     /// it needs grow as startDensityError h / dt: when it is near maxDensityError, retrying
     /// with a smaller dt cannot converge and makes the step violent; accept the step (or
     /// shrink the next ones) instead.
     double startDensityError = 0;
-    bool converged = true;         ///< maxDensityError <= settings.maxDensityError
+    bool converged = true; ///< maxDensityError <= settings.maxDensityError
     /// When not converged: the fluid particle with the largest error of the last iteration,
     /// and where it was at the start of the step (m).
     std::int64_t worstId = -1;
     Vec3 worstPosition;
-    double maxSpeed = 0;           ///< m/s, fluid, after the step
-    double maxAcceleration = 0;    ///< m/s2, fluid, total
+    double maxSpeed = 0;               ///< m/s, fluid, after the step
+    double maxAcceleration = 0;        ///< m/s2, fluid, total
     std::int64_t removedParticles = 0; ///< removed by this step: left the domain or entered a wall
     /// Of those, fluid particles inside a wall: past the wall's surface layer, where the
     /// static layers around them keep them compressed for good (inWallShare).
     std::int64_t removedInWalls = 0;
-    int neighbourListWidth = 0;    ///< max_n after the step (grows on overflow)
+    int neighbourListWidth = 0; ///< max_n after the step (grows on overflow)
     bool neighbourListGrew = false;
-    double meanNeighbours = 0;     ///< fluid particles, self included
+    double meanNeighbours = 0; ///< fluid particles, self included
     int maxNeighbours = 0;
-    bool finite = true;            ///< no NaN/Inf in positions, velocities, densities
+    bool finite = true; ///< no NaN/Inf in positions, velocities, densities
 };
 
 /// A particle with a non-finite or otherwise broken state, for error messages.
 struct BadParticle
 {
-    std::int64_t id = -1;  ///< the particle's id
-    Vec3 position;         ///< m (may hold NaN)
-    std::string what;      ///< e.g. "velocity is NaN"
+    std::int64_t id = -1; ///< the particle's id
+    Vec3 position;        ///< m (may hold NaN)
+    std::string what;     ///< e.g. "velocity is NaN"
 };
 
 /// What a sampler asks the solver for: the particles inside `regions`, or every particle
@@ -208,11 +208,7 @@ inline std::unique_ptr<ParticleTransfer> ParticleSolver::downloadLater(const Par
     return std::make_unique<CompletedTransfer>(*this, request);
 }
 
-enum class Backend
-{
-    cpu,
-    cuda
-};
+enum class Backend { cpu, cuda };
 
 /// Whether this binary was built with the CUDA backend and a device is present.
 bool cudaBackendAvailable(std::string* whyNot = nullptr);
@@ -236,7 +232,6 @@ void setCpuThreads(int threads);
 /// Makes a solver on the given backend for the initial particle set.
 /// Throws InputError for settings that do not fit the particles, std::runtime_error for
 /// backend failures (no device, out of memory with the number of particles that fit).
-std::unique_ptr<ParticleSolver> makeParticleSolver(Backend, const SphSettings&,
-                                                   const ParticleSet& initial);
+std::unique_ptr<ParticleSolver> makeParticleSolver(Backend, const SphSettings&, const ParticleSet& initial);
 
 } // namespace pcisph

@@ -28,23 +28,16 @@ public:
     template <class F> void run(Phase phase, F&& f)
     {
         const char* name = phaseName(phase);
-        try
-        {
+        try {
             if (enabled_) timer_.start();
             f();
             Backend::checkPhase(name);
             if (enabled_) ms_[std::size_t(phase)] += timer_.stopMs();
-        }
-        catch (const DeviceError&)
-        {
+        } catch (const DeviceError&) {
             throw;
-        }
-        catch (const std::bad_alloc&)
-        {
+        } catch (const std::bad_alloc&) {
             throw DeviceError(name, "out of memory with " + std::to_string(particleCount_) + " particles");
-        }
-        catch (const std::runtime_error& e)
-        {
+        } catch (const std::runtime_error& e) {
             throw DeviceError(name, e.what());
         }
     }

@@ -25,9 +25,6 @@ PCISPH_HD inline Real4& operator+=(Real4& a, Real4 b)
     return a;
 }
 PCISPH_HD inline float dot(Real4 a, Real4 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-PCISPH_HD inline bool isFinite(Real4 a)
-{
-    return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
-}
+PCISPH_HD inline bool isFinite(Real4 a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 
 } // namespace pcisph

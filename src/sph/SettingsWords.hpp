@@ -12,38 +12,33 @@
 namespace pcisph {
 
 /// system/sphSolution `solver`.
-enum class SolverMethod
-{
+enum class SolverMethod {
     PCISPH, ///< prediction-correction (Solenthaler & Pajarola 2009)
     WCSPH   ///< weakly compressible, Tait's equation of state
 };
 
 /// system/sphSchemes `viscosity`.
-enum class ViscosityModel : int
-{
+enum class ViscosityModel : int {
     none = 0,
     laminar = 1,   ///< Morris et al. (1997)
     artificial = 2 ///< Monaghan (1992)
 };
 
 /// system/sphSchemes `massCalibration`.
-enum class MassCalibration
-{
+enum class MassCalibration {
     lattice, ///< m = rho0 / sum_j W_ij: an interior lattice particle has rho0
     volume   ///< m = rho0 dp^D
 };
 
 /// system/sphSchemes `pressureGradient`.
-enum class PressureGradient
-{
+enum class PressureGradient {
     kernel,        ///< the kernel's gradient (paper eq. 1)
     ThomasCouchman ///< its magnitude held at its peak inside the peak's radius
 };
 
 /// system/sphSchemes `boundary { slip ...; }`: how the viscous term treats the static
 /// boundary particles.
-enum class WallSlip
-{
+enum class WallSlip {
     noSlip,  ///< the wall is at rest in the viscous term, as fluid at rest (the paper)
     freeSlip ///< no viscous force between fluid and wall particles: the wall holds only by pressure
 };
@@ -52,8 +47,7 @@ inline const char* nameOf(SolverMethod m) { return m == SolverMethod::PCISPH ? "
 
 inline const char* nameOf(ViscosityModel m)
 {
-    switch (m)
-    {
+    switch (m) {
     case ViscosityModel::none: return "none";
     case ViscosityModel::laminar: return "laminar";
     case ViscosityModel::artificial: return "artificial";
@@ -65,10 +59,7 @@ inline const char* nameOf(WallSlip w) { return w == WallSlip::noSlip ? "noSlip" 
 
 inline const char* nameOf(MassCalibration m) { return m == MassCalibration::lattice ? "lattice" : "volume"; }
 
-inline const char* nameOf(PressureGradient g)
-{
-    return g == PressureGradient::kernel ? "kernel" : "ThomasCouchman";
-}
+inline const char* nameOf(PressureGradient g) { return g == PressureGradient::kernel ? "kernel" : "ThomasCouchman"; }
 
 inline std::string nameOf(KernelType t) { return kernelTypeName(t); }
 

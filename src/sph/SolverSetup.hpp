@@ -38,8 +38,7 @@ inline LatticePrototype latticePrototype(const SmoothingKernel& kernel, int dime
     const int zReach = dimension == 3 ? reach : 0;
     for (int kz = -zReach; kz <= zReach; ++kz)
         for (int ky = -reach; ky <= reach; ++ky)
-            for (int kx = -reach; kx <= reach; ++kx)
-            {
+            for (int kx = -reach; kx <= reach; ++kx) {
                 const Vec3 r{kx * dp, ky * dp, kz * dp}; // x_i - x_j with x_i at the origin
                 const double d = norm(r);
                 if (d >= support) continue;
@@ -50,8 +49,8 @@ inline LatticePrototype latticePrototype(const SmoothingKernel& kernel, int dime
                 proto.sumGradW = proto.sumGradW + grad;
                 proto.sumGradW2 += dot(grad, grad);
                 const double h = kernel.h;
-                proto.viscousMoment -= std::min(double(kernel.dWdr(float(d))), 0.0) / d * r.x * r.x *
-                                       d * d / (d * d + 0.01 * h * h);
+                proto.viscousMoment -= std::min(double(kernel.dWdr(float(d))), 0.0) / d * r.x * r.x * d * d /
+                                       (d * d + 0.01 * h * h);
             }
     proto.viscousMoment /= proto.sumW;
     return proto;
@@ -71,8 +70,7 @@ inline double calibratedMass(const SphSettings& s, const LatticePrototype& proto
 inline double pcisphDeltaOf(const LatticePrototype& proto, double m, double rho0, double dt)
 {
     const double beta = dt * dt * m * m * 2 / (rho0 * rho0);
-    const double denominator =
-        beta * (-dot(proto.sumGradW, proto.sumGradW) - proto.sumGradW2);
+    const double denominator = beta * (-dot(proto.sumGradW, proto.sumGradW) - proto.sumGradW2);
     return -1 / denominator;
 }
 
@@ -92,8 +90,7 @@ inline double fluidHeight(const ParticleSet& ps, Vec3 acc)
     const Vec3 e = acc / a;
     double lo = std::numeric_limits<double>::max(), hi = -lo;
     bool any = false;
-    for (std::size_t i = 0; i < ps.size(); ++i)
-    {
+    for (std::size_t i = 0; i < ps.size(); ++i) {
         if (!ps.isFluid(i)) continue;
         const double s = dot(ps.position(i), e);
         lo = std::min(lo, s);
@@ -135,16 +132,13 @@ inline CellGrid makeCellGrid(const SphSettings& s, const ParticleSet& ps)
     const double cell = support / g.reach;
     Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
     for (std::size_t i = 0; i < ps.size(); ++i)
-        for (int a = 0; a < 3; ++a)
-        {
+        for (int a = 0; a < 3; ++a) {
             const double v = a == 0 ? ps.x[i] : (a == 1 ? ps.y[i] : ps.z[i]);
             lo[a] = std::min(lo[a], v);
             hi[a] = std::max(hi[a], v);
         }
-    for (int a = 0; a < 3; ++a)
-    {
-        if (a >= s.dimension)
-        {
+    for (int a = 0; a < 3; ++a) {
+        if (a >= s.dimension) {
             g.origin[a] = 0;
             g.extent[a] = 0;
             g.invCell[a] = 0;
@@ -152,45 +146,35 @@ inline CellGrid makeCellGrid(const SphSettings& s, const ParticleSet& ps)
         }
         double mn, mx;
         g.periodic[a] = s.periodic[a];
-        if (s.domainGiven)
-        {
+        if (s.domainGiven) {
             mn = s.domainMin[a];
             mx = s.domainMax[a];
-            if (!(mx > mn))
-                throw InputError("system/sphSolution", 0,
-                                 "domain: max must exceed min along every axis");
-        }
-        else if (s.periodic[a])
-        {
+            if (!(mx > mn)) throw InputError("system/sphSolution", 0, "domain: max must exceed min along every axis");
+        } else if (s.periodic[a]) {
             mn = lo[a] - 0.5 * s.dp;
             mx = hi[a] + 0.5 * s.dp;
-        }
-        else
-        {
+        } else {
             mn = lo[a] - s.domainMargin * support;
             mx = hi[a] + s.domainMargin * support;
         }
         const double length = mx - mn;
         g.origin[a] = float(mn);
         g.extent[a] = float(length);
-        if (s.periodic[a])
-        {
+        if (s.periodic[a]) {
             const int n = int(std::floor(length / cell * (1 + 1e-6)));
-            if (n < 2 * g.reach + 1)
-            {
+            if (n < 2 * g.reach + 1) {
                 // Fewer cells would list a neighbour twice, through both images.
                 std::ostringstream msg;
-                msg << "the period along " << "xyz"[a] << " (" << length << " m) must hold at least "
-                    << 2 * g.reach + 1 << " cells of 2h / cellsPerSupport = " << cell << " m";
+                msg << "the period along "
+                    << "xyz"[a] << " (" << length << " m) must hold at least " << 2 * g.reach + 1
+                    << " cells of 2h / cellsPerSupport = " << cell << " m";
                 throw InputError("system/sphSolution", 0, msg.str());
             }
             g.cells[a] = n;
             g.hashSize[a] = n;
             g.invCell[a] = float(n / length);
             g.invPeriod[a] = float(1 / length);
-        }
-        else
-        {
+        } else {
             const double nc = std::ceil(length / cell);
             if (nc > double(1 << 20))
                 throw InputError("system/sphSolution", 0,
@@ -203,14 +187,12 @@ inline CellGrid makeCellGrid(const SphSettings& s, const ParticleSet& ps)
         }
     }
     if (g.totalCells() > (1ull << 28))
-        throw InputError("system/sphSolution", 0,
-                         "the domain needs more than 2^28 grid cells; give a smaller domain");
+        throw InputError("system/sphSolution", 0, "the domain needs more than 2^28 grid cells; give a smaller domain");
     return g;
 }
 
 /// The physics constants on the device.
-inline SphConstants makeConstants(const SphSettings& s, double m, double c0,
-                                  const LatticePrototype& proto)
+inline SphConstants makeConstants(const SphSettings& s, double m, double c0, const LatticePrototype& proto)
 {
     SphConstants k;
     k.kernel = SmoothingKernel(s.kernel, s.dimension, float(s.h()));
@@ -224,7 +206,8 @@ inline SphConstants makeConstants(const SphSettings& s, double m, double c0,
     k.eta2 = float(0.01 * s.h() * s.h());
     k.W0 = k.kernel.W(0.f);
     k.inWallDensity = inWallShare * k.rho0;
-    k.pressureGradientRadius = s.pressureGradient == PressureGradient::ThomasCouchman ? k.kernel.gradientPeakRadius() : 0.f;
+    k.pressureGradientRadius = s.pressureGradient == PressureGradient::ThomasCouchman ? k.kernel.gradientPeakRadius()
+                                                                                      : 0.f;
     const Vec3 acc = s.g + s.bodyForce;
     k.bodyAcc = makeReal4(float(acc.x), float(acc.y), s.dimension == 3 ? float(acc.z) : 0.f);
     k.viscosity = s.viscosity;
@@ -241,15 +224,12 @@ inline void checkSettings(const SphSettings& s, const ParticleSet& ps)
         throw InputError("dimension must be 2 or 3, not " + std::to_string(s.dimension));
     if (!(s.dp > 0)) throw InputError("dp must be positive");
     if (!(s.hByDp > 0)) throw InputError("system/sphSchemes", 0, "hByDp must be positive");
-    if (!(s.rho0 > 0))
-        throw InputError("constant/transportProperties", 0, "rho0 must be positive");
+    if (!(s.rho0 > 0)) throw InputError("constant/transportProperties", 0, "rho0 must be positive");
     if (ps.empty()) throw InputError("the particle set is empty");
     std::size_t fluid = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i)
-    {
+    for (std::size_t i = 0; i < ps.size(); ++i) {
         if (ps.type[i] != fluidType && ps.type[i] != boundaryType)
-            throw InputError("particle " + std::to_string(ps.id[i]) + " has type " +
-                             std::to_string(ps.type[i]) +
+            throw InputError("particle " + std::to_string(ps.id[i]) + " has type " + std::to_string(ps.type[i]) +
                              "; expected 0 (fluid) or 1 (boundary)");
         fluid += ps.type[i] == fluidType;
     }

@@ -24,7 +24,8 @@ Dictionary readRequired(const fs::path& caseDir, const std::string& relative)
 
 /// The keyword's word among the names of `values`, as its enum (default: `fallback`); any
 /// other word throws InputError listing them.
-template <class E> E readWord(const Dictionary& d, const std::string& keyword, std::initializer_list<E> values, E fallback)
+template <class E>
+E readWord(const Dictionary& d, const std::string& keyword, std::initializer_list<E> values, E fallback)
 {
     std::vector<std::string> words;
     for (E v : values) words.push_back(nameOf(v));
@@ -49,53 +50,46 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
         s.pressureGradient = readWord(d, "pressureGradient",
                                       {PressureGradient::kernel, PressureGradient::ThomasCouchman}, s.pressureGradient);
         s.hByDp = d.getInRangeOrDefault<double>("hByDp", 0.5, 3.0, s.hByDp);
-        s.viscosity = readWord(d, "viscosity",
-                               {ViscosityModel::laminar, ViscosityModel::artificial, ViscosityModel::none}, s.viscosity);
-        if (d.found("boundary"))
-        {
+        s.viscosity = readWord(
+            d, "viscosity", {ViscosityModel::laminar, ViscosityModel::artificial, ViscosityModel::none}, s.viscosity);
+        if (d.found("boundary")) {
             const Dictionary& b = d.subDict("boundary");
             b.checkKeywords({"slip"});
             s.wallSlip = readWord(b, "slip", {WallSlip::noSlip, WallSlip::freeSlip}, s.wallSlip);
         }
-        if (d.found("artificialCoeffs"))
-        {
+        if (d.found("artificialCoeffs")) {
             const Dictionary& a = d.subDict("artificialCoeffs");
             a.checkKeywords({"alpha"});
             s.artificialAlpha = a.getInRangeOrDefault<double>("alpha", 0.0, 10.0, s.artificialAlpha);
         }
-        s.massCalibration =
-            readWord(d, "massCalibration", {MassCalibration::lattice, MassCalibration::volume}, s.massCalibration);
+        s.massCalibration = readWord(d, "massCalibration", {MassCalibration::lattice, MassCalibration::volume},
+                                     s.massCalibration);
     }
 
     // ---- system/sphSolution
     {
         const Dictionary d = readRequired(caseDir, "system/sphSolution");
-        d.checkKeywords({"solver", "PCISPH", "WCSPH", "periodic", "domain", "domainMargin", "bodyForce",
-                         "cellsPerSupport"});
+        d.checkKeywords(
+            {"solver", "PCISPH", "WCSPH", "periodic", "domain", "domainMargin", "bodyForce", "cellsPerSupport"});
         s.solver = readWord(d, "solver", {SolverMethod::PCISPH, SolverMethod::WCSPH}, s.solver);
-        if (d.found("PCISPH"))
-        {
+        if (d.found("PCISPH")) {
             const Dictionary& p = d.subDict("PCISPH");
             p.checkKeywords({"minIterations", "maxIterations", "maxDensityError"});
             s.minIterations = p.getInRangeOrDefault<int>("minIterations", 1, 1000, s.minIterations);
             s.maxIterations = p.getInRangeOrDefault<int>("maxIterations", 1, 1000, s.maxIterations);
             if (s.maxIterations < s.minIterations)
-                p.error("maxIterations", "maxIterations must not be below minIterations (" +
-                                             std::to_string(s.minIterations) + ")");
-            s.maxDensityError =
-                p.getInRangeOrDefault<double>("maxDensityError", 1e-6, 1.0, s.maxDensityError);
+                p.error("maxIterations",
+                        "maxIterations must not be below minIterations (" + std::to_string(s.minIterations) + ")");
+            s.maxDensityError = p.getInRangeOrDefault<double>("maxDensityError", 1e-6, 1.0, s.maxDensityError);
         }
-        if (d.found("WCSPH"))
-        {
+        if (d.found("WCSPH")) {
             const Dictionary& w = d.subDict("WCSPH");
             w.checkKeywords({"soundSpeed", "gamma"});
             s.soundSpeed = w.getInRangeOrDefault<double>("soundSpeed", 0.0, 1e6, s.soundSpeed);
             s.gamma = w.getInRangeOrDefault<double>("gamma", 1.0, 20.0, s.gamma);
         }
-        if (d.found("periodic"))
-        {
-            for (const std::string& axis : d.get<std::vector<std::string>>("periodic"))
-            {
+        if (d.found("periodic")) {
+            for (const std::string& axis : d.get<std::vector<std::string>>("periodic")) {
                 const int a = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
                 if (a < 0 || a >= dimension)
                     d.error("periodic", "periodic axes are x, y" + std::string(dimension == 3 ? ", z" : "") +
@@ -103,22 +97,17 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
                 s.periodic[a] = true;
             }
         }
-        if (d.found("domain"))
-        {
+        if (d.found("domain")) {
             const Dictionary& dom = d.subDict("domain");
             dom.checkKeywords({"min", "max"});
             s.domainMin = dom.get<Vec3>("min");
             s.domainMax = dom.get<Vec3>("max");
             for (int a = 0; a < dimension; ++a)
-                if (!(s.domainMax[a] > s.domainMin[a]))
-                    dom.error("max", "domain max must exceed min along every axis");
+                if (!(s.domainMax[a] > s.domainMin[a])) dom.error("max", "domain max must exceed min along every axis");
             s.domainGiven = true;
-        }
-        else
-        {
+        } else {
             for (int a = 0; a < dimension; ++a)
-                if (s.periodic[a])
-                {
+                if (s.periodic[a]) {
                     // The period is the domain length: without a domain it would be guessed.
                     d.error("periodic", "a periodic axis needs domain { min (..); max (..); } "
                                         "giving the period");
@@ -140,8 +129,7 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
     {
         const Dictionary d = readRequired(caseDir, "constant/g");
         s.g = d.get<Vec3>("value");
-        if (dimension == 2 && s.g.z != 0)
-            d.error("value", "in 2D gravity must lie in the x-y plane (z component 0)");
+        if (dimension == 2 && s.g.z != 0) d.error("value", "in 2D gravity must lie in the x-y plane (z component 0)");
     }
     return s;
 }

@@ -80,9 +80,9 @@ public:
                      particles_.rhoPred.begin());
         nonPressureForces(0.f);
         thrust::fill(Backend::policy(), particles_.aPressure.begin(), particles_.aPressure.end(), Real4{0, 0, 0, 0});
-        motion_ = MotionMaxima::of(thrust::transform_reduce(Backend::policy(), particles_.first(), particles_.fluidEnd(),
-                                                            StepStatsOf{particles_.view(), grid_}, StepStats{},
-                                                            CombineStepStats{}));
+        motion_ = MotionMaxima::of(
+            thrust::transform_reduce(Backend::policy(), particles_.first(), particles_.fluidEnd(),
+                                     StepStatsOf{particles_.view(), grid_}, StepStats{}, CombineStepStats{}));
     }
 
     // ---- ParticleSolver ------------------------------------------------------------------
@@ -191,12 +191,12 @@ public:
         const NeighbourView nb = neighbours_.view();
         std::vector<int> list(NeighbourView::words(std::size_t(n), nb.width));
         std::vector<long long> id(static_cast<std::size_t>(n));
-        thrust::copy(neighbours_.list().begin(), neighbours_.list().begin() + std::ptrdiff_t(list.size()), list.begin());
+        thrust::copy(neighbours_.list().begin(), neighbours_.list().begin() + std::ptrdiff_t(list.size()),
+                     list.begin());
         thrust::copy(particles_.id.begin(), particles_.id.begin() + n, id.begin());
         std::vector<std::pair<std::int64_t, std::vector<std::int64_t>>> out(static_cast<std::size_t>(n));
         const NeighbourView host{nb.width, list.data()};
-        for (int i = 0; i < n; ++i)
-        {
+        for (int i = 0; i < n; ++i) {
             out[i].first = id[i];
             for (int s = 1; s <= host.count(i); ++s) out[i].second.push_back(id[list[host.slot(i, s)]]);
         }
@@ -246,8 +246,7 @@ private:
     void neighbourListAndDensity(StepReport& r)
     {
         r.neighbourListGrew = neighbours_.build(false, true);
-        if (neighbours_.fluidInWalls() > 0)
-        {
+        if (neighbours_.fluidInWalls() > 0) {
             neighbours_.removeAtNextReorder();
             r.removedInWalls = neighbours_.reorder(false, true);
             r.neighbourListGrew |= neighbours_.build(false, true);
@@ -275,8 +274,7 @@ private:
         r.maxAcceleration = motion_.acceleration;
         r.finite = st.nonFinite == 0;
         r.removedParticles = r.removedInWalls;
-        if (st.outside > 0)
-        {
+        if (st.outside > 0) {
             neighbours_.removeAtNextReorder();
             r.removedParticles += neighbours_.reorder();
         }
@@ -291,8 +289,7 @@ private:
         std::vector<Real4> x(n), v(n);
         std::vector<int> type(n);
         std::vector<long long> id(n);
-        for (int i = 0; i < n; ++i)
-        {
+        for (int i = 0; i < n; ++i) {
             const bool fluid = ps.type[i] == fluidType;
             x[i] = grid_.wrap(makeReal4(ps.x[i], ps.y[i], d3 ? ps.z[i] : 0.f));
             // Boundary particles are static: their velocity is zero (no slip).

@@ -7,8 +7,7 @@
 
 namespace pcisph {
 
-enum class Phase
-{
+enum class Phase {
     hashAndSort,             ///< cell keys, sort, reorder of the particle arrays
     neighbourListAndDensity, ///< the neighbour list and rho_i in one pass
     compression,             ///< the largest compression at the start of the step
@@ -21,9 +20,9 @@ constexpr std::size_t phaseCount = 6;
 
 inline const char* phaseName(Phase phase)
 {
-    static constexpr std::array<const char*, phaseCount> names{
-        "hash+sort",           "neighbour list and density", "compression",
-        "non-pressure forces", "pressure iterations",        "integration"};
+    static constexpr std::array<const char*, phaseCount> names{"hash+sort",           "neighbour list and density",
+                                                               "compression",         "non-pressure forces",
+                                                               "pressure iterations", "integration"};
     return names[std::size_t(phase)];
 }
 

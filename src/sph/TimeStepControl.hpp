@@ -13,10 +13,10 @@ class TimeStepControl
 public:
     struct Settings
     {
-        bool adjustTimeStep = false; ///< off: the fixed deltaT of controlDict
-        double deltaT = 1e-3;        ///< the fixed (or first) step, s
-        double maxCo = 0.4;          ///< Courant number on h and the largest speed
-        double maxDeltaT = 1e30;     ///< s
+        bool adjustTimeStep = false;   ///< off: the fixed deltaT of controlDict
+        double deltaT = 1e-3;          ///< the fixed (or first) step, s
+        double maxCo = 0.4;            ///< Courant number on h and the largest speed
+        double maxDeltaT = 1e30;       ///< s
         bool iterationFeedback = true; ///< PCISPH only
         int minIterations = 3;
         int maxIterations = 18;
@@ -52,15 +52,14 @@ public:
     /// startDensityError h / dt), which at an impact feeds more compression and more
     /// failures: the step length is kept. Only a blow-up (NaN, a diverging error) is
     /// retried, through reject().
-    bool accept(double dt, int iterations, bool converged, double maxDensityError = 0,
-                double startDensityError = 0)
+    bool accept(double dt, int iterations, bool converged, double maxDensityError = 0, double startDensityError = 0)
     {
         if (!s_.adjustTimeStep || !s_.iterationFeedback) return true;
         const int low = s_.minIterations + 1;
         const int high = std::max(low + 1, int(0.75 * s_.maxIterations));
         if (!converged)
             feedbackDeltaT_ = startDensityError >= 0.5 * s_.maxDensityError ? dt
-                                                                           : std::max(0.7 * dt, convergenceFloor());
+                                                                            : std::max(0.7 * dt, convergenceFloor());
         else if (iterations >= high) feedbackDeltaT_ = std::max(0.9 * dt, convergenceFloor());
         // Grow only while the error stays well inside the limit: deep water needs a
         // compression of its own to carry its weight, and a step grown to that point fails.

@@ -16,8 +16,7 @@ ParticleSet smallSet()
     ParticleSet ps;
     ps.dimension = 2;
     for (int i = 0; i < 5; ++i)
-        for (int j = 0; j < 5; ++j)
-            ps.push_back({i * 0.01, j * 0.01, 0}, {}, 0, 1000, ParticleType::fluid, i * 5 + j);
+        for (int j = 0; j < 5; ++j) ps.push_back({i * 0.01, j * 0.01, 0}, {}, 0, 1000, ParticleType::fluid, i * 5 + j);
     return ps;
 }
 
@@ -48,13 +47,10 @@ BOOST_AUTO_TEST_CASE(cudaWithoutDeviceOrBuildIsAClearError)
 #endif
     if (available) return; // a GPU machine: nothing to check here
     BOOST_TEST(!why.empty());
-    try
-    {
+    try {
         makeParticleSolver(Backend::cuda, settings(), smallSet());
         BOOST_ERROR("Backend::cuda should have been refused");
-    }
-    catch (const std::runtime_error& e)
-    {
+    } catch (const std::runtime_error& e) {
         const std::string what = e.what();
         BOOST_TEST_MESSAGE(what);
         BOOST_TEST(what.find("cuda") != std::string::npos);

@@ -29,8 +29,7 @@ ParticleSet damBreak(double dp)
     for (int i = -2; i <= 63; ++i)
         for (int j = -2; j <= 0; ++j) add(i * dp, j * dp, ParticleType::boundary);
     for (int j = 1; j <= 50; ++j)
-        for (int k = 0; k < 3; ++k)
-        {
+        for (int k = 0; k < 3; ++k) {
             add(-k * dp, j * dp, ParticleType::boundary);
             add((61 + k) * dp, j * dp, ParticleType::boundary);
         }
@@ -55,8 +54,7 @@ BOOST_AUTO_TEST_CASE(damBreak200StepsAgree)
     std::cout << "backends: " << cpu->backendDescription() << " / " << gpu->backendDescription() << '\n';
     double cpuMs = 0, gpuMs = 0;
     int cpuIterations = 0, gpuIterations = 0;
-    for (int step = 0; step < 200; ++step)
-    {
+    for (int step = 0; step < 200; ++step) {
         auto t0 = std::chrono::steady_clock::now();
         const StepReport a = cpu->step(dt);
         auto t1 = std::chrono::steady_clock::now();
@@ -77,8 +75,7 @@ BOOST_AUTO_TEST_CASE(damBreak200StepsAgree)
     for (std::size_t i = 0; i < pb.size(); ++i) index[pb.id[i]] = i;
     double sum2 = 0, maxMove = 0;
     std::size_t fluid = 0;
-    for (std::size_t i = 0; i < pa.size(); ++i)
-    {
+    for (std::size_t i = 0; i < pa.size(); ++i) {
         if (!pa.isFluid(i)) continue;
         const std::size_t j = index.at(pa.id[i]);
         const Vec3 d = pa.position(i) - pb.position(j);
@@ -88,9 +85,9 @@ BOOST_AUTO_TEST_CASE(damBreak200StepsAgree)
         ++fluid;
     }
     const double rms = std::sqrt(sum2 / double(fluid));
-    std::cout << "200 steps: RMS position difference " << rms / dp << " dp, fluid moved up to "
-              << maxMove / dp << " dp; iterations cpu " << cpuIterations << " cuda " << gpuIterations
-              << "; ms/step cpu " << cpuMs / 200 << " cuda " << gpuMs / 200 << '\n';
+    std::cout << "200 steps: RMS position difference " << rms / dp << " dp, fluid moved up to " << maxMove / dp
+              << " dp; iterations cpu " << cpuIterations << " cuda " << gpuIterations << "; ms/step cpu " << cpuMs / 200
+              << " cuda " << gpuMs / 200 << '\n';
     BOOST_TEST(maxMove > 2 * dp); // the column did collapse
     BOOST_TEST(rms < 0.01 * dp);
 }

@@ -28,12 +28,9 @@ BOOST_AUTO_TEST_CASE(aFaultingKernelIsNamedByItsPhase)
     pcisph::CudaBackend::checkPhase("hash+sort"); // a clean phase passes
     writeThroughNull<<<1, 32>>>(nullptr);
     std::string what, phase;
-    try
-    {
+    try {
         pcisph::CudaBackend::checkPhase("pressure iterations");
-    }
-    catch (const pcisph::DeviceError& e)
-    {
+    } catch (const pcisph::DeviceError& e) {
         what = e.what();
         phase = e.phase();
     }

@@ -29,16 +29,14 @@ class MemoryHog
 public:
     explicit MemoryHog(std::size_t leaveBytes)
     {
-        for (std::size_t chunk : {std::size_t(1) << 30, std::size_t(64) << 20, std::size_t(4) << 20,
-                                  std::size_t(1) << 20})
-            for (;;)
-            {
+        for (std::size_t chunk :
+             {std::size_t(1) << 30, std::size_t(64) << 20, std::size_t(4) << 20, std::size_t(1) << 20})
+            for (;;) {
                 std::size_t freeBytes = 0, total = 0;
                 cudaMemGetInfo(&freeBytes, &total);
                 if (freeBytes < leaveBytes + chunk) break;
                 void* p = nullptr;
-                if (cudaMalloc(&p, chunk) != cudaSuccess)
-                {
+                if (cudaMalloc(&p, chunk) != cudaSuccess) {
                     cudaGetLastError();
                     break;
                 }
@@ -62,8 +60,7 @@ ParticleSet pool(int nx, int ny, double dp)
     ParticleSet ps;
     ps.dimension = 2;
     std::int64_t id = 0;
-    for (int i = 0; i < nx; ++i)
-    {
+    for (int i = 0; i < nx; ++i) {
         for (int j = 1; j <= ny; ++j) ps.push_back({i * dp, j * dp, 0}, {}, 0, 1000, ParticleType::fluid, id++);
         for (int j = -2; j <= 0; ++j) ps.push_back({i * dp, j * dp, 0}, {}, 0, 1000, ParticleType::boundary, id++);
     }
@@ -81,12 +78,9 @@ SphSettings settings2D(double dp)
 
 std::string messageOf(const std::function<void()>& f)
 {
-    try
-    {
+    try {
         f();
-    }
-    catch (const std::exception& e)
-    {
+    } catch (const std::exception& e) {
         return e.what();
     }
     return "";

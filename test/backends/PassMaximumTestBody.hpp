@@ -2,8 +2,8 @@
 // backends: backends_PassMaximum_cpu includes it with OmpBackend, backends_PassMaximum_cuda
 // with CudaBackend (there the maximum is reduced by the pass's own blocks, which reset what
 // they reduce into for the next pass). The same rules hold for AsyncMax::start over an
-// array (BackendContract.hpp): NaN when any value is NaN, values below zero as +0. TestBackend names the backend; the including file sets up
-// the test module.
+// array (BackendContract.hpp): NaN when any value is NaN, values below zero as +0. TestBackend names the backend; the
+// including file sets up the test module.
 #pragma once
 
 #include <cmath>
@@ -128,8 +128,7 @@ BOOST_AUTO_TEST_CASE(anArrayFollowsThePassRules)
     BOOST_TEST(arrayMaximum(negative, 2000, largest) == 0.f);
     BOOST_TEST(!std::signbit(largest.value()));
     // A NaN anywhere, first or last or between, is reported as such.
-    for (const int at : {0, 777, 49'999, 50'000})
-    {
+    for (const int at : {0, 777, 49'999, 50'000}) {
         std::vector<float> w = v;
         w[std::size_t(at)] = std::numeric_limits<float>::quiet_NaN();
         BOOST_TEST_INFO("NaN at " << at);

@@ -13,8 +13,7 @@ struct RequireCuda
     RequireCuda()
     {
         std::string why;
-        if (!pcisph::cudaBackendAvailable(&why))
-        {
+        if (!pcisph::cudaBackendAvailable(&why)) {
             std::cout << "CUDA backend not available (" << why << "): skipped\n";
             std::exit(77);
         }

@@ -13,8 +13,7 @@ struct RequireCudaDevice
     RequireCudaDevice()
     {
         int count = 0;
-        if (cudaGetDeviceCount(&count) != cudaSuccess || count == 0)
-        {
+        if (cudaGetDeviceCount(&count) != cudaSuccess || count == 0) {
             std::cout << "no CUDA device: skipped\n";
             std::exit(77);
         }

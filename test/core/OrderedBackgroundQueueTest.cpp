@@ -46,10 +46,13 @@ BOOST_AUTO_TEST_CASE(in_order_parts_come_in_submission_order)
     {
         OrderedBackgroundQueue queue(4);
         for (int k = 0; k < 12; ++k)
-            queue.submit(Job{[k] { sleepMs(k % 4 == 0 ? 30 : 1); }, [&, k] {
+            queue.submit(Job{[k] { sleepMs(k % 4 == 0 ? 30 : 1); },
+                             [&, k] {
                                  std::lock_guard<std::mutex> lock(m);
                                  order.push_back(k);
-                             }, {}, {}});
+                             },
+                             {},
+                             {}});
         queue.finish();
     }
     BOOST_TEST(order.size() == 12u);
@@ -78,7 +81,9 @@ BOOST_AUTO_TEST_CASE(no_more_than_max_in_flight)
                              sleepMs(5);
                              --running;
                          },
-                         {}, {}, {}});
+                         {},
+                         {},
+                         {}});
     queue.finish();
     BOOST_TEST(most.load() <= 2);
     BOOST_TEST(queue.maxInFlight() == 2);
@@ -101,14 +106,20 @@ BOOST_AUTO_TEST_CASE(a_failed_job_is_thrown_at_the_next_call_and_skips_its_in_or
         BOOST_TEST(std::string(e.what()) == "job 0 failed");
     }
     BOOST_TEST(published == std::vector<int>{1}); // the job after the failed one still publishes
-    BOOST_CHECK_NO_THROW(queue.finish());        // thrown once
+    BOOST_CHECK_NO_THROW(queue.finish());         // thrown once
     (void)ran;
 }
 
 BOOST_AUTO_TEST_CASE(finish_throws_the_oldest_error)
 {
     OrderedBackgroundQueue queue(3);
-    queue.submit(Job{[] { sleepMs(20); throw std::runtime_error("first"); }, {}, {}, {}});
+    queue.submit(Job{[] {
+                         sleepMs(20);
+                         throw std::runtime_error("first");
+                     },
+                     {},
+                     {},
+                     {}});
     queue.submit(Job{[] { throw std::runtime_error("second"); }, {}, {}, {}});
     try {
         queue.finish();
@@ -122,7 +133,13 @@ BOOST_AUTO_TEST_CASE(run_here_takes_its_turn_and_throws_only_its_own_error)
 {
     OrderedBackgroundQueue queue(2);
     std::vector<int> order;
-    queue.submit(Job{[] { sleepMs(20); throw std::runtime_error("background"); }, [&] { order.push_back(0); }, {}, {}});
+    queue.submit(Job{[] {
+                         sleepMs(20);
+                         throw std::runtime_error("background");
+                     },
+                     [&] { order.push_back(0); },
+                     {},
+                     {}});
     queue.runHere(Job{{}, [&] { order.push_back(1); }, {}, {}});
     BOOST_TEST(order == std::vector<int>{1});
     BOOST_CHECK_THROW(queue.runHere(Job{[] { throw std::logic_error("here"); }, {}, {}, {}}), std::logic_error);
@@ -148,8 +165,20 @@ BOOST_AUTO_TEST_CASE(the_destructor_finishes_the_jobs_and_drops_their_errors)
     std::atomic<int> done{0};
     {
         OrderedBackgroundQueue queue(2);
-        queue.submit(Job{[&] { sleepMs(20); ++done; }, {}, {}, {}});
-        queue.submit(Job{[&] { ++done; throw std::runtime_error("dropped"); }, {}, {}, {}});
+        queue.submit(Job{[&] {
+                             sleepMs(20);
+                             ++done;
+                         },
+                         {},
+                         {},
+                         {}});
+        queue.submit(Job{[&] {
+                             ++done;
+                             throw std::runtime_error("dropped");
+                         },
+                         {},
+                         {},
+                         {}});
     }
     BOOST_TEST(done.load() == 2);
 }

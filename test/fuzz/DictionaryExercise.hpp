@@ -89,8 +89,7 @@ inline void exerciseDictionary(const Dictionary& d, int depth = 0)
     expectInputErrorOnly([&] { (void)d.get<double>("noSuchKeyword"); });
     expectInputErrorOnly([&] { (void)d.getOrDefault<double>("deltaT", 1e-3); });
     expectInputErrorOnly([&] { (void)d.getInRangeOrDefault<int>("maxIterations", 1, 100, 18); });
-    expectInputErrorOnly(
-        [&] { (void)d.getWordOrDefault("stopAt", {"endTime", "writeNow"}, "endTime"); });
+    expectInputErrorOnly([&] { (void)d.getWordOrDefault("stopAt", {"endTime", "writeNow"}, "endTime"); });
     expectInputErrorOnly([&] { d.checkKeywords({"FoamFile", "application", "deltaT"}); });
     expectInputErrorOnly([&] { (void)d.foundScoped("a.b.c"); });
     expectInputErrorOnly([&] { (void)d.foundScoped("..a"); });
@@ -134,8 +133,8 @@ inline void exerciseParsed(const Dictionary& d, const DictionaryReadOptions& opt
         (void)again.toString();
     } catch (const InputError& e) {
         if (strictRoundTrip()) {
-            std::fprintf(stderr, "toString wrote text that does not parse again: %s\n---\n%s\n---\n",
-                         e.what(), text.c_str());
+            std::fprintf(stderr, "toString wrote text that does not parse again: %s\n---\n%s\n---\n", e.what(),
+                         text.c_str());
             std::abort();
         }
     }

@@ -42,8 +42,8 @@ const FuzzCase& fuzzCase()
         f.root = pattern;
         f.caseDir = f.root / "case";
         const fs::path etc = f.root / "etc";
-        for (const fs::path& dir : {f.caseDir / "system", f.caseDir / "constant",
-                                    etc / "caseDicts" / "functions" / "probes"})
+        for (const fs::path& dir :
+             {f.caseDir / "system", f.caseDir / "constant", etc / "caseDicts" / "functions" / "probes"})
             fs::create_directories(dir);
         f.controlDict = f.caseDir / "system" / "controlDict";
         f.copies = {f.caseDir / "system" / "included", f.caseDir / "constant" / "included",

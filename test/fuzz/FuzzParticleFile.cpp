@@ -27,9 +27,9 @@ const fs::path& particleFile()
     }();
     static const bool cleanUp = [] {
         return std::atexit([] {
-            std::error_code ec;
-            fs::remove_all(file->parent_path(), ec);
-        }) == 0;
+                   std::error_code ec;
+                   fs::remove_all(file->parent_path(), ec);
+               }) == 0;
     }();
     (void)cleanUp;
     return *file;
@@ -56,9 +56,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
         const pcisph::ParticleSet s = pcisph::readParticles(file);
         const std::size_t n = s.size();
-        check(s.y.size() == n && s.z.size() == n && s.ux.size() == n && s.uy.size() == n &&
-                  s.uz.size() == n && s.p.size() == n && s.rho.size() == n && s.type.size() == n &&
-                  s.id.size() == n,
+        check(s.y.size() == n && s.z.size() == n && s.ux.size() == n && s.uy.size() == n && s.uz.size() == n &&
+                  s.p.size() == n && s.rho.size() == n && s.type.size() == n && s.id.size() == n,
               "arrays of unequal length");
         check(s.dimension == 2 || s.dimension == 3, "dimension is neither 2 nor 3");
         for (std::size_t i = 0; i < n; ++i) check(s.type[i] >= 0, "a negative particle type");

@@ -26,9 +26,9 @@ const fs::path& caseDir()
     }();
     static const bool cleanUp = [] {
         return std::atexit([] {
-            std::error_code ec;
-            fs::remove_all(*dir, ec);
-        }) == 0;
+                   std::error_code ec;
+                   fs::remove_all(*dir, ec);
+               }) == 0;
     }();
     (void)cleanUp;
     return *dir;

@@ -26,8 +26,9 @@ namespace pcisph::hostile {
 
 std::string describe(const Outcome& o)
 {
-    static const char* const names[] = {"returned normally", "InputError", "another exception",
-                                        "std::bad_alloc (memory limit)", "crashed", "timed out"};
+    static const char* const names[] = {"returned normally", "InputError",
+                                        "another exception", "std::bad_alloc (memory limit)",
+                                        "crashed",           "timed out"};
     std::ostringstream s;
     s << names[o.kind];
     if (!o.message.empty()) s << ": " << o.message;
@@ -94,8 +95,7 @@ Outcome isolated(const std::function<void()>& fn, int seconds, long memoryMb)
                     (sig == SIGSEGV ? ": a bad pointer or a stack overflow" : "");
     } else if (got.empty()) {
         o.kind = Outcome::crashed;
-        o.message = "the child exited with status " + std::to_string(WEXITSTATUS(status)) +
-                    " before reporting";
+        o.message = "the child exited with status " + std::to_string(WEXITSTATUS(status)) + " before reporting";
     } else {
         o.kind = Outcome::Kind(got[0]);
         o.message = got.substr(1);

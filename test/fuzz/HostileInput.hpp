@@ -13,11 +13,10 @@ namespace pcisph::hostile {
 struct Outcome
 {
     enum Kind { returned, inputError, otherException, badAlloc, crashed, timedOut } kind = crashed;
-    std::string message;   ///< what() of the exception, or the signal
-    double seconds = 0;    ///< wall time of the child
-    long peakRssMb = 0;    ///< the child's peak resident memory
+    std::string message; ///< what() of the exception, or the signal
+    double seconds = 0;  ///< wall time of the child
+    long peakRssMb = 0;  ///< the child's peak resident memory
 };
-
 
 std::string describe(const Outcome& o);
 

@@ -64,9 +64,18 @@ void readAndLookUp(const fs::path& file)
     (void)d.toString();
     for (const std::string& k : d.keywords()) {
         if (d.isDict(k)) continue;
-        try { (void)d.get<double>(k); } catch (const InputError&) {}
-        try { (void)d.get<std::vector<Vec3>>(k); } catch (const InputError&) {}
-        try { (void)d.get<std::string>(k); } catch (const InputError&) {}
+        try {
+            (void)d.get<double>(k);
+        } catch (const InputError&) {
+        }
+        try {
+            (void)d.get<std::vector<Vec3>>(k);
+        } catch (const InputError&) {
+        }
+        try {
+            (void)d.get<std::string>(k);
+        } catch (const InputError&) {
+        }
     }
 }
 
@@ -88,11 +97,10 @@ BOOST_AUTO_TEST_CASE(missingFileAndDirectoryAreInputErrorsNamingThePath)
 BOOST_AUTO_TEST_CASE(emptyFileHasNoKeywordsAndALookupNamesTheFile)
 {
     const fs::path dir = scratch("empty");
-    for (const std::string& text : {std::string(), std::string("\n\n   \t\n"),
-                                    std::string("// only a comment\n/* and another */\n")}) {
+    for (const std::string& text :
+         {std::string(), std::string("\n\n   \t\n"), std::string("// only a comment\n/* and another */\n")}) {
         const fs::path file = writeText(dir / "system" / "controlDict", text);
-        requireInputErrorNaming(isolated([&] { (void)Dictionary::read(file).get<double>("deltaT"); }),
-                                file.string());
+        requireInputErrorNaming(isolated([&] { (void)Dictionary::read(file).get<double>("deltaT"); }), file.string());
     }
 }
 
@@ -102,20 +110,22 @@ BOOST_AUTO_TEST_CASE(truncatedAtEveryOffsetIsValidOrAnInputError)
     const fs::path file = dir / "system" / "controlDict";
     // One child for all the cuts: it stops at the first that does anything but parse or throw
     // an InputError naming the file.
-    const Outcome o = isolated([&] {
-        for (std::size_t n = 0; n < controlDict.size(); ++n) {
-            writeText(file, controlDict.substr(0, n));
-            try {
-                readAndLookUp(file);
-            } catch (const InputError& e) {
-                if (std::string(e.what()).find(file.string()) == std::string::npos)
-                    throw std::runtime_error("cut at " + std::to_string(n) +
-                                             ": message without the file: " + e.what());
-            } catch (const std::exception& e) {
-                throw std::runtime_error("cut at " + std::to_string(n) + ": " + e.what());
+    const Outcome o = isolated(
+        [&] {
+            for (std::size_t n = 0; n < controlDict.size(); ++n) {
+                writeText(file, controlDict.substr(0, n));
+                try {
+                    readAndLookUp(file);
+                } catch (const InputError& e) {
+                    if (std::string(e.what()).find(file.string()) == std::string::npos)
+                        throw std::runtime_error("cut at " + std::to_string(n) +
+                                                 ": message without the file: " + e.what());
+                } catch (const std::exception& e) {
+                    throw std::runtime_error("cut at " + std::to_string(n) + ": " + e.what());
+                }
             }
-        }
-    }, 120);
+        },
+        120);
     BOOST_TEST_MESSAGE("  " << describe(o));
     BOOST_CHECK_MESSAGE(o.kind == Outcome::returned, describe(o));
     // The obvious cuts give the obvious errors.
@@ -161,14 +171,13 @@ sub         { a 1; }
     requireInputErrorNaming(get(double(), "w"), file.string());
     requireInputErrorNaming(get(double(), "sub"), file.string());
     requireInputErrorNaming(get(std::string(), "sub"), file.string());
-    requireInputErrorNaming(isolated([&] { (void)Dictionary::read(file).subDict("deltaT"); }),
+    requireInputErrorNaming(isolated([&] { (void)Dictionary::read(file).subDict("deltaT"); }), file.string());
+    requireInputErrorNaming(isolated([&] {
+                                (void)Dictionary::read(file).getWord("adjust", {"yes", "no"});
+                            }),
                             file.string());
-    requireInputErrorNaming(
-        isolated([&] { (void)Dictionary::read(file).getWord("adjust", {"yes", "no"}); }),
-        file.string());
-    requireInputErrorNaming(
-        isolated([&] { (void)Dictionary::read(file).getInRange<double>("big", 0, 1); }),
-        file.string());
+    requireInputErrorNaming(isolated([&] { (void)Dictionary::read(file).getInRange<double>("big", 0, 1); }),
+                            file.string());
 }
 
 BOOST_AUTO_TEST_CASE(garbageBytesAreAnInputError)
@@ -224,24 +233,22 @@ BOOST_AUTO_TEST_CASE(variableRecursionIsAnInputError)
 {
     const fs::path dir = scratch("recursion");
     const std::vector<std::string> cases = {
-        "a $b;\nb $a;\n",                 // b is not defined before a
-        "a $a;\n",                        // refers to itself
-        "a 1;\na $a;\nb $b;\n",           // a redefinition is fine, b is not
-        "d { e $d; }\n",                  // a dictionary that holds itself
-        "d { e { f $..e; } }\n",          // scoped, to the entry being defined
-        "d { $d; }\n",                    // merged into itself
-        "a ${a};\n",                      // braced form
-        "x { y 1; }\nx { $x; z $x; }\n",  // merged with itself
-        "a \"$a\";\n#include \"$a\"\n",   // in a string and a file name
+        "a $b;\nb $a;\n",                // b is not defined before a
+        "a $a;\n",                       // refers to itself
+        "a 1;\na $a;\nb $b;\n",          // a redefinition is fine, b is not
+        "d { e $d; }\n",                 // a dictionary that holds itself
+        "d { e { f $..e; } }\n",         // scoped, to the entry being defined
+        "d { $d; }\n",                   // merged into itself
+        "a ${a};\n",                     // braced form
+        "x { y 1; }\nx { $x; z $x; }\n", // merged with itself
+        "a \"$a\";\n#include \"$a\"\n",  // in a string and a file name
     };
     for (std::size_t i = 0; i < cases.size(); ++i) {
         const fs::path file = writeText(dir / "system" / ("case" + std::to_string(i)), cases[i]);
         BOOST_TEST_MESSAGE("case " << i << ": " << cases[i]);
         // a redefined $a is valid; the rest must be errors. None may crash or loop.
-        if (i == 2 || i == 7 || i == 8)
-            requireNoFailure(isolated([&] { readAndLookUp(file); }), file.string());
-        else
-            requireInputErrorNaming(isolated([&] { readAndLookUp(file); }), file.string());
+        if (i == 2 || i == 7 || i == 8) requireNoFailure(isolated([&] { readAndLookUp(file); }), file.string());
+        else requireInputErrorNaming(isolated([&] { readAndLookUp(file); }), file.string());
     }
 }
 
@@ -250,15 +257,14 @@ BOOST_AUTO_TEST_CASE(exponentialVariableExpansionIsBounded)
     // Each level doubles the previous one: 2^40 tokens from 1 kB of text ("billion laughs").
     std::string text = "a0 (x x);\n";
     for (int i = 1; i <= 40; ++i)
-        text += "a" + std::to_string(i) + " ($a" + std::to_string(i - 1) + " $a" +
-                std::to_string(i - 1) + ");\n";
+        text += "a" + std::to_string(i) + " ($a" + std::to_string(i - 1) + " $a" + std::to_string(i - 1) + ");\n";
     const fs::path file = writeText(scratch("laughs") / "system" / "controlDict", text);
     requireInputErrorNaming(isolated([&] { readAndLookUp(file); }, 30, 2048), file.string());
     // The same with dictionaries merged into dictionaries.
     std::string dicts = "d0 { x 1; y 2; }\n";
     for (int i = 1; i <= 40; ++i)
-        dicts += "d" + std::to_string(i) + " { a { $d" + std::to_string(i - 1) + "; } b { $d" +
-                 std::to_string(i - 1) + "; } }\n";
+        dicts += "d" + std::to_string(i) + " { a { $d" + std::to_string(i - 1) + "; } b { $d" + std::to_string(i - 1) +
+                 "; } }\n";
     const fs::path dictFile = writeText(scratch("laughsDict") / "system" / "controlDict", dicts);
     requireInputErrorNaming(isolated([&] { readAndLookUp(dictFile); }, 30, 2048), dictFile.string());
 }
@@ -285,12 +291,16 @@ BOOST_AUTO_TEST_CASE(deeplyNestedListIsValidOrAnInputError)
     const std::string text = "a " + std::string(depth, '(') + "1" + std::string(depth, ')') + ";\n";
     const fs::path file = writeText(scratch("deepList") / "system" / "controlDict", text);
     requireNoFailure(isolated([&] {
-        const Dictionary d = Dictionary::read(file);
-        (void)d.toString();
-        try { (void)d.get<std::vector<double>>("a"); } catch (const InputError&) {}
-        const Dictionary copy = d;
-        (void)copy.valueText("a");
-    }), file.string());
+                         const Dictionary d = Dictionary::read(file);
+                         (void)d.toString();
+                         try {
+                             (void)d.get<std::vector<double>>("a");
+                         } catch (const InputError&) {
+                         }
+                         const Dictionary copy = d;
+                         (void)copy.valueText("a");
+                     }),
+                     file.string());
 }
 
 BOOST_AUTO_TEST_CASE(fiftyMegabytesOfNestedBracesEndQuickly)
@@ -315,12 +325,14 @@ BOOST_AUTO_TEST_CASE(tenMillionElementListIsReadInBoundedTimeAndMemory)
     const fs::path file = writeText(scratch("hugeList") / "system" / "controlDict", text);
     text.clear();
     text.shrink_to_fit();
-    const Outcome o = isolated([&] {
-        const Dictionary d = Dictionary::read(file);
-        const auto values = d.get<std::vector<double>>("values");
-        if (values.size() != n || values[1234567] != 567)
-            throw std::runtime_error("the list read back wrong: " + std::to_string(values.size()) + " values");
-    }, 60, 3072);
+    const Outcome o = isolated(
+        [&] {
+            const Dictionary d = Dictionary::read(file);
+            const auto values = d.get<std::vector<double>>("values");
+            if (values.size() != n || values[1234567] != 567)
+                throw std::runtime_error("the list read back wrong: " + std::to_string(values.size()) + " values");
+        },
+        60, 3072);
     BOOST_TEST_MESSAGE("  " << describe(o));
     // Reading it is fine; refusing it with a clear error is fine too.
     BOOST_CHECK_MESSAGE(o.kind == Outcome::returned || o.kind == Outcome::inputError, describe(o));
@@ -332,8 +344,7 @@ BOOST_AUTO_TEST_CASE(parseOfTextNamesTheGivenName)
 {
     for (const std::string& text : {std::string("a {"), std::string("a 1"), std::string("}"),
                                     std::string("a $undefinedVariable;"), std::string("#include")})
-        requireInputErrorNaming(isolated([&] { Dictionary::parse(text, "system/sphSolution"); }),
-                                "system/sphSolution");
+        requireInputErrorNaming(isolated([&] { Dictionary::parse(text, "system/sphSolution"); }), "system/sphSolution");
 }
 
 BOOST_AUTO_TEST_CASE(keptDictionaryReproducersAreInputErrors)
@@ -354,4 +365,3 @@ BOOST_AUTO_TEST_CASE(keptDictionaryReproducersAreInputErrors)
 }
 
 BOOST_AUTO_TEST_SUITE_END()
-

@@ -49,8 +49,8 @@ BOOST_AUTO_TEST_CASE(emptyMissingDirectoryAndGarbageAreInputErrors)
     requireInputErrorNaming(isolated([&] { readParticles(garbage); }), garbage.string());
     // Garbage between a believable start and end.
     const fs::path framed = dir / "framed.vtu";
-    fuzz::writeBytes(framed, "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\">\n" +
-                                 bytes + "\n</VTKFile>\n");
+    fuzz::writeBytes(framed, "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\">\n" + bytes +
+                                 "\n</VTKFile>\n");
     requireInputErrorNaming(isolated([&] { readParticles(framed); }), framed.string());
 }
 
@@ -97,14 +97,18 @@ BOOST_AUTO_TEST_CASE(corruptedDataBlocksAreInputErrors)
         BOOST_TEST_MESSAGE("0xff x 8 at data offset " << offset);
         // A header word VTK does not need (the size of a full block, with one block) may be
         // ignored; then the values must be the ones written (zlib checks the data itself).
-        requireNoFailure(isolated([&] {
-            const ParticleSet s = readParticles(bad);
-            const ParticleSet want = fuzz::sampleParticles(50, 3);
-            if (s.size() != want.size() || s.x != want.x || s.uz != want.uz || s.p != want.p ||
-                s.rho != want.rho || s.type != want.type || s.id != want.id || s.time != want.time ||
-                s.dp != want.dp || s.h != want.h || s.dimension != want.dimension)
-                throw std::runtime_error("a corrupted file read without an error, with other values");
-        }, 30, 2048), bad.string());
+        requireNoFailure(
+            isolated(
+                [&] {
+                    const ParticleSet s = readParticles(bad);
+                    const ParticleSet want = fuzz::sampleParticles(50, 3);
+                    if (s.size() != want.size() || s.x != want.x || s.uz != want.uz || s.p != want.p ||
+                        s.rho != want.rho || s.type != want.type || s.id != want.id || s.time != want.time ||
+                        s.dp != want.dp || s.h != want.h || s.dimension != want.dimension)
+                        throw std::runtime_error("a corrupted file read without an error, with other values");
+                },
+                30, 2048),
+            bad.string());
     }
     // Words of the first block header (UInt64: block count, block size, last block size, then
     // the compressed sizes) that claim huge sizes: an error, without the memory they claim.
@@ -114,11 +118,10 @@ BOOST_AUTO_TEST_CASE(corruptedDataBlocksAreInputErrors)
         std::uint64_t value;
         const char* what;
     };
-    for (const Word& w : {Word{1, 0, "block size 0"},
-                          Word{0, std::uint64_t(1) << 27, "block count 2^27"},
-                          Word{0, std::uint64_t(1) << 40, "block count 2^40"},
-                          Word{2, std::uint64_t(1) << 33, "last block size 8 GB"},
-                          Word{3, std::uint64_t(0x7800000000), "compressed size 480 GB"}}) {
+    for (const Word& w :
+         {Word{1, 0, "block size 0"}, Word{0, std::uint64_t(1) << 27, "block count 2^27"},
+          Word{0, std::uint64_t(1) << 40, "block count 2^40"}, Word{2, std::uint64_t(1) << 33, "last block size 8 GB"},
+          Word{3, std::uint64_t(0x7800000000), "compressed size 480 GB"}}) {
         std::string b = bytes;
         for (std::size_t k = 0; k < 8; ++k) b[start + 8 * w.index + k] = char((w.value >> (8 * k)) & 0xff);
         fuzz::writeBytes(bad, b);
@@ -177,8 +180,7 @@ BOOST_AUTO_TEST_CASE(arraysOfTheWrongSizeOrTypeAreInputErrors)
         {"a PolyData file", R"(type="UnstructuredGrid" version)", R"(type="PolyData" version)"},
         {"an unknown byte order", R"(byte_order="LittleEndian")", R"(byte_order="Middle")"},
         {"an unknown header type", R"(header_type="UInt64")", R"(header_type="UInt13")"},
-        {"binary data that is not base64", R"(Name="p" format="ascii">0 10 20<)",
-         R"(Name="p" format="binary">!!!!<)"},
+        {"binary data that is not base64", R"(Name="p" format="ascii">0 10 20<)", R"(Name="p" format="binary">!!!!<)"},
         {"appended data that is absent", R"(Name="p" format="ascii">0 10 20<)",
          R"(Name="p" format="appended" offset="99999"><)"},
         {"an unknown compressor", R"(header_type="UInt64")",
@@ -246,9 +248,8 @@ BOOST_AUTO_TEST_CASE(badSeriesFilesAreInputErrors)
 {
     const fs::path dir = scratch("series");
     const fs::path file = dir / "particles.vtu.series";
-    const std::string valid =
-        R"({"file-series-version": "1.0", "files": [{"name": "0/particles.vtu", "time": 0}, )"
-        R"({"name": "0.05/particles.vtu", "time": 0.05}]})";
+    const std::string valid = R"({"file-series-version": "1.0", "files": [{"name": "0/particles.vtu", "time": 0}, )"
+                              R"({"name": "0.05/particles.vtu", "time": 0.05}]})";
     struct Variant
     {
         const char* what;
@@ -264,7 +265,8 @@ BOOST_AUTO_TEST_CASE(badSeriesFilesAreInputErrors)
         {"a time out of range", R"({"files": [{"name": "0/particles.vtu", "time": 1e999}]})"},
         {"files not a list", R"({"files": {"name": "0/particles.vtu"}})"},
         {"100000 nested lists", std::string(100000, '[')},
-        {"100000 nested objects", [] {
+        {"100000 nested objects",
+         [] {
              std::string t;
              for (int i = 0; i < 100000; ++i) t += "{\"a\":";
              return t;

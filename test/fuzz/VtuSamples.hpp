@@ -25,9 +25,8 @@ inline ParticleSet sampleParticles(std::size_t n, int dimension)
     s.dimension = dimension;
     for (std::size_t i = 0; i < n; ++i) {
         const double a = double(i);
-        s.push_back({0.01 * a, 0.02 * a, dimension == 3 ? -0.01 * a : 0.0}, {0.5 * a, -0.25, 1.0},
-                    100.0f * float(i), 1000.0f + float(i),
-                    i % 2 ? ParticleType::boundary : ParticleType::fluid,
+        s.push_back({0.01 * a, 0.02 * a, dimension == 3 ? -0.01 * a : 0.0}, {0.5 * a, -0.25, 1.0}, 100.0f * float(i),
+                    1000.0f + float(i), i % 2 ? ParticleType::boundary : ParticleType::fluid,
                     10000000000LL + std::int64_t(i));
     }
     return s;

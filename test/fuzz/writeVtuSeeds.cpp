@@ -23,8 +23,7 @@ using namespace pcisph;
 namespace {
 
 /// Reads `from` with VTK and writes it to `to` with the writer set up by `setup`.
-void rewrite(const fs::path& from, const fs::path& to,
-             const std::function<void(vtkXMLUnstructuredGridWriter&)>& setup)
+void rewrite(const fs::path& from, const fs::path& to, const std::function<void(vtkXMLUnstructuredGridWriter&)>& setup)
 {
     vtkNew<vtkXMLUnstructuredGridReader> reader;
     reader->SetFileName(from.c_str());

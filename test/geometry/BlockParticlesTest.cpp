@@ -40,8 +40,7 @@ Region fluidBox(const std::string& name, Vec3 lo, Vec3 hi, int dim)
     return r;
 }
 
-Region boundary(const std::string& name, std::shared_ptr<const Shape> shape, SolidSide side,
-                int layers = 4)
+Region boundary(const std::string& name, std::shared_ptr<const Shape> shape, SolidSide side, int layers = 4)
 {
     Region r;
     r.name = name;
@@ -106,8 +105,7 @@ BOOST_AUTO_TEST_CASE(tank2DExactCountsAndMass)
     // Tank [0,1]^2 open at the top, 4 layers; water [0,1] x [0,0.5] at dp 0.1.
     BlockSpec s = spec(2, 0.1);
     s.regions.push_back(fluidBox("water", {0, 0, 0}, {1, 0.5, 0}, 2));
-    Region tank = boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{1, 1, 0}, 2),
-                           SolidSide::outside);
+    Region tank = boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{1, 1, 0}, 2), SolidSide::outside);
     tank.faces = {true, true, true, false, false, false};
     s.regions.push_back(tank);
     const BlockResult r = generateParticles(s);
@@ -129,8 +127,7 @@ BOOST_AUTO_TEST_CASE(columnAgainstTwoWallsHasExactMass)
     BlockSpec s = spec(2, 0.25);
     s.rho0 = 1000;
     s.regions.push_back(fluidBox("column", {0, 0, 0}, {25, 25, 0}, 2));
-    Region tank = boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{130, 40, 0}, 2),
-                           SolidSide::outside);
+    Region tank = boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{130, 40, 0}, 2), SolidSide::outside);
     tank.faces = {true, true, true, false, false, false};
     s.regions.push_back(tank);
     const BlockResult r = generateParticles(s);
@@ -145,8 +142,7 @@ BOOST_AUTO_TEST_CASE(tank3DExactCounts)
 {
     BlockSpec s = spec(3, 0.1);
     s.regions.push_back(fluidBox("water", {0, 0, 0}, {0.5, 0.5, 0.5}, 3));
-    Region tank = boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{1, 1, 1}, 3),
-                           SolidSide::outside, 3);
+    Region tank = boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{1, 1, 1}, 3), SolidSide::outside, 3);
     tank.faces = {true, true, true, true, true, false};
     s.regions.push_back(tank);
     const BlockResult r = generateParticles(s);
@@ -164,8 +160,7 @@ BOOST_AUTO_TEST_CASE(offLatticeWallKeepsFluidOffItsPlanes)
     // short of it and no fluid node may sit on the floor plane in the gap.
     BlockSpec s = spec(2, 0.1);
     s.regions.push_back(fluidBox("water", {0, 0, 0}, {1.05, 0.5, 0}, 2));
-    Region tank = boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{1.05, 1, 0}, 2),
-                           SolidSide::outside);
+    Region tank = boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{1.05, 1, 0}, 2), SolidSide::outside);
     tank.faces = {true, true, true, false, false, false};
     s.regions.push_back(tank);
     const BlockResult r = generateParticles(s);
@@ -246,8 +241,8 @@ BOOST_AUTO_TEST_CASE(curvedShapesFirstLayerOnTheSurface)
             for (int j = 0; j < (dim == 3 ? 2 * nt : 1); ++j) {
                 const double th = dim == 3 ? pi() * i / nt : 2 * pi() * i / nt;
                 const double ph = 2 * pi() * j / (2 * nt);
-                const Vec3 q = dim == 3 ? c + 0.23 * Vec3{std::sin(th) * std::cos(ph),
-                                                           std::sin(th) * std::sin(ph), std::cos(th)}
+                const Vec3 q = dim == 3 ? c + 0.23 * Vec3{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
+                                                          std::cos(th)}
                                         : c + 0.23 * Vec3{std::cos(th), std::sin(th), 0};
                 double m = 1e300;
                 for (const Vec3& p : surface) m = std::min(m, norm(p - q));
@@ -274,12 +269,15 @@ BOOST_AUTO_TEST_CASE(cylinderWedgeAndRoundTankLayers)
     };
     const std::vector<Case> cases = {
         {std::make_shared<CylinderShape>(Vec3{0.3, 0.5, 0.05}, Vec3{0.7, 0.6, 0.43}, 0.17, 3),
-         SolidSide::inside, {{0, 0, 0}, {1, 1, 0.8}}},
-        {std::make_shared<PolygonShape>(std::vector<PolygonShape::Point2>{{0.2, 0}, {0.8, 0}, {0.8, 0.37}},
-                                        3, 1, 0.13, 0.71),
-         SolidSide::inside, {{0, 0, 0}, {1, 1, 0.8}}},
+         SolidSide::inside,
+         {{0, 0, 0}, {1, 1, 0.8}}},
+        {std::make_shared<PolygonShape>(std::vector<PolygonShape::Point2>{{0.2, 0}, {0.8, 0}, {0.8, 0.37}}, 3, 1, 0.13,
+                                        0.71),
+         SolidSide::inside,
+         {{0, 0, 0}, {1, 1, 0.8}}},
         {std::make_shared<CylinderShape>(Vec3{0.5, 0.5, 0}, Vec3{0.5, 0.5, 0.9}, 0.41, 3),
-         SolidSide::outside, {{0, 0, 0}, {1, 1, 0.6}}},
+         SolidSide::outside,
+         {{0, 0, 0}, {1, 1, 0.6}}},
     };
     std::mt19937 rng(7);
     for (const Case& k : cases) {
@@ -298,8 +296,7 @@ BOOST_AUTO_TEST_CASE(cylinderWedgeAndRoundTankLayers)
             if (std::abs(depth) < 1e-6) surface.push_back(p);
         }
         const Bounds bb = k.shape->bounds();
-        std::uniform_real_distribution<double> ux(bb.min.x, bb.max.x), uy(bb.min.y, bb.max.y),
-            uz(bb.min.z, bb.max.z);
+        std::uniform_real_distribution<double> ux(bb.min.x, bb.max.x), uy(bb.min.y, bb.max.y), uz(bb.min.z, bb.max.z);
         for (int i = 0; i < 400; ++i) {
             const Vec3 q = k.shape->closestPoint({ux(rng), uy(rng), uz(rng)});
             double m = 1e300;
@@ -451,7 +448,8 @@ BOOST_AUTO_TEST_CASE(badRegionsNameRegionFileAndLine)
     BlockSpec d = spec(2, 0.1);
     d.domain = Bounds{{0, 0, 0}, {1, 1, 0}};
     d.regions.push_back(fluidBox("water", {0, 0, 0}, {1, 0.5, 0}, 2));
-    d.regions.push_back(boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{1, 1, 0}, 2), SolidSide::outside));
+    d.regions.push_back(
+        boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{1, 1, 0}, 2), SolidSide::outside));
     try {
         generateParticles(d);
         BOOST_FAIL("a region outside the domain was accepted");
@@ -468,8 +466,7 @@ BOOST_AUTO_TEST_CASE(badRegionsNameRegionFileAndLine)
 // carry boundary particles, the surface layers stay on every face) and it does not warn.
 BOOST_AUTO_TEST_CASE(aHollowObstacleBoxIsReported)
 {
-    for (int layers : {4, 9})
-    {
+    for (int layers : {4, 9}) {
         BlockSpec s = spec(3, 0.01);
         Region box = boundary("obstacle", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{0.161, 0.2, 0.1}, 3),
                               SolidSide::inside, layers);
@@ -483,12 +480,11 @@ BOOST_AUTO_TEST_CASE(aHollowObstacleBoxIsReported)
         BOOST_TEST(hollow == (layers == 4));
         const auto b = positions(r.particles, ParticleType::boundary);
         std::size_t onFar = 0, deep = 0;
-        for (const Vec3& p : b)
-        {
+        for (const Vec3& p : b) {
             onFar += std::abs(p.x - 0.161) < 1e-6;
             deep += std::abs(p.x - 0.08) < 0.006 && std::abs(p.y - 0.1) < 0.006 && std::abs(p.z - 0.05) < 0.006;
         }
-        BOOST_TEST(onFar > 0u);               // the far face keeps its surface layer
+        BOOST_TEST(onFar > 0u);                   // the far face keeps its surface layer
         BOOST_TEST((deep > 0u) == (layers == 9)); // the middle is filled only when solid
     }
 }

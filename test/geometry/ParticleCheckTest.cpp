@@ -52,8 +52,7 @@ BOOST_AUTO_TEST_CASE(cleanLatticePasses)
     BOOST_TEST(r.fluidNeighbours.rbegin()->first == 21);
     BOOST_TEST(r.fluidNeighbours.at(21) > 500u);
     BOOST_TEST(r.fluidHeight == 0.95, boost::test_tools::tolerance(1e-5));
-    BOOST_TEST(r.dtEstimate == 0.4 * 1.15 * 0.05 / std::sqrt(2 * 9.81 * 0.95),
-               boost::test_tools::tolerance(1e-5));
+    BOOST_TEST(r.dtEstimate == 0.4 * 1.15 * 0.05 / std::sqrt(2 * 9.81 * 0.95), boost::test_tools::tolerance(1e-5));
     std::ostringstream os;
     printCheckReport(os, ps, r);
     BOOST_TEST(os.str().find("Particles OK.") != std::string::npos, os.str());

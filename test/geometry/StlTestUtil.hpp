@@ -15,12 +15,10 @@ namespace pcisph::test {
 /// last `dropLast` triangles out (an open surface).
 inline void writeStlBox(const std::string& file, Vec3 lo, Vec3 hi, int dropLast = 0)
 {
-    const Vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z},
-                       {lo.x, hi.y, lo.z}, {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z},
-                       {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+    const Vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                       {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
     // Faces as quads, counter-clockwise seen from outside.
-    const int quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                             {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+    const int quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
     std::vector<std::array<int, 3>> tris;
     for (const auto& q : quads) {
         tris.push_back({q[0], q[1], q[2]});
@@ -62,15 +60,15 @@ inline void writeStl(const std::string& file, const std::vector<std::array<Vec3,
 
 /// The polygon (x y) (counter-clockwise, star-shaped about its first vertex) extruded over
 /// z in [z0, z1], as triangles.
-inline std::vector<std::array<Vec3, 3>> extrudedPolygon(const std::vector<std::array<double, 2>>& v,
-                                                       double z0, double z1)
+inline std::vector<std::array<Vec3, 3>> extrudedPolygon(const std::vector<std::array<double, 2>>& v, double z0,
+                                                        double z1)
 {
     std::vector<std::array<Vec3, 3>> t;
     const std::size_t n = v.size();
     auto at = [&](std::size_t i, double z) { return Vec3{v[i % n][0], v[i % n][1], z}; };
     for (std::size_t i = 1; i + 1 < n; ++i) {
-        t.push_back({at(0, z1), at(i, z1), at(i + 1, z1)});     // top, normal +z
-        t.push_back({at(0, z0), at(i + 1, z0), at(i, z0)});     // bottom, normal -z
+        t.push_back({at(0, z1), at(i, z1), at(i + 1, z1)}); // top, normal +z
+        t.push_back({at(0, z0), at(i + 1, z0), at(i, z0)}); // bottom, normal -z
     }
     for (std::size_t i = 0; i < n; ++i) {
         t.push_back({at(i, z0), at(i + 1, z0), at(i + 1, z1)});

@@ -56,9 +56,8 @@ ParticleSet sample(std::size_t n, double time = 0.125)
     s.dimension = 2;
     for (std::size_t i = 0; i < n; ++i) {
         const double a = double(i);
-        s.push_back({0.1 * a + 1e-7, -0.3 * a, 0}, {std::sin(a), -1.5e-30 * a, 3e30 - a},
-                    float(1000.0 + 0.001 * a * a), float(999.5 + 1e-3 * a),
-                    i % 3 ? ParticleType::fluid : ParticleType::boundary,
+        s.push_back({0.1 * a + 1e-7, -0.3 * a, 0}, {std::sin(a), -1.5e-30 * a, 3e30 - a}, float(1000.0 + 0.001 * a * a),
+                    float(999.5 + 1e-3 * a), i % 3 ? ParticleType::fluid : ParticleType::boundary,
                     std::int64_t(i) * 4000000000LL + 7);
     }
     s.type[n > 1 ? 1 : 0] = 5; // a reserved role is kept as written
@@ -195,7 +194,6 @@ void writeFlawed(const fs::path& file, Flaw flaw)
     writer->SetFileName(file.c_str());
     BOOST_REQUIRE(writer->Write() == 1);
 }
-
 
 /// How VTK's writer may lay out a particle file that ParaView writes: the data mode, the
 /// compression, the header words, the block size.

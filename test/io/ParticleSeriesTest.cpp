@@ -76,8 +76,9 @@ BOOST_AUTO_TEST_CASE(writeProducesTheParaViewShapeAndReadsBack)
 BOOST_AUTO_TEST_CASE(readsParaViewsCompactForm)
 {
     const fs::path dir = scratch("seriesCompact");
-    spit(dir / "particles.vtu.series",
-         R"({"file-series-version":"1.0","files":[{"name":"0.2/particles.vtu","time":0.2},{"name":"0/particles.vtu","time":0}]})");
+    spit(
+        dir / "particles.vtu.series",
+        R"({"file-series-version":"1.0","files":[{"name":"0.2/particles.vtu","time":0.2},{"name":"0/particles.vtu","time":0}]})");
     const ParticleSeries s = ParticleSeries::read(dir);
     BOOST_REQUIRE_EQUAL(s.entries().size(), 2u);
     BOOST_TEST(s.entries()[0].name == "0/particles.vtu"); // sorted on reading
@@ -88,7 +89,8 @@ BOOST_AUTO_TEST_CASE(malformedSeriesIsAnInputErrorWithLine)
 {
     const fs::path dir = scratch("seriesBad");
     const std::string file = (dir / "particles.vtu.series").string();
-    spit(dir / "particles.vtu.series", "{\n  \"files\" : [\n    { \"name\" : \"0/particles.vtu\", \"time\" : }\n  ]\n}\n");
+    spit(dir / "particles.vtu.series",
+         "{\n  \"files\" : [\n    { \"name\" : \"0/particles.vtu\", \"time\" : }\n  ]\n}\n");
     requireInputError([&] { ParticleSeries::read(dir); }, {file + " line 3", "expected a JSON value"});
     spit(dir / "particles.vtu.series", "{\n  \"files\" : [\n    { \"name\" : 3, \"time\" : 0 }\n  ]\n}\n");
     requireInputError([&] { ParticleSeries::read(dir); }, {file + " line 3", "\"name\""});

@@ -29,7 +29,8 @@ BOOST_AUTO_TEST_CASE(blocksDeflatedOnSeveralThreadsReadBackExactly)
     checkEqual(written, readParticles(dir / "four.vtu"));
     // VTK's own reader inflates the joined streams too (rewritten uncompressed by VTK and
     // read back by ours).
-    rewriteWithVtk(dir / "four.vtu", dir / "vtk.vtu", Layout{"appended raw", vtkXMLWriter::Appended, false, false, true, 1 << 15});
+    rewriteWithVtk(dir / "four.vtu", dir / "vtk.vtu",
+                   Layout{"appended raw", vtkXMLWriter::Appended, false, false, true, 1 << 15});
     checkEqual(written, readParticles(dir / "vtk.vtu"));
     // Not the single-threaded stream, and hardly larger: each chunk starts with the 32 kB
     // before it as its dictionary.
@@ -48,10 +49,10 @@ BOOST_AUTO_TEST_CASE(fileIsAppendedRawCompressedWithVertexCells)
     BOOST_TEST(text.find("compressor=\"vtkZLibDataCompressor\"") != std::string::npos);
     BOOST_TEST(text.find("<AppendedData encoding=\"raw\">") != std::string::npos);
     BOOST_TEST(text.find("format=\"appended\"") != std::string::npos);
-    for (const char* array : {"Name=\"U\" NumberOfComponents=\"3\"", "type=\"Float32\" Name=\"p\"",
-                              "type=\"Float32\" Name=\"rho\"", "type=\"Int32\" Name=\"type\"",
-                              "type=\"Int64\" Name=\"id\"", "Name=\"TimeValue\"", "Name=\"dp\"",
-                              "Name=\"h\"", "Name=\"dimension\""})
+    for (const char* array :
+         {"Name=\"U\" NumberOfComponents=\"3\"", "type=\"Float32\" Name=\"p\"", "type=\"Float32\" Name=\"rho\"",
+          "type=\"Int32\" Name=\"type\"", "type=\"Int64\" Name=\"id\"", "Name=\"TimeValue\"", "Name=\"dp\"",
+          "Name=\"h\"", "Name=\"dimension\""})
         BOOST_TEST(text.find(array) != std::string::npos, "no " << array);
     // Compressed: well below the 200 * (12 + 12 + 4 + 4 + 4 + 8) bytes of raw point data
     // plus the cells; the ids and cells compress to almost nothing.
@@ -121,6 +122,5 @@ BOOST_AUTO_TEST_CASE(failedWriteThrowsNamingThePathAndKeepsTheOldFile)
     BOOST_TEST(message.find((dir / "plainFile" / "0.1").string()) != std::string::npos, message);
     BOOST_TEST(slurp(dir / "plainFile") == "x");
 }
-
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -55,7 +55,8 @@ BOOST_AUTO_TEST_CASE(missingOrWrongArraysAreInputErrors)
     writeFlawed(dir / "ok.vtu", Flaw::none);
     BOOST_TEST(readParticles(dir / "ok.vtu").size() == 4u);
     writeFlawed(dir / "noRho.vtu", Flaw::noRho);
-    requireInputError([&] { readParticles(dir / "noRho.vtu"); }, {"noRho.vtu", "missing point-data array 'rho'", "Float32"});
+    requireInputError([&] { readParticles(dir / "noRho.vtu"); },
+                      {"noRho.vtu", "missing point-data array 'rho'", "Float32"});
     writeFlawed(dir / "p64.vtu", Flaw::pFloat64);
     requireInputError([&] { readParticles(dir / "p64.vtu"); }, {"p64.vtu", "'p' is Float64, expected Float32"});
     writeFlawed(dir / "u2.vtu", Flaw::uTwoComponents);
@@ -63,7 +64,8 @@ BOOST_AUTO_TEST_CASE(missingOrWrongArraysAreInputErrors)
     writeFlawed(dir / "id32.vtu", Flaw::idInt32);
     requireInputError([&] { readParticles(dir / "id32.vtu"); }, {"id32.vtu", "'id' is Int32, expected Int64"});
     writeFlawed(dir / "noTime.vtu", Flaw::noTimeValue);
-    requireInputError([&] { readParticles(dir / "noTime.vtu"); }, {"noTime.vtu", "missing field-data value 'TimeValue'"});
+    requireInputError([&] { readParticles(dir / "noTime.vtu"); },
+                      {"noTime.vtu", "missing field-data value 'TimeValue'"});
     writeFlawed(dir / "pts64.vtu", Flaw::pointsFloat64);
     requireInputError([&] { readParticles(dir / "pts64.vtu"); }, {"pts64.vtu", "Points are Float64, expected Float32"});
 }
@@ -125,18 +127,24 @@ BOOST_AUTO_TEST_CASE(corruptedBlockHeadersAreInputErrorsNamingTheArray)
         std::vector<std::string> parts;
     };
     const std::vector<Case> cases = {
-        {"a block count larger than the file", withWord(good, p, 0, std::uint64_t(1) << 40),
+        {"a block count larger than the file",
+         withWord(good, p, 0, std::uint64_t(1) << 40),
          {"point-data array 'p'", "blocks, more than the file holds"}},
         {"a block size of 0", withWord(good, p, 1, 0), {"point-data array 'p'", "block size of 0"}},
-        {"a last block larger than the array", withWord(good, p, 2, std::uint64_t(1) << 33),
+        {"a last block larger than the array",
+         withWord(good, p, 2, std::uint64_t(1) << 33),
          {"point-data array 'p'", "larger than the block size"}},
-        {"a wrong total size", withWord(good, p, 2, 11999),
+        {"a wrong total size",
+         withWord(good, p, 2, 11999),
          {"point-data array 'p'", "expected 12000 bytes (3000 values)"}},
-        {"a compressed size past the end", withWord(good, p, 3, std::uint64_t(0x7800000000)),
+        {"a compressed size past the end",
+         withWord(good, p, 3, std::uint64_t(0x7800000000)),
          {"point-data array 'p'", "runs past the end of the file"}},
-        {"a compressed size too small for its block", withWord(good, p, 3, 1),
+        {"a compressed size too small for its block",
+         withWord(good, p, 3, 1),
          {"point-data array 'p'", "cannot inflate to 12000 bytes"}},
-        {"a compressed size one short", withWord(good, p, 3, std::uint64_t(good[p + 24] & 0xff) - 1),
+        {"a compressed size one short",
+         withWord(good, p, 3, std::uint64_t(good[p + 24] & 0xff) - 1),
          {"point-data array 'p'", "does not inflate"}},
     };
     for (const Case& c : cases) {
@@ -202,20 +210,29 @@ BOOST_AUTO_TEST_CASE(unsupportedEncodingsAreInputErrorsSayingWhatIsSupported)
         std::vector<std::string> parts;
     };
     const std::vector<Case> cases = {
-        {"LZ4", replaced("vtkZLibDataCompressor", "vtkLZ4DataCompressor"),
+        {"LZ4",
+         replaced("vtkZLibDataCompressor", "vtkLZ4DataCompressor"),
          {"compressor=\"vtkLZ4DataCompressor\" is not supported", "vtkZLibDataCompressor or none"}},
         {"big-endian", replaced("LittleEndian", "BigEndian"), {"BigEndian\" is not supported", "LittleEndian"}},
-        {"a header type", replaced("header_type=\"UInt64\"", "header_type=\"UInt16\""),
+        {"a header type",
+         replaced("header_type=\"UInt64\"", "header_type=\"UInt16\""),
          {"UInt16\" is not supported", "UInt32 or UInt64"}},
-        {"an appended encoding", replaced("encoding=\"raw\"", "encoding=\"hex\""), {"\"hex\" is not supported", "raw or base64"}},
-        {"a data format", replaced("Name=\"p\" format=\"appended\"", "Name=\"p\" format=\"hex\""),
+        {"an appended encoding",
+         replaced("encoding=\"raw\"", "encoding=\"hex\""),
+         {"\"hex\" is not supported", "raw or base64"}},
+        {"a data format",
+         replaced("Name=\"p\" format=\"appended\"", "Name=\"p\" format=\"hex\""),
          {"point-data array 'p'", "format=\"hex\" is not supported", "ascii, binary or appended"}},
         {"a DTD", replaced("<VTKFile", "<!DOCTYPE VTKFile []>\n<VTKFile"), {"DOCTYPE", "not supported"}},
         {"an entity", replaced("Name=\"p\"", "Name=\"&p;\""), {"unsupported entity"}},
-        {"two pieces", replaced("</Piece>", "</Piece><Piece NumberOfPoints=\"0\" NumberOfCells=\"0\"></Piece>"),
+        {"two pieces",
+         replaced("</Piece>", "</Piece><Piece NumberOfPoints=\"0\" NumberOfCells=\"0\"></Piece>"),
          {"expected one <Piece>", "found 2"}},
-        {"unbalanced elements", replaced("</PointData>", "</Points>"), {"malformed XML", "</Points> closes <PointData>"}},
-        {"a negative count", replaced("NumberOfPoints=\"10\"", "NumberOfPoints=\"-10\""),
+        {"unbalanced elements",
+         replaced("</PointData>", "</Points>"),
+         {"malformed XML", "</Points> closes <PointData>"}},
+        {"a negative count",
+         replaced("NumberOfPoints=\"10\"", "NumberOfPoints=\"-10\""),
          {"NumberOfPoints=\"-10\"", "expected a whole number"}},
         {"two arrays of one name", replaced("Name=\"rho\"", "Name=\"p\""), {"two point-data arrays named 'p'"}},
     };
@@ -260,12 +277,18 @@ BOOST_AUTO_TEST_CASE(inlineAndAsciiArraysOfTheWrongShapeAreInputErrors)
         {"ascii: too few", withData(ascii, "p", "1 2 3"), {"point-data array 'p'", "has 3 values, expected 4"}},
         {"ascii: too many", withData(ascii, "p", "1 2 3 4 5"), {"point-data array 'p'", "has 5 values, expected 4"}},
         {"ascii: not a number", withData(ascii, "rho", "1 2 x 4"), {"point-data array 'rho'", "'x' is not a number"}},
-        {"ascii: Int32 out of range", withData(ascii, "type", "0 1 4294967296 0"), {"point-data array 'type'", "not a number of its type"}},
+        {"ascii: Int32 out of range",
+         withData(ascii, "type", "0 1 4294967296 0"),
+         {"point-data array 'type'", "not a number of its type"}},
         {"ascii: a fraction in an integer", withData(ascii, "id", "0 1 2.5 3"), {"point-data array 'id'", "'2.5'"}},
-        {"ascii: offsets not one vertex each", withData(ascii, "offsets", "1 2 4 5"), {"cell 2 ends at offset 4, expected 3"}},
+        {"ascii: offsets not one vertex each",
+         withData(ascii, "offsets", "1 2 4 5"),
+         {"cell 2 ends at offset 4, expected 3"}},
         {"ascii: a cell that is not a vertex", withData(ascii, "types", "1 1 3 1"), {"cell 2 is not a VTK_VERTEX"}},
         {"binary: not base64", withData(binary, "p", "!!!!"), {"point-data array 'p'", "block header"}},
-        {"binary: data cut short", withData(binary, "U", "AQAAAAAAAAAAgAAAAAAAADAAAAAAAAAA"), {"'U'", "unreadable particle file"}},
+        {"binary: data cut short",
+         withData(binary, "U", "AQAAAAAAAAAAgAAAAAAAADAAAAAAAAAA"),
+         {"'U'", "unreadable particle file"}},
     };
     for (const Case& c : cases) {
         BOOST_TEST_CONTEXT(c.what)
@@ -331,7 +354,8 @@ AQAAAACAAAA4AAAAIAAAAA==eJxjeMIdwsTAwMAIpZmgNDOUZoHSrFCaDUoDABB1CPk=
 </Piece>
 </UnstructuredGrid>
 </VTKFile>
-)vtu"}, {"none.vtu", R"vtu(<?xml version="1.0"?>
+)vtu"},
+                                                         {"none.vtu", R"vtu(<?xml version="1.0"?>
 <VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
 <!--This file was created by meshio v5.0.0 (FieldData added)-->
 <UnstructuredGrid>
@@ -413,7 +437,8 @@ BOOST_AUTO_TEST_CASE(unprintableBytesInAMessageDoNotHideTheFileName)
     const std::size_t at = text.find('>', text.find("Name=\"rho\"")) + 1;
     text.insert(text.find_first_of("0123456789", at) + 1, std::string("\0\x01", 2));
     spit(dir / "bad.vtu", text);
-    requireInputError([&] { readParticles(dir / "bad.vtu"); }, {"point-data array 'rho'", "??", (dir / "bad.vtu").string()});
+    requireInputError([&] { readParticles(dir / "bad.vtu"); },
+                      {"point-data array 'rho'", "??", (dir / "bad.vtu").string()});
     spit(dir / "particles.vtu.series", std::string("{\"files\": []\0}", 14));
     requireInputError([&] { ParticleSeries::read(dir); }, {"found '?'", (dir / "particles.vtu.series").string()});
 }

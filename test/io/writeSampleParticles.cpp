@@ -32,8 +32,7 @@ int main(int argc, char** argv)
     // type i % 2, id 10^10 + i (beyond Int32).
     for (long i = 0; i < n; ++i)
         s.push_back({i / 8.0, 2 * i / 8.0, -i / 8.0}, {0.5 * double(i), -0.25, 1}, 100.0f * float(i),
-                    1000.0f + float(i), i % 2 ? ParticleType::boundary : ParticleType::fluid,
-                    10000000000LL + i);
+                    1000.0f + float(i), i % 2 ? ParticleType::boundary : ParticleType::fluid, 10000000000LL + i);
     try {
         if (!timed) {
             writeParticles(argv[1], s, threads);
@@ -46,8 +45,8 @@ int main(int argc, char** argv)
             const auto t1 = std::chrono::steady_clock::now();
             const ParticleSet back = readParticles(argv[1]);
             const auto t2 = std::chrono::steady_clock::now();
-            std::cout << n << " particles: write " << std::chrono::duration<double>(t1 - t0).count()
-                      << " s, read " << std::chrono::duration<double>(t2 - t1).count() << " s\n";
+            std::cout << n << " particles: write " << std::chrono::duration<double>(t1 - t0).count() << " s, read "
+                      << std::chrono::duration<double>(t2 - t1).count() << " s\n";
             if (back.size() != s.size() || back.id.back() != s.id.back()) return 2;
         }
     } catch (const std::exception& e) {

@@ -130,8 +130,7 @@ struct TempCase
         ParticleSet state = particles;
         SolverRun run(runTime, settings, solver, functions, writer, state, std::chrono::steady_clock::now(), log);
         try {
-            while (run.loop()) {
-            }
+            while (run.loop()) {}
             run.finish();
         } catch (...) {
             lastLog = log.str();

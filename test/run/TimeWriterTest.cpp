@@ -136,7 +136,9 @@ BOOST_AUTO_TEST_CASE(purge_keeps_the_last_two_times)
 BOOST_AUTO_TEST_CASE(a_failed_write_is_reported_and_the_others_complete)
 {
     TempCase c;
-    { std::ofstream(c.dir / "0.4") << "in the way\n"; } // write() says: exists and is not a folder
+    {
+        std::ofstream(c.dir / "0.4") << "in the way\n";
+    } // write() says: exists and is not a folder
     TimeWriter writer(c.dir, "0", 0.0, 2);
     std::vector<int> submitted;
     std::string error;
@@ -178,7 +180,9 @@ BOOST_AUTO_TEST_CASE(a_failed_write_is_reported_and_the_others_complete)
 BOOST_AUTO_TEST_CASE(one_writer_waits_for_the_write_before)
 {
     TempCase c;
-    { std::ofstream(c.dir / "0.3") << "in the way\n"; }
+    {
+        std::ofstream(c.dir / "0.3") << "in the way\n";
+    }
     TimeWriter writer(c.dir, "0", 0.0, 1);
     writer.writeInBackground(name(1), 0.1, TempCase::particles(20000, 0.1, 1.0f));
     writer.writeInBackground(name(2), 0.2, TempCase::particles(400, 0.2, 2.0f));
@@ -189,8 +193,7 @@ BOOST_AUTO_TEST_CASE(one_writer_waits_for_the_write_before)
 
     writer.writeInBackground(name(3), 0.3, TempCase::particles(400, 0.3, 3.0f)); // fails in the background
     // ...and the call after it throws, without starting its own write.
-    BOOST_CHECK_THROW(writer.writeInBackground(name(4), 0.4, TempCase::particles(400, 0.4, 4.0f)),
-                      std::runtime_error);
+    BOOST_CHECK_THROW(writer.writeInBackground(name(4), 0.4, TempCase::particles(400, 0.4, 4.0f)), std::runtime_error);
     BOOST_TEST(!fs::exists(c.dir / name(4)));
     writer.finishWrites();
     checkTime(c.dir, 2, 400);

@@ -146,7 +146,10 @@ BOOST_AUTO_TEST_CASE(rows_sampled_beside_the_steps_equal_rows_sampled_in_the_loo
     class RecordingTransfer final : public ParticleTransfer
     {
     public:
-        RecordingTransfer(ParticleSet set, std::vector<std::thread::id>& threads) : set_(std::move(set)), threads_(threads) {}
+        RecordingTransfer(ParticleSet set, std::vector<std::thread::id>& threads)
+            : set_(std::move(set)), threads_(threads)
+        {
+        }
         void complete(ParticleSet& out) override
         {
             threads_.push_back(std::this_thread::get_id()); // one job at a time
@@ -167,8 +170,7 @@ BOOST_AUTO_TEST_CASE(rows_sampled_beside_the_steps_equal_rows_sampled_in_the_loo
         a.execute(layer, step, 0.1 * double(step), false);
         buffer = layer; // the caller's buffer, refilled each step as pcisphFoam's is
         b.executeInBackground(buffer, step, 0.1 * double(step), false);
-        e.executeInBackground(std::make_unique<RecordingTransfer>(layer, fillThreads), step, 0.1 * double(step),
-                              false);
+        e.executeInBackground(std::make_unique<RecordingTransfer>(layer, fillThreads), step, 0.1 * double(step), false);
     }
     b.finish();
     e.finish();
@@ -180,8 +182,11 @@ BOOST_AUTO_TEST_CASE(rows_sampled_beside_the_steps_equal_rows_sampled_in_the_loo
         s << in.rdbuf();
         return s.str();
     };
-    for (const auto& [name, object] : {std::pair{"p", "gauges"}, {"U", "gauges"}, {"rho", "gauges"},
-                                       {"height.dat", "heights"}, {"position.dat", "heights"}}) {
+    for (const auto& [name, object] : {std::pair{"p", "gauges"},
+                                       {"U", "gauges"},
+                                       {"rho", "gauges"},
+                                       {"height.dat", "heights"},
+                                       {"position.dat", "heights"}}) {
         BOOST_TEST_CONTEXT(name)
         {
             BOOST_TEST(text(beside.file(name, object)) == text(inLoop.file(name, object)));
@@ -215,9 +220,10 @@ BOOST_AUTO_TEST_CASE(write_controls_choose_the_rows)
         everyOtherWrite { type surgeFront; writeControl writeTime; writeInterval 2; }
         late { type surgeFront; timeStart 0.4; timeEnd 0.45; }
         off { type surgeFront; enabled no; }
-    )"), tc.dir, "0", c);
-    BOOST_TEST(functions.names() == (std::vector<std::string>{"everyThird", "tenthSecond", "landing",
-                                                              "everyOtherWrite", "late"}),
+    )"),
+                                 tc.dir, "0", c);
+    BOOST_TEST(functions.names() ==
+                   (std::vector<std::string>{"everyThird", "tenthSecond", "landing", "everyOtherWrite", "late"}),
                boost::test_tools::per_element());
     BOOST_TEST(functions.nextSampleTime(0.0) == 0.25);
     BOOST_TEST(functions.nextSampleTime(0.25) == 0.5);
@@ -357,8 +363,8 @@ BOOST_AUTO_TEST_CASE(include_func_templates_give_working_function_objects)
     functions.execute(restingLayer(c, 0.5, 0.2), 1, 0.01, false);
     const auto front = PostProcessingFile::read(tc.file("front.dat", "surgeFront"));
     BOOST_TEST(std::abs(front.rows.at(0).at(0) - 0.5) < 1e-6);
-    const auto heights =
-        PostProcessingFile::read(tc.dir / "postProcessing" / functions.names()[1] / "0" / "height.dat");
+    const auto heights = PostProcessingFile::read(tc.dir / "postProcessing" / functions.names()[1] / "0" /
+                                                  "height.dat");
     BOOST_TEST(std::abs(heights.rows.at(0).at(0) - 0.2) < 0.5 * c.dp);
     const auto p = PostProcessingFile::read(tc.dir / "postProcessing" / functions.names()[2] / "0" / "p");
     BOOST_TEST(p.points.size() == 1u);

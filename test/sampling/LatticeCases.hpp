@@ -70,8 +70,7 @@ inline ParticleSet restingLayer(const SampleContext& c, double width, double dep
 }
 
 /// A full lattice block of fluid [0, n dp]^D with a field set by f(x) (p) and rho = rho0.
-inline ParticleSet fluidBlock(const SampleContext& c, long n,
-                              const std::function<double(Vec3)>& f)
+inline ParticleSet fluidBlock(const SampleContext& c, long n, const std::function<double(Vec3)>& f)
 {
     ParticleSet ps;
     ps.dimension = c.dimension;
@@ -84,8 +83,8 @@ inline ParticleSet fluidBlock(const SampleContext& c, long n,
             for (long i = 0; i <= n; ++i) {
                 const Vec3 x{i * c.dp, j * c.dp, k * c.dp};
                 const double v = f(x);
-                ps.push_back(x, {v, 2 * v, c.dimension == 3 ? -v : 0.0}, float(v), float(c.rho0),
-                             ParticleType::fluid, id++);
+                ps.push_back(x, {v, 2 * v, c.dimension == 3 ? -v : 0.0}, float(v), float(c.rho0), ParticleType::fluid,
+                             id++);
             }
     return ps;
 }

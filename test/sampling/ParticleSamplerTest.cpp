@@ -25,8 +25,7 @@ BOOST_AUTO_TEST_CASE(grid_finds_what_brute_force_finds)
     std::uniform_real_distribution<double> u(-1, 1);
     ParticleSet ps;
     for (int i = 0; i < 2000; ++i)
-        ps.push_back({u(rng), u(rng), u(rng)}, {}, 0, 1000,
-                     i % 3 ? ParticleType::fluid : ParticleType::boundary, i);
+        ps.push_back({u(rng), u(rng), u(rng)}, {}, 0, 1000, i % 3 ? ParticleType::fluid : ParticleType::boundary, i);
     ps.push_back({50, 0, 0}, {}, 0, 1000, ParticleType::fluid, 2000); // a runaway particle
     const ParticleGrid grid(ps, ParticleType::fluid, 0.1);
     for (int q = 0; q < 50; ++q) {
@@ -76,8 +75,8 @@ BOOST_AUTO_TEST_CASE(bodies_by_cells_are_the_bodies_by_pairs)
             BOOST_TEST(labelOfRoot.emplace(r, label[m]).first->second == label[m]);
         }
         BOOST_TEST_MESSAGE(dimension << "D: " << labelOfRoot.size() << " bodies");
-        BOOST_TEST(labelOfRoot.size() > 20u);      // many bodies ...
-        BOOST_TEST(labelOfRoot.size() < 1000u);    // ... most of them of several points
+        BOOST_TEST(labelOfRoot.size() > 20u);   // many bodies ...
+        BOOST_TEST(labelOfRoot.size() < 1000u); // ... most of them of several points
     }
     // Cells larger than link / sqrt(3): no labels, the caller links pair by pair.
     ParticleSet two;
@@ -95,9 +94,8 @@ BOOST_AUTO_TEST_CASE(lattice_mass_gives_rest_density)
         sumDensities(summed, c);
         // the centre particle has a full neighbourhood
         const long n = dim == 2 ? 12 : 8;
-        const std::size_t centre =
-            dim == 2 ? std::size_t((n / 2) * (n + 1) + n / 2)
-                     : std::size_t(((n / 2) * (n + 1) + n / 2) * (n + 1) + n / 2);
+        const std::size_t centre = dim == 2 ? std::size_t((n / 2) * (n + 1) + n / 2)
+                                            : std::size_t(((n / 2) * (n + 1) + n / 2) * (n + 1) + n / 2);
         BOOST_TEST(std::abs(summed.rho[centre] - c.rho0) < 1e-3);
         // and the mass is close to rho0 dp^D (the lattice sum approximates the integral)
         BOOST_TEST(std::abs(c.mass() / (c.rho0 * std::pow(c.dp, dim)) - 1) < 0.03);
@@ -114,8 +112,8 @@ BOOST_AUTO_TEST_CASE(shepard_interpolates_linear_fields_on_a_lattice)
         const double mid = 0.5 * n * c.dp, dp = c.dp;
         // Nodes, cell centres and edge midpoints: the neighbourhood is symmetric about the
         // point, so the Shepard sum is exact for a linear field (to float storage).
-        std::vector<Vec3> symmetric{{mid, mid, 0}, {mid + dp / 2, mid + dp / 2, 0},
-                                    {mid + dp / 2, mid, 0}, {mid - dp, mid + 2 * dp, 0}};
+        std::vector<Vec3> symmetric{
+            {mid, mid, 0}, {mid + dp / 2, mid + dp / 2, 0}, {mid + dp / 2, mid, 0}, {mid - dp, mid + 2 * dp, 0}};
         if (dim == 3)
             for (Vec3& x : symmetric) x.z = mid + (x.x > mid ? dp / 2 : 0);
         for (const Vec3& x : symmetric) {
@@ -176,9 +174,7 @@ BOOST_AUTO_TEST_CASE(a_probe_on_a_wall_is_wet_under_water_and_dry_in_air)
         const double width = dim == 2 ? 1.0 : 0.4, depth = dim == 2 ? 0.4 : 0.2;
         const ParticleSet ps = restingLayer(c, width, depth);
         const ParticleSampler sampler(ps, c);
-        auto at = [&](double x, double height) {
-            return dim == 2 ? Vec3{x, height, 0} : Vec3{x, width / 2, height};
-        };
+        auto at = [&](double x, double height) { return dim == 2 ? Vec3{x, height, 0} : Vec3{x, width / 2, height}; };
         BOOST_TEST_CONTEXT("dim " << dim)
         {
             // On the floor under the water: half the support is wall, the fluid kernel sum
@@ -245,8 +241,7 @@ BOOST_AUTO_TEST_CASE(interface_height_follows_the_depth)
     both.h = c.h;
     for (std::size_t i = 0; i < deep.size(); ++i)
         if (deep.position(i).x > 0.5 || !deep.isFluid(i))
-            both.push_back(deep.position(i), {}, deep.p[i], deep.rho[i],
-                           ParticleType(deep.type[i]), deep.id[i]);
+            both.push_back(deep.position(i), {}, deep.p[i], deep.rho[i], ParticleType(deep.type[i]), deep.id[i]);
     for (std::size_t i = 0; i < ps.size(); ++i)
         if (ps.isFluid(i) && ps.position(i).x <= 0.5)
             both.push_back(ps.position(i), {}, ps.p[i], ps.rho[i], ParticleType::fluid, ps.id[i]);
@@ -271,8 +266,7 @@ ParticleSet wedge(const SampleContext& c, double H, double L)
         for (long j = 1; j * dp <= H * (1 - (i - 1) * dp / L) + 1e-9; ++j)
             ps.push_back({i * dp, j * dp, 0}, {}, 0, 1000, ParticleType::fluid, id++);
     for (long i = -3; i * dp <= 2 * L; ++i)
-        for (long j = -3; j <= 0; ++j)
-            ps.push_back({i * dp, j * dp, 0}, {}, 0, 1000, ParticleType::boundary, id++);
+        for (long j = -3; j <= 0; ++j) ps.push_back({i * dp, j * dp, 0}, {}, 0, 1000, ParticleType::boundary, id++);
     return ps;
 }
 } // namespace
@@ -300,8 +294,7 @@ BOOST_AUTO_TEST_CASE(surge_front_ignores_a_detached_splash)
     // in its own clump: a naive maximum would report both.
     std::int64_t id = 100000;
     for (int k = 0; k < 12; ++k)
-        ps.push_back({front + 2 + 0.2 * (k % 4), 0.5 + 0.2 * (k / 4), 0}, {}, 0, 1000,
-                     ParticleType::fluid, id++);
+        ps.push_back({front + 2 + 0.2 * (k % 4), 0.5 + 0.2 * (k / 4), 0}, {}, 0, 1000, ParticleType::fluid, id++);
     ps.push_back({0.25, height + 3, 0}, {}, 0, 1000, ParticleType::fluid, id++);
     ps.push_back({0.5, height + 3.2, 0}, {}, 0, 1000, ParticleType::fluid, id++);
     const SurgeFront s = ParticleSampler(ps, c).surgeFront(settings);
@@ -327,8 +320,7 @@ BOOST_AUTO_TEST_CASE(surge_front_of_the_initial_column_is_its_width)
     ps.dimension = 2;
     std::int64_t id = 0;
     for (int i = 1; i <= 50; ++i)
-        for (int j = 1; j <= 50; ++j)
-            ps.push_back({i * 0.5, j * 0.5, 0}, {}, 0, 1000, ParticleType::fluid, id++);
+        for (int j = 1; j <= 50; ++j) ps.push_back({i * 0.5, j * 0.5, 0}, {}, 0, 1000, ParticleType::fluid, id++);
     const SurgeFront s = ParticleSampler(ps, c).surgeFront({});
     BOOST_TEST(std::abs(s.front - 25) < 1e-6);
     BOOST_TEST(std::abs(s.columnHeight - 25) < 1e-6);
@@ -351,8 +343,7 @@ BOOST_AUTO_TEST_CASE(lattice_mass_is_the_solvers_mass)
             s.dp = 0.013;
             s.kernel = t;
             const SmoothingKernel k(t, dim, float(s.h()));
-            BOOST_TEST(latticeParticleMass(k, s.dp, s.rho0) ==
-                       calibratedMass(s, latticePrototype(k, dim, s.dp)));
+            BOOST_TEST(latticeParticleMass(k, s.dp, s.rho0) == calibratedMass(s, latticePrototype(k, dim, s.dp)));
         }
 }
 
@@ -389,8 +380,8 @@ BOOST_AUTO_TEST_CASE(sampling_a_region_gives_the_same_values_as_sampling_everyth
         bool inside = false;
         for (const Box& b : region) {
             const Vec3 x = ps.position(i);
-            inside = inside || (x.x >= b.lo.x && x.x <= b.hi.x && x.y >= b.lo.y && x.y <= b.hi.y &&
-                                x.z >= b.lo.z && x.z <= b.hi.z);
+            inside = inside || (x.x >= b.lo.x && x.x <= b.hi.x && x.y >= b.lo.y && x.y <= b.hi.y && x.z >= b.lo.z &&
+                                x.z <= b.hi.z);
         }
         if (inside) {
             bool binned = false;
@@ -416,8 +407,8 @@ BOOST_AUTO_TEST_CASE(probes_on_a_vertical_wall_see_the_water_beside_them)
     for (long k = 1; k <= nd; ++k)
         for (long j = 0; j <= n; ++j)
             for (long i = 1; i <= n; ++i)
-                ps.push_back({i * dp, j * dp, k * dp}, {}, float(c.rho0 * 9.81 * (depth - k * dp)),
-                             float(c.rho0), ParticleType::fluid, id++);
+                ps.push_back({i * dp, j * dp, k * dp}, {}, float(c.rho0 * 9.81 * (depth - k * dp)), float(c.rho0),
+                             ParticleType::fluid, id++);
     for (long k = -3; k <= 2 * nd; ++k)
         for (long j = -4; j <= n + 4; ++j)
             for (long i = -3; i <= n + 4; ++i)

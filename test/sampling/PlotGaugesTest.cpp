@@ -33,7 +33,8 @@ struct Case
         const Dictionary d = Dictionary::parse(R"(functions {
             gauges { type probes; fields (p U); probeLocations ((0.37 0.1 0) (0.37 0.9 0)); }
             heights { type interfaceHeight; locations ((0.37 0 0)); }
-            front { type surgeFront; } })", "system/controlDict");
+            front { type surgeFront; } })",
+                                               "system/controlDict");
         const SampleContext c = context(2, 0.05);
         const ParticleSet layer = restingLayer(c, 1.0, 0.3);
         FunctionObjectList list(d, dir, start, c);
@@ -82,7 +83,8 @@ BOOST_AUTO_TEST_CASE(a_reference_file_is_overlaid)
 {
     Case c;
     c.sample("0", {0.5, 1.0, 2.0});
-    const std::string ref = std::string(PCISPH_SOURCE_DIR) + "/tutorials/damBreak2D/validation/martin-moyce-1952-front-n2-2.csv";
+    const std::string ref = std::string(PCISPH_SOURCE_DIR) +
+                            "/tutorials/damBreak2D/validation/martin-moyce-1952-front-n2-2.csv";
     BOOST_TEST(c.plot("postProcessing/front -ref " + ref + " -refColumns T,Z -refScale 1.1288,25 -refOn front") == 0,
                c.log());
     BOOST_TEST(isPng(c.dir / "postProcessing" / "front" / "0" / "front.dat.png"));

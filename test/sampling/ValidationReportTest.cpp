@@ -51,8 +51,8 @@ struct Case
     int report(const std::string& options = "") const
     {
         const std::string cmd = "/usr/bin/python3 " + std::string(PCISPH_SOURCE_DIR) +
-                                "/tutorials/damBreak2D/validation/report -case " + dir.string() + " " +
-                                options + " > " + (dir / "log").string() + " 2>&1";
+                                "/tutorials/damBreak2D/validation/report -case " + dir.string() + " " + options +
+                                " > " + (dir / "log").string() + " 2>&1";
         const int rc = std::system(cmd.c_str());
         return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
     }
@@ -73,13 +73,12 @@ std::string fixed(double v, int digits)
 /// The markdown row the report must write for a table row and our values.
 std::string expectedRow(const Row& r, double ours, bool ht)
 {
-    const double exp = ht ? r.htExp : r.srExp, mon = ht ? r.htMon : r.srMon,
-                 paper = ht ? r.htPaper : r.srPaper;
+    const double exp = ht ? r.htExp : r.srExp, mon = ht ? r.htMon : r.srMon, paper = ht ? r.htPaper : r.srPaper;
     const double err = std::abs(ours - exp);
     auto yes = [](bool b) { return b ? std::string("yes") : std::string("**no**"); };
-    return "| " + fixed(r.tAbs, 3) + " | " + fixed(r.tRel, 2) + " | " + fixed(exp, 2) + " | " +
-           fixed(mon, 2) + " | " + fixed(paper, 2) + " | " + fixed(ours, 3) + " | " +
-           yes(err <= std::abs(paper - exp) + 1e-9) + " | " + yes(err <= std::abs(mon - exp) + 1e-9) + " |";
+    return "| " + fixed(r.tAbs, 3) + " | " + fixed(r.tRel, 2) + " | " + fixed(exp, 2) + " | " + fixed(mon, 2) + " | " +
+           fixed(paper, 2) + " | " + fixed(ours, 3) + " | " + yes(err <= std::abs(paper - exp) + 1e-9) + " | " +
+           yes(err <= std::abs(mon - exp) + 1e-9) + " |";
 }
 
 } // namespace
@@ -119,7 +118,8 @@ BOOST_AUTO_TEST_CASE(values_are_also_judged_at_the_tables_two_decimals)
     BOOST_TEST(md.find("7 of 8 values; not worse than Monaghan: 7 of 8") != std::string::npos, md);
     BOOST_TEST(md.find("(not met)") != std::string::npos);
     BOOST_TEST(md.find("At the table's two decimals (ours rounded as its values are): closer than the paper in 7 of 8, "
-                       "not worse than Monaghan in 8 of 8.") != std::string::npos, md);
+                       "not worse than Monaghan in 8 of 8.") != std::string::npos,
+               md);
 }
 
 BOOST_AUTO_TEST_CASE(values_are_interpolated_in_time_and_judged_against_the_paper)
@@ -201,5 +201,6 @@ BOOST_AUTO_TEST_CASE(the_experiments_time_uncertainty_can_be_allowed_for)
     // the window's best value is the experiment's own
     BOOST_TEST(md.find(" 1.330 |\n") != std::string::npos, md);
     BOOST_TEST(md.find("within t_rel +- 0.1; tolerance 0.03 (to the value within the time uncertainty): passed") !=
-               std::string::npos, md);
+                   std::string::npos,
+               md);
 }

@@ -27,8 +27,7 @@ BOOST_AUTO_TEST_CASE(pcisphConvergesInMostSteps)
     auto solver = makeParticleSolver(backendUnderTest(), s, ps);
     int steps = 0, converged = 0, iterations = 0;
     double t = 0, maxSpeed = 0;
-    while (t < 0.5)
-    {
+    while (t < 0.5) {
         const double dt = std::min(solver->stableDeltaT(0.4), 2e-3);
         const StepReport r = solver->step(dt);
         BOOST_REQUIRE(r.finite);
@@ -42,16 +41,15 @@ BOOST_AUTO_TEST_CASE(pcisphConvergesInMostSteps)
         maxSpeed = std::max(maxSpeed, r.maxSpeed);
         t += dt;
     }
-    BOOST_TEST_MESSAGE(steps << " steps, " << converged << " converged, mean iterations "
-                             << double(iterations) / steps << ", max speed " << maxSpeed);
+    BOOST_TEST_MESSAGE(steps << " steps, " << converged << " converged, mean iterations " << double(iterations) / steps
+                             << ", max speed " << maxSpeed);
     BOOST_TEST(converged >= 0.9 * steps);
     // the front has run along the floor: the speed of a dam break, about sqrt(2 g H)
     BOOST_TEST(maxSpeed > 0.5 * std::sqrt(2 * 9.81 * 0.4));
     ParticleSet out;
     solver->download(out);
     double front = 0;
-    for (std::size_t i = 0; i < out.size(); ++i)
-    {
+    for (std::size_t i = 0; i < out.size(); ++i) {
         if (!out.isFluid(i)) continue;
         BOOST_TEST(out.y[i] > 0.f);
         front = std::max(front, double(out.x[i]));

@@ -59,8 +59,8 @@ BOOST_AUTO_TEST_CASE(wallsOffTheLatticeLeaveNoCompressedLayer)
     // Off it: the floor 0.556 dp below the node row y = 0 and the right wall 0.667 dp
     // beyond the column x = 0.4 (the water touches it).
     const StepReport offLattice = firstStep(generatedTank(dp, -0.556 * dp, 0.4 + 0.667 * dp), dp);
-    BOOST_TEST_MESSAGE("compression at the start: on the lattice " << onLattice.startDensityError
-                                                                    << ", off it " << offLattice.startDensityError);
+    BOOST_TEST_MESSAGE("compression at the start: on the lattice " << onLattice.startDensityError << ", off it "
+                                                                   << offLattice.startDensityError);
     const SphSettings s = testSettings(2, dp);
     BOOST_TEST(onLattice.startDensityError < s.maxDensityError);
     BOOST_TEST(offLattice.startDensityError < s.maxDensityError);

@@ -14,8 +14,8 @@ BOOST_TEST_GLOBAL_FIXTURE(RequireBackend);
 namespace {
 
 const double dp = 0.01;
-const int nx = 16, ny = 20;       // fluid columns and rows: H = 0.2 m
-const double H = ny * dp;         // free surface at y ~ (ny + 0.5) dp above the floor y = 0
+const int nx = 16, ny = 20; // fluid columns and rows: H = 0.2 m
+const double H = ny * dp;   // free surface at y ~ (ny + 0.5) dp above the floor y = 0
 const double g = 9.81;
 
 struct Settled
@@ -47,8 +47,7 @@ Settled settle(SolverMethod solverName, double endTime)
     std::map<int, std::pair<double, int>> rows;
     ParticleSet state;
     double t = 0;
-    while (t < endTime - 1e-12)
-    {
+    while (t < endTime - 1e-12) {
         double dt = std::min(solver->stableDeltaT(0.4), solverName == SolverMethod::PCISPH ? 2e-3 : 1e-3);
         dt = std::min(dt, endTime - t);
         const StepReport r = solver->step(dt);
@@ -60,8 +59,7 @@ Settled settle(SolverMethod solverName, double endTime)
         if (t < 0.75 * endTime || (out.steps % 4 && !last)) continue;
         solver->download(state);
         out.fluid = 0;
-        for (std::size_t i = 0; i < state.size(); ++i)
-        {
+        for (std::size_t i = 0; i < state.size(); ++i) {
             if (!state.isFluid(i)) continue;
             ++out.fluid;
             const Vec3 x = state.position(i);
@@ -98,8 +96,7 @@ BOOST_AUTO_TEST_CASE(pcisphTankSettlesToHydrostaticPressure)
     BOOST_TEST(!r.throughWall);
     BOOST_TEST(r.maxSpeed < 0.01 * std::sqrt(g * H));
     int checked = 0;
-    for (const auto& [row, p] : r.pressureByRow)
-    {
+    for (const auto& [row, p] : r.pressureByRow) {
         if (row < 4 || row > ny - 4) continue; // away from the floor and surface layers
         BOOST_TEST_INFO("row " << row << " p " << p << " rho g d " << hydrostatic(row));
         BOOST_TEST(std::abs(p - hydrostatic(row)) < 0.05 * hydrostatic(row));
@@ -115,8 +112,7 @@ BOOST_AUTO_TEST_CASE(wcsphAndPcisphGiveTheSameProfile)
     const Settled w = settle(SolverMethod::WCSPH, 1.0);
     BOOST_TEST(!w.throughWall);
     int checked = 0;
-    for (const auto& [row, pp] : p.pressureByRow)
-    {
+    for (const auto& [row, pp] : p.pressureByRow) {
         if (row < 4 || row > ny - 4) continue;
         const double pw = w.pressureByRow.at(row);
         BOOST_TEST_INFO("row " << row << " PCISPH " << pp << " WCSPH " << pw);

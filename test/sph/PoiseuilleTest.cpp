@@ -15,8 +15,7 @@ namespace {
 double poiseuille(double y, double t, double L, double nu, double F)
 {
     double u = F / (2 * nu) * y * (L - y);
-    for (int n = 0; n < 200; ++n)
-    {
+    for (int n = 0; n < 200; ++n) {
         const double k = 2 * n + 1;
         u -= 4 * F * L * L / (nu * std::pow(M_PI, 3) * k * k * k) * std::sin(M_PI * y * k / L) *
              std::exp(-k * k * M_PI * M_PI * nu * t / (L * L));
@@ -30,8 +29,8 @@ BOOST_AUTO_TEST_CASE(startUpOfPlanePoiseuilleFlow)
 {
     const double dp = 1e-3;
     const int rows = 29, columns = 8, layers = 3;
-    const double L = (rows + 1) * dp;         // walls (first boundary layer) at y = 0 and y = L
-    const double nu = 1e-4, uMax = 0.01;      // steady centreline speed F L^2 / (8 nu)
+    const double L = (rows + 1) * dp;    // walls (first boundary layer) at y = 0 and y = L
+    const double nu = 1e-4, uMax = 0.01; // steady centreline speed F L^2 / (8 nu)
     const double F = 8 * nu * uMax / (L * L);
     SphSettings s = testSettings(2, dp, nu, {0, 0, 0});
     s.bodyForce = {F, 0, 0};
@@ -49,10 +48,8 @@ BOOST_AUTO_TEST_CASE(startUpOfPlanePoiseuilleFlow)
     const double tScale = L * L / nu; // 9 s
     double t = 0;
     int checks = 0;
-    for (double tCheck : {0.02 * tScale, 0.05 * tScale, 0.1 * tScale, 0.2 * tScale, 0.4 * tScale})
-    {
-        while (t < tCheck - 1e-12)
-        {
+    for (double tCheck : {0.02 * tScale, 0.05 * tScale, 0.1 * tScale, 0.2 * tScale, 0.4 * tScale}) {
+        while (t < tCheck - 1e-12) {
             const double dt = std::min(solver->stableDeltaT(0.4), tCheck - t);
             const StepReport r = solver->step(dt);
             BOOST_REQUIRE(r.finite);
@@ -62,12 +59,10 @@ BOOST_AUTO_TEST_CASE(startUpOfPlanePoiseuilleFlow)
         solver->download(out);
         double sum = 0, vy = 0;
         int n = 0;
-        for (std::size_t i = 0; i < out.size(); ++i)
-        {
+        for (std::size_t i = 0; i < out.size(); ++i) {
             if (!out.isFluid(i)) continue;
             vy = std::max(vy, double(std::abs(out.uy[i])));
-            if (std::abs(out.y[i] - 0.5 * L) < 0.5 * dp)
-            {
+            if (std::abs(out.y[i] - 0.5 * L) < 0.5 * dp) {
                 sum += out.ux[i];
                 ++n;
             }

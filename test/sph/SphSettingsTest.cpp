@@ -31,15 +31,11 @@ struct Case
               "solver WCSPH;\nPCISPH { minIterations 2; maxIterations 25; maxDensityError 0.005; }\n"
               "WCSPH { soundSpeed 40; gamma 7; }\nperiodic (x);\n"
               "domain { min (0 -1 0); max (2 3 0); }\n");
-        write("constant/transportProperties",
-              "rho0 [1 -3 0 0 0 0 0] 998;\nnu [0 2 -1 0 0 0 0] 1e-5;\n");
+        write("constant/transportProperties", "rho0 [1 -3 0 0 0 0 0] 998;\nnu [0 2 -1 0 0 0 0] 1e-5;\n");
         write("constant/g", "dimensions [0 1 -2 0 0 0 0];\nvalue (0 -9.8 0);\n");
     }
     ~Case() { fs::remove_all(dir); }
-    void write(const std::string& file, const std::string& body)
-    {
-        std::ofstream(dir / file) << header << body;
-    }
+    void write(const std::string& file, const std::string& body) { std::ofstream(dir / file) << header << body; }
     static int& counter()
     {
         static int n = 0;
@@ -50,12 +46,9 @@ struct Case
 /// The InputError of a call, or an empty string.
 template <class F> std::string errorOf(F&& f)
 {
-    try
-    {
+    try {
         f();
-    }
-    catch (const InputError& e)
-    {
+    } catch (const InputError& e) {
         return e.what();
     }
     return "";

@@ -40,8 +40,7 @@ BOOST_AUTO_TEST_CASE(interiorLatticeDensityIsRho0)
     // Mass calibration "lattice": m = rho0 / sum_j W_ij over a full lattice neighbourhood,
     // self included, so an interior lattice particle has rho0 exactly (to float round-off).
     for (const KernelType kernel : {KernelType::LiuQuartic, KernelType::cubicSpline, KernelType::WendlandC2})
-        for (int dim : {2, 3})
-        {
+        for (int dim : {2, 3}) {
             const double dp = 0.01;
             SphSettings s = testSettings(dim, dp, 1e-6, {0, 0, 0});
             s.kernel = kernel;
@@ -54,8 +53,7 @@ BOOST_AUTO_TEST_CASE(interiorLatticeDensityIsRho0)
             solver->download(out);
             int checked = 0;
             const Vec3 hi{(n - 1) * dp, (n - 1) * dp, (n - 1) * dp};
-            for (std::size_t i = 0; i < out.size(); ++i)
-            {
+            for (std::size_t i = 0; i < out.size(); ++i) {
                 if (!interior(out, i, {0, 0, 0}, hi, 2.4 * s.h(), dim)) continue;
                 BOOST_TEST_INFO(nameOf(kernel) << " " << dim << "D particle " << out.id[i]);
                 BOOST_TEST(out.rho[i] == 1000.f, boost::test_tools::tolerance(2e-6f));
@@ -101,16 +99,13 @@ BOOST_AUTO_TEST_CASE(wallsCompleteTheNeighbourhood)
     ParticleSet out;
     solver->download(out);
     int fluidChecked = 0, boundaryChecked = 0;
-    for (std::size_t i = 0; i < out.size(); ++i)
-    {
+    for (std::size_t i = 0; i < out.size(); ++i) {
         const Vec3 x = out.position(i);
-        if (out.isFluid(i) && x.y < 1.5 * dp && x.x > 4 * dp && x.x < 11 * dp)
-        {
+        if (out.isFluid(i) && x.y < 1.5 * dp && x.x > 4 * dp && x.x < 11 * dp) {
             BOOST_TEST(out.rho[i] == 1000.f, boost::test_tools::tolerance(2e-6f));
             ++fluidChecked;
         }
-        if (!out.isFluid(i) && std::abs(x.y) < 0.5 * dp && x.x > 4 * dp && x.x < 11 * dp)
-        {
+        if (!out.isFluid(i) && std::abs(x.y) < 0.5 * dp && x.x > 4 * dp && x.x < 11 * dp) {
             BOOST_TEST(out.rho[i] == 1000.f, boost::test_tools::tolerance(2e-6f));
             ++boundaryChecked;
         }
@@ -123,8 +118,7 @@ BOOST_AUTO_TEST_CASE(momentumIsConservedWithoutGravityAndWalls)
 {
     for (const SolverMethod solverName : {SolverMethod::PCISPH, SolverMethod::WCSPH})
         for (const ViscosityModel viscosity : {ViscosityModel::laminar, ViscosityModel::artificial})
-            for (int dim : {2, 3})
-            {
+            for (int dim : {2, 3}) {
                 const double dp = 0.01;
                 SphSettings s = testSettings(dim, dp, 1e-3, {0, 0, 0});
                 s.solver = solverName;
@@ -137,8 +131,7 @@ BOOST_AUTO_TEST_CASE(momentumIsConservedWithoutGravityAndWalls)
                 addLattice(ps, dim, dp, n, n, n, {0, 0, 0}, ParticleType::fluid);
                 std::mt19937 rng(3);
                 std::normal_distribution<float> u(0, 0.2f);
-                for (std::size_t i = 0; i < ps.size(); ++i)
-                {
+                for (std::size_t i = 0; i < ps.size(); ++i) {
                     ps.ux[i] = u(rng);
                     ps.uy[i] = u(rng);
                     if (dim == 3) ps.uz[i] = u(rng);
@@ -151,8 +144,7 @@ BOOST_AUTO_TEST_CASE(momentumIsConservedWithoutGravityAndWalls)
                 double scale = 0;
                 for (std::size_t i = 0; i < out.size(); ++i) scale += m * norm(out.velocity(i));
                 double maxIterations = 0;
-                for (int step = 0; step < 40; ++step)
-                {
+                for (int step = 0; step < 40; ++step) {
                     const StepReport r = solver->step(2e-4);
                     BOOST_REQUIRE(r.finite);
                     maxIterations = std::max(maxIterations, double(r.iterations));
@@ -160,7 +152,8 @@ BOOST_AUTO_TEST_CASE(momentumIsConservedWithoutGravityAndWalls)
                 solver->download(out);
                 const Vec3 P = momentum(out, m);
                 // the state changed a lot (pressure acted), yet momentum did not
-                BOOST_TEST_INFO(nameOf(solverName) << " " << nameOf(viscosity) << " " << dim << "D: P0 " << P0 << " P " << P);
+                BOOST_TEST_INFO(nameOf(solverName)
+                                << " " << nameOf(viscosity) << " " << dim << "D: P0 " << P0 << " P " << P);
                 BOOST_TEST(norm(P - P0) < 2e-6 * scale);
                 double change = 0;
                 for (std::size_t i = 0; i < out.size(); ++i)
@@ -263,8 +256,7 @@ BOOST_AUTO_TEST_CASE(threeDimensionalTankWithZUp)
     BOOST_TEST(solver->fluidCount() == std::size_t(n * n * nz));
     int converged = 0;
     const int steps = 150;
-    for (int i = 0; i < steps; ++i)
-    {
+    for (int i = 0; i < steps; ++i) {
         const StepReport r = solver->step(std::min(2e-3, solver->stableDeltaT(0.4)));
         BOOST_REQUIRE(r.finite);
         converged += r.converged;
@@ -274,15 +266,13 @@ BOOST_AUTO_TEST_CASE(threeDimensionalTankWithZUp)
     solver->download(out);
     double bottom = 0;
     int nBottom = 0;
-    for (std::size_t i = 0; i < out.size(); ++i)
-    {
+    for (std::size_t i = 0; i < out.size(); ++i) {
         if (!out.isFluid(i)) continue;
         BOOST_TEST(out.z[i] > 0.f);
         BOOST_TEST(out.x[i] > 0.f);
         BOOST_TEST(out.x[i] < float((n + 1) * dp));
-        if (out.z[i] < 2.5 * dp && out.x[i] > 2.5 * dp && out.x[i] < (n - 1.5) * dp &&
-            out.y[i] > 2.5 * dp && out.y[i] < (n - 1.5) * dp)
-        {
+        if (out.z[i] < 2.5 * dp && out.x[i] > 2.5 * dp && out.x[i] < (n - 1.5) * dp && out.y[i] > 2.5 * dp &&
+            out.y[i] < (n - 1.5) * dp) {
             bottom += out.p[i];
             ++nBottom;
         }

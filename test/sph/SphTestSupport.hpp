@@ -30,8 +30,7 @@ struct RequireBackend
     RequireBackend()
     {
         std::string why;
-        if (backendUnderTest() == Backend::cuda && !cudaBackendAvailable(&why))
-        {
+        if (backendUnderTest() == Backend::cuda && !cudaBackendAvailable(&why)) {
             std::cout << "CUDA backend not available (" << why << "): skipped\n";
             std::exit(skipReturnCode);
         }
@@ -45,8 +44,7 @@ inline void addLattice(ParticleSet& ps, int dimension, double dp, int nx, int ny
     if (dimension == 2) nz = 1;
     for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i)
-            {
+            for (int i = 0; i < nx; ++i) {
                 const Vec3 x = origin + Vec3{i * dp, j * dp, dimension == 3 ? k * dp : 0.0};
                 ps.push_back(x, type == ParticleType::fluid ? velocity : Vec3{}, 0.f, 1000.f, type,
                              std::int64_t(ps.size()));
@@ -83,8 +81,7 @@ inline ParticleSet tank3D(double dp, int n, int nz, int layers, int wallTop)
     const int lo = -(layers - 1), hi = n + layers; // lattice indices of the wall region
     for (int k = lo; k <= wallTop; ++k)
         for (int j = lo; j <= hi; ++j)
-            for (int i = lo; i <= hi; ++i)
-            {
+            for (int i = lo; i <= hi; ++i) {
                 const bool inside = i >= 1 && i <= n && j >= 1 && j <= n && k >= 1;
                 if (inside) continue;
                 ps.push_back({i * dp, j * dp, k * dp}, {}, 0.f, 1000.f, ParticleType::boundary,

@@ -34,8 +34,8 @@ BOOST_AUTO_TEST_CASE(fixedStepIgnoresEverything)
 BOOST_AUTO_TEST_CASE(firstStepIsDeltaTThenTheLimitsApply)
 {
     TimeStepControl c(adaptive());
-    BOOST_TEST(c.next(1.0) == 1e-3);      // feedback starts at deltaT
-    BOOST_TEST(c.next(4e-4) == 4e-4);     // the CFL/force limit of the solver
+    BOOST_TEST(c.next(1.0) == 1e-3);  // feedback starts at deltaT
+    BOOST_TEST(c.next(4e-4) == 4e-4); // the CFL/force limit of the solver
 }
 
 BOOST_AUTO_TEST_CASE(growsAtMostTwoPercentAStepWhileTheErrorIsSmall)

@@ -38,8 +38,7 @@ struct Channel
         addLattice(ps, 2, dp, columns, layers, 1, {0.5 * dp, -(layers - 1) * dp, 0}, ParticleType::boundary);
         addLattice(ps, 2, dp, columns, layers, 1, {0.5 * dp, L, 0}, ParticleType::boundary);
         auto solver = makeParticleSolver(backendUnderTest(), s, ps);
-        for (double time = 0; time < t - 1e-12;)
-        {
+        for (double time = 0; time < t - 1e-12;) {
             const double dt = std::min(solver->stableDeltaT(0.4), t - time);
             BOOST_REQUIRE(solver->step(dt).finite);
             time += dt;
@@ -48,8 +47,7 @@ struct Channel
         solver->download(out);
         double wall = 0, centre = 0;
         int nWall = 0, nCentre = 0;
-        for (std::size_t i = 0; i < out.size(); ++i)
-        {
+        for (std::size_t i = 0; i < out.size(); ++i) {
             if (!out.isFluid(i)) continue;
             const double y = out.y[i];
             if (y < 1.5 * dp || y > L - 1.5 * dp) wall += out.ux[i], ++nWall;
@@ -106,8 +104,7 @@ BOOST_AUTO_TEST_CASE(aBlockSlidesOnAFreeSlipFloorAndStopsOnANoSlipOne)
         addLattice(ps, 2, dp, columns, rows, 1, {0.5 * dp, dp, 0}, ParticleType::fluid, {U, 0, 0});
         addLattice(ps, 2, dp, columns, layers, 1, {0.5 * dp, -(layers - 1) * dp, 0}, ParticleType::boundary);
         auto solver = makeParticleSolver(backendUnderTest(), s, ps);
-        for (double t = 0; t < duration - 1e-12;)
-        {
+        for (double t = 0; t < duration - 1e-12;) {
             const double dt = std::min({solver->stableDeltaT(0.4), 1e-3, duration - t});
             BOOST_REQUIRE(solver->step(dt).finite);
             t += dt;

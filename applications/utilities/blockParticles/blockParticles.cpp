@@ -9,7 +9,8 @@
 
 using namespace pcisph;
 
-static const char* const usage = R"(Reads system/blockParticlesDict (rho0 from constant/transportProperties, g from constant/g,
+static const char* const usage =
+    R"(Reads system/blockParticlesDict (rho0 from constant/transportProperties, g from constant/g,
 hByDp from system/sphSchemes, the solver from system/sphSolution, each optional except g
 for hydrostatic regions) and writes 0/particles.vtu and particles.vtu.series.
 
@@ -62,10 +63,10 @@ Examples:
 int main(int argc, char** argv)
 {
     return runApplication("blockParticles", [&]() -> int {
-        ArgList args("blockParticles",
-                     "particles of a case from the geometry in system/blockParticlesDict", usage);
+        ArgList args("blockParticles", "particles of a case from the geometry in system/blockParticlesDict", usage);
         args.addBoolOption("dryRun", "print the summary without writing any file");
-        args.addOption("dict", "FILE", "the dictionary to read instead of system/blockParticlesDict (relative to the case)");
+        args.addOption("dict", "FILE",
+                       "the dictionary to read instead of system/blockParticlesDict (relative to the case)");
         if (!args.parse(argc, argv)) return 0;
         args.printBanner(std::cout);
 

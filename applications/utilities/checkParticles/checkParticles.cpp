@@ -16,7 +16,8 @@
 namespace fs = std::filesystem;
 using namespace pcisph;
 
-static const char* const usage = R"(Checks <time>/particles.vtu (default: the latest time) and prints: particle counts by
+static const char* const usage =
+    R"(Checks <time>/particles.vtu (default: the latest time) and prints: particle counts by
 type, the bounding box, the minimum particle distance (pairs closer than dp/2 are errors),
 neighbour-count histograms (within 2h, self included) of fluid and boundary particles,
 NaN or infinite values, particles outside the `domain { min (..); max (..); }` of
@@ -64,8 +65,7 @@ int main(int argc, char** argv)
             throw InputError("no time directory with particles.vtu in case '" + caseDir.string() +
                              "' (run blockParticles first)");
         std::vector<std::string> times = args.selectTimes(available);
-        if (!args.found("time") && !args.found("latestTime") && !times.empty())
-            times = {times.back()};
+        if (!args.found("time") && !args.found("latestTime") && !times.empty()) times = {times.back()};
         if (times.empty()) throw InputError("option -time selects none of the times of the case");
 
         CheckOptions options;

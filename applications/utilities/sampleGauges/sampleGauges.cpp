@@ -49,8 +49,8 @@ fs::path dictionaryFile(const ArgList& args)
     std::error_code ec;
     if (fs::exists(args.caseDir() / given, ec)) return args.caseDir() / given;
     if (fs::exists(given, ec)) return given;
-    throw InputError("-dict " + given.string() + ": no such file in the case " +
-                     args.caseDir().string() + " or the current folder");
+    throw InputError("-dict " + given.string() + ": no such file in the case " + args.caseDir().string() +
+                     " or the current folder");
 }
 
 std::vector<std::string> splitNames(const std::string& list)
@@ -71,8 +71,7 @@ std::vector<std::string> splitNames(const std::string& list)
 int main(int argc, char** argv)
 {
     return runApplication("sampleGauges", [&]() -> int {
-        ArgList args("sampleGauges", "evaluates the function objects of a case on its written times",
-                     usage);
+        ArgList args("sampleGauges", "evaluates the function objects of a case on its written times", usage);
         args.addOption("dict", "file", "read the functions from this dictionary (default system/controlDict)");
         args.addOption("func", "name", "only these function objects (comma-separated names)");
         args.addTimeSelectionOptions();
@@ -93,19 +92,17 @@ int main(int argc, char** argv)
         const std::vector<std::string> times = args.selectTimes(available);
         if (times.empty())
             throw InputError("no time directory with particles.vtu selected in case " + caseDir.string() +
-                             (available.empty() ? " (there are none: run blockParticles and pcisphFoam)"
-                                                : ""));
+                             (available.empty() ? " (there are none: run blockParticles and pcisphFoam)" : ""));
 
         const ParticleSet first = readParticles(caseDir / times.front() / "particles.vtu");
         const SphSettings settings = readSphSettings(caseDir, first.dimension, first.dp);
-        const SmoothingKernel kernel(settings.kernel, settings.dimension,
-                                     float(settings.h()));
+        const SmoothingKernel kernel(settings.kernel, settings.dimension, float(settings.h()));
         const double mass = calibratedMass(settings, latticePrototype(kernel, settings.dimension, settings.dp));
 
         FunctionObjectList functions(dict, caseDir, times.front(), SampleContext::from(settings, mass));
         if (args.found("func")) functions.select(splitNames(args.get("func")));
-        if (functions.empty()) throw InputError(dictFile.string(), dict.lineOf("functions"),
-                                                "no enabled function object in 'functions'");
+        if (functions.empty())
+            throw InputError(dictFile.string(), dict.lineOf("functions"), "no enabled function object in 'functions'");
 
         args.printBanner(std::cout);
         std::cout << "Function objects:";
@@ -115,8 +112,8 @@ int main(int argc, char** argv)
 
         // ---- one row per function object and time
         for (const std::string& name : times) {
-            const ParticleSet particles =
-                name == times.front() ? first : readParticles(caseDir / name / "particles.vtu");
+            const ParticleSet particles = name == times.front() ? first
+                                                                : readParticles(caseDir / name / "particles.vtu");
             // The directory's name is the time (TimeControl names them drift-free from the step count).
             double t = 0;
             std::istringstream(name) >> t;

@@ -35,8 +35,7 @@ FILE is relative to the current folder, or to -case DIR when given.)";
 
 int run(int argc, char** argv)
 {
-    ArgList args("sphDictionary", "Interrogates and edits dictionary files, like OpenFOAM's foamDictionary",
-                 usage);
+    ArgList args("sphDictionary", "Interrogates and edits dictionary files, like OpenFOAM's foamDictionary", usage);
     args.addArgument("FILE", "the dictionary file");
     args.addOption("entry", "NAME", "the entry to report or edit; scoped as a.b.c or a/b/c");
     args.addBoolOption("value", "print the value of the entry only");

@@ -26,8 +26,7 @@ namespace pcisph {
 /// Throws std::runtime_error for a failed CUDA call.
 inline void cudaCheck(cudaError_t e, const char* what)
 {
-    if (e != cudaSuccess)
-        throw std::runtime_error(std::string("CUDA error in ") + what + ": " + cudaGetErrorString(e));
+    if (e != cudaSuccess) throw std::runtime_error(std::string("CUDA error in ") + what + ": " + cudaGetErrorString(e));
 }
 
 /// Keeps the temporary blocks Thrust asks for and hands them out again by size.
@@ -39,8 +38,7 @@ public:
     char* allocate(std::ptrdiff_t bytes)
     {
         auto it = free_.lower_bound(bytes);
-        if (it != free_.end())
-        {
+        if (it != free_.end()) {
             char* p = it->second;
             used_[p] = it->first;
             free_.erase(it);
@@ -109,7 +107,7 @@ __global__ void __launch_bounds__(256) forEachParticleKernel(int begin, int end,
 {
     const long long t = (long long)blockIdx.x * blockDim.x + threadIdx.x;
     const int i = begin + int(t / G);
-    if (i >= end) return; // the whole group: begin + t / G is the same for its lanes
+    if (i >= end) return;                     // the whole group: begin + t / G is the same for its lanes
     if constexpr (G == 1) f(i, SingleLane{}); // one thread a particle: no shuffles
     else f(i, warpLanesOf<G>(threadIdx.x));
 }
@@ -176,8 +174,7 @@ struct CudaBackend
     /// pass, while later work runs).
     template <class Function> static void forEachParticleWithMax(int begin, int end, Function f, AsyncMax& largest)
     {
-        if (end <= begin)
-        {
+        if (end <= begin) {
             largest.setEmpty();
             return;
         }
@@ -239,8 +236,8 @@ struct CudaBackend
                   "cub::DeviceRadixSort::SortPairs");
         char* temp = allocator().allocate(std::ptrdiff_t(bytes));
         // The storage goes back to the cache at once: the next use is queued behind the sort.
-        const cudaError_t e =
-            cub::DeviceRadixSort::SortPairs(temp, bytes, keysIn, keysOut, valuesIn, valuesOut, n, 0, keyBits);
+        const cudaError_t e = cub::DeviceRadixSort::SortPairs(temp, bytes, keysIn, keysOut, valuesIn, valuesOut, n, 0,
+                                                              keyBits);
         allocator().deallocate(temp, bytes);
         cudaCheck(e, "cub::DeviceRadixSort::SortPairs");
     }
@@ -372,8 +369,7 @@ struct CudaBackend
 
         void start(const float* data, int n)
         {
-            if (n <= 0)
-            {
+            if (n <= 0) {
                 empty_ = true;
                 return;
             }
@@ -381,8 +377,7 @@ struct CudaBackend
             std::size_t bytes = 0;
             cudaCheck(cub::DeviceReduce::Reduce(nullptr, bytes, data, deviceResult_, n, MaxOrNaN{}, 0.f),
                       "cub::DeviceReduce::Reduce");
-            if (bytes > tempBytes_)
-            {
+            if (bytes > tempBytes_) {
                 cudaFree(temp_);
                 temp_ = nullptr;
                 cudaCheck(cudaMalloc(&temp_, bytes), "cudaMalloc of reduction storage");

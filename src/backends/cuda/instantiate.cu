@@ -10,7 +10,8 @@
 namespace pcisph {
 
 static_assert(checkBackend<CudaBackend>(), "CudaBackend must supply the backend contract");
-static_assert(isLanes<WarpLanes<2>> && isLanes<WarpLanes<32>>, "WarpLanes must have size, rank(), sum(float) and sum(Real4)");
+static_assert(isLanes<WarpLanes<2>> && isLanes<WarpLanes<32>>,
+              "WarpLanes must have size, rank(), sum(float) and sum(Real4)");
 
 template class SphSolver<CudaBackend>;
 
@@ -18,8 +19,7 @@ bool cudaDeviceAvailable(std::string* whyNot)
 {
     int count = 0;
     const cudaError_t e = cudaGetDeviceCount(&count);
-    if (e != cudaSuccess || count == 0)
-    {
+    if (e != cudaSuccess || count == 0) {
         if (whyNot)
             *whyNot = e != cudaSuccess ? std::string("no CUDA device: ") + cudaGetErrorString(e)
                                        : std::string("no CUDA device");
@@ -29,8 +29,7 @@ bool cudaDeviceAvailable(std::string* whyNot)
     return true;
 }
 
-std::unique_ptr<ParticleSolver> makeCudaParticleSolver(const SphSettings& settings,
-                                                       const ParticleSet& initial)
+std::unique_ptr<ParticleSolver> makeCudaParticleSolver(const SphSettings& settings, const ParticleSet& initial)
 {
     std::string why;
     if (!cudaDeviceAvailable(&why)) throw std::runtime_error("-backend cuda: " + why);
@@ -40,20 +39,15 @@ std::unique_ptr<ParticleSolver> makeCudaParticleSolver(const SphSettings& settin
     const double width = 1.5 * (settings.dimension == 3 ? 57 : 21) + 1;
     const double perParticle = 6 * 16 + 6 * 4 + 3 * 4 + 2 * 8 + 4 + 8 * 4 + 4 * width;
     const double needed = perParticle * double(initial.size());
-    if (needed > 0.9 * double(freeBytes))
-    {
+    if (needed > 0.9 * double(freeBytes)) {
         std::ostringstream msg;
         msg << "the GPU has " << freeBytes / (1 << 20) << " MiB free: about "
-            << std::size_t(0.9 * double(freeBytes) / perParticle) << " particles fit, the case has "
-            << initial.size();
+            << std::size_t(0.9 * double(freeBytes) / perParticle) << " particles fit, the case has " << initial.size();
         throw std::runtime_error(msg.str());
     }
-    try
-    {
+    try {
         return std::make_unique<SphSolver<CudaBackend>>(settings, initial);
-    }
-    catch (const thrust::system_error& e)
-    {
+    } catch (const thrust::system_error& e) {
         std::ostringstream msg;
         msg << "CUDA backend: " << e.what() << " (" << initial.size() << " particles; about "
             << std::size_t(0.9 * double(freeBytes) / perParticle) << " fit)";

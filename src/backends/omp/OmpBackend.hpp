@@ -148,8 +148,7 @@ struct OmpBackend
         float m = 0.f;
         bool nan = false;
 #pragma omp parallel for schedule(dynamic, 512) reduction(max : m) reduction(|| : nan)
-        for (int i = begin; i < end; ++i)
-        {
+        for (int i = begin; i < end; ++i) {
             const float v = value(i);
             if (v != v) nan = true;
             else if (v > m) m = v;
@@ -163,8 +162,7 @@ struct OmpBackend
         void start() { t0_ = std::chrono::steady_clock::now(); }
         double stopMs() const
         {
-            return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_)
-                .count();
+            return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count();
         }
 
     private:

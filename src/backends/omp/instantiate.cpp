@@ -10,8 +10,7 @@ static_assert(checkBackend<OmpBackend>(), "OmpBackend must supply the backend co
 
 template class SphSolver<OmpBackend>;
 
-std::unique_ptr<ParticleSolver> makeOmpParticleSolver(const SphSettings& settings,
-                                                      const ParticleSet& initial)
+std::unique_ptr<ParticleSolver> makeOmpParticleSolver(const SphSettings& settings, const ParticleSet& initial)
 {
     return std::make_unique<SphSolver<OmpBackend>>(settings, initial);
 }

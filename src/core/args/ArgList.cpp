@@ -63,10 +63,7 @@ bool parseDouble(const std::string& text, double& value)
     return end == t.c_str() + t.size() && errno != ERANGE && std::isfinite(value);
 }
 
-bool sameTime(double a, double b)
-{
-    return std::abs(a - b) <= 1e-9 * std::max({std::abs(a), std::abs(b), 1e-300});
-}
+bool sameTime(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max({std::abs(a), std::abs(b), 1e-300}); }
 
 std::string buildType()
 {
@@ -103,8 +100,7 @@ ArgList::ArgList(std::string name, std::string synopsis, std::string usage)
 
 void ArgList::addOptionInfo(OptionInfo info)
 {
-    if (this->info(info.name))
-        throw std::logic_error("ArgList: option -" + info.name + " added twice to " + name_);
+    if (this->info(info.name)) throw std::logic_error("ArgList: option -" + info.name + " added twice to " + name_);
     infos_.push_back(std::move(info));
 }
 
@@ -205,11 +201,11 @@ bool ArgList::parse(int argc, char** argv)
         std::string expected;
         for (const auto& a : argumentInfos_) expected += " " + a.first;
         if (arguments_.size() > argumentInfos_.size())
-            throw InputError("unexpected argument '" + arguments_[argumentInfos_.size()] + "' for " +
-                             name_ + (expected.empty() ? " (it takes options only)" : " (expected" + expected + ")") +
-                             "; " + hint);
-        throw InputError(name_ + " expects" + expected + "; missing " +
-                         argumentInfos_[arguments_.size()].first + "; " + hint);
+            throw InputError("unexpected argument '" + arguments_[argumentInfos_.size()] + "' for " + name_ +
+                             (expected.empty() ? " (it takes options only)" : " (expected" + expected + ")") + "; " +
+                             hint);
+        throw InputError(name_ + " expects" + expected + "; missing " + argumentInfos_[arguments_.size()].first + "; " +
+                         hint);
     }
 
     caseDir_ = get("case");
@@ -219,10 +215,7 @@ bool ArgList::parse(int argc, char** argv)
     return true;
 }
 
-bool ArgList::found(const std::string& name) const
-{
-    return vm_.count(name) > 0 && !vm_[name].defaulted();
-}
+bool ArgList::found(const std::string& name) const { return vm_.count(name) > 0 && !vm_[name].defaulted(); }
 
 std::string ArgList::get(const std::string& name) const
 {
@@ -315,8 +308,7 @@ std::vector<std::string> ArgList::selectTimes(const std::vector<std::string>& av
                 if (best < times.size()) times[best].selected = true;
             }
         }
-        if (!any)
-            throw InputError("option -time of " + name_ + " is empty (expected e.g. '0.1:0.5,0.7')");
+        if (!any) throw InputError("option -time of " + name_ + " is empty (expected e.g. '0.1:0.5,0.7')");
     }
     if (latest && !times.empty()) times.back().selected = true;
 

@@ -67,7 +67,7 @@ private:
     boost::program_options::variables_map vm_;
     std::filesystem::path caseDir_ = ".";
     std::vector<std::string> boolOptions_;
-    std::vector<OptionInfo> infos_;                        // in the order added, for -help
+    std::vector<OptionInfo> infos_;                                  // in the order added, for -help
     std::vector<std::pair<std::string, std::string>> argumentInfos_; // name, help
     std::vector<std::string> arguments_;
     std::string commandLine_;

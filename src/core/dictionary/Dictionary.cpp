@@ -57,7 +57,6 @@ bool Dictionary::isDict(const std::string& keyword) const
     return e && e->isDict;
 }
 
-
 const Dictionary& Dictionary::subDict(const std::string& keyword) const
 {
     const DictionaryEntry* e = impl_->find(keyword);
@@ -105,7 +104,8 @@ void Dictionary::checkKeywords(const std::vector<std::string>& known) const
     for (const auto& e : impl_->entries) {
         if (top && e.keyword == "FoamFile") continue;
         if (std::find(known.begin(), known.end(), e.keyword) != known.end()) continue;
-        if (e.quoted && std::any_of(known.begin(), known.end(), [&](const std::string& k) { return e.patternMatches(k); }))
+        if (e.quoted &&
+            std::any_of(known.begin(), known.end(), [&](const std::string& k) { return e.patternMatches(k); }))
             continue;
         std::string best;
         std::size_t bestDist = std::string::npos;

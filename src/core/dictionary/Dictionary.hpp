@@ -84,13 +84,11 @@ public:
     template <class T> T getOrDefault(const std::string& keyword, const T& deflt) const;
     /// A number that must lie in [lo, hi].
     template <class T> T getInRange(const std::string& keyword, T lo, T hi) const;
-    template <class T> T getInRangeOrDefault(const std::string& keyword, T lo, T hi,
-                                             const T& deflt) const;
+    template <class T> T getInRangeOrDefault(const std::string& keyword, T lo, T hi, const T& deflt) const;
     /// A word that must be one of `allowed` ("writeControl sometimes;" is an error that lists
     /// the allowed words).
     std::string getWord(const std::string& keyword, const std::vector<std::string>& allowed) const;
-    std::string getWordOrDefault(const std::string& keyword,
-                                 const std::vector<std::string>& allowed,
+    std::string getWordOrDefault(const std::string& keyword, const std::vector<std::string>& allowed,
                                  const std::string& deflt) const;
     /// The expanded value as text, tokens separated by single spaces (as foamDictionary
     /// -value prints it).

@@ -14,8 +14,7 @@
 namespace pcisph {
 
 /// Kinds of token in OpenFOAM's dictionary syntax.
-enum class TokenKind
-{
+enum class TokenKind {
     Word,      ///< a bare word: fixedValue, div(phi,U), yes
     String,    ///< a quoted string; text holds the unquoted content
     Number,    ///< a number; text holds it as written
@@ -82,9 +81,9 @@ struct Dictionary::Impl
     std::string scope;                       ///< scoped name when copied out of its parent
     const Impl* parent = nullptr;
     std::vector<DictionaryEntry> entries;
-    bool openValid = false;      ///< the braces below are offsets into the main file
-    std::size_t openBrace = 0;   ///< offset of '{'
-    std::size_t closeBrace = 0;  ///< offset of '}'
+    bool openValid = false;            ///< the braces below are offsets into the main file
+    std::size_t openBrace = 0;         ///< offset of '{'
+    std::size_t closeBrace = 0;        ///< offset of '}'
     std::vector<std::string> includes; ///< files read through #include (top level only)
 
     /// The exact keyword (no pattern matching); null when absent.
@@ -114,8 +113,8 @@ public:
 
     /// Parses text as the contents of a file called fileName (as given, for messages);
     /// path is where relative #include paths start ("" for text without a file).
-    static Dictionary parse(const std::string& text, const std::string& fileName,
-                            const std::filesystem::path& path, const DictionaryReadOptions& opts);
+    static Dictionary parse(const std::string& text, const std::string& fileName, const std::filesystem::path& path,
+                            const DictionaryReadOptions& opts);
     /// Splits text into tokens (comments dropped); errors name fileName and the line.
     static std::vector<Token> lex(const std::string& text, const std::string& fileName);
 };

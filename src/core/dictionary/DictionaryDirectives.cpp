@@ -9,8 +9,8 @@ namespace pcisph::dictionaryReading {
 namespace {
 
 // Directives we know and refuse: they run code or compute values, which pcisphFoam does not do.
-const char* const codeDirectives[] = {"#codeStream", "#calc", "#eval", "#neg", "#if", "#ifeq",
-                                      "#else", "#elif", "#endif", "#includeModel", "#message"};
+const char* const codeDirectives[] = {"#codeStream", "#calc", "#eval",  "#neg",          "#if",     "#ifeq",
+                                      "#else",       "#elif", "#endif", "#includeModel", "#message"};
 
 } // namespace
 
@@ -129,11 +129,14 @@ void Parser::directive(Source& src, DictImpl& dict)
                 pattern.keyword = k.text;
                 pattern.quoted = true;
                 es.erase(std::remove_if(es.begin(), es.end(),
-                                        [&](const DictionaryEntry& e) { return e.keyword == k.text || pattern.patternMatches(e.keyword); }),
+                                        [&](const DictionaryEntry& e) {
+                                            return e.keyword == k.text || pattern.patternMatches(e.keyword);
+                                        }),
                          es.end());
             } else {
-                es.erase(std::remove_if(es.begin(), es.end(), [&](const DictionaryEntry& e) { return e.keyword == k.text; }),
-                         es.end());
+                es.erase(
+                    std::remove_if(es.begin(), es.end(), [&](const DictionaryEntry& e) { return e.keyword == k.text; }),
+                    es.end());
             }
         }
         return;

@@ -126,7 +126,8 @@ DictionaryEditor DictionaryEditor::read(const fs::path& file, const DictionaryRe
 {
     std::ifstream in(file, std::ios::binary);
     const std::string shown = displayName(file.string());
-    if (!in || fs::is_directory(file)) throw InputError(shown, 0, "cannot open dictionary file (no such file or not readable)");
+    if (!in || fs::is_directory(file))
+        throw InputError(shown, 0, "cannot open dictionary file (no such file or not readable)");
     std::ostringstream ss;
     ss << in.rdbuf();
     DictionaryEditor ed(ss.str(), shown, file, opts);
@@ -294,8 +295,9 @@ void writeFileAtomically(const fs::path& file, const std::string& text)
     try {
         atomic.commit();
     } catch (const WriteError& e) {
-        throw InputError(file.string(), 0, "cannot replace the dictionary file: " +
-                                               std::error_code(e.errorNumber(), std::generic_category()).message());
+        throw InputError(file.string(), 0,
+                         "cannot replace the dictionary file: " +
+                             std::error_code(e.errorNumber(), std::generic_category()).message());
     }
 }
 

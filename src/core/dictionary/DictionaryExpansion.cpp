@@ -29,8 +29,8 @@ const DictionaryEntry* Parser::lookupVariable(const Source& src, const DictImpl&
     for (const auto& open : open_) {
         const std::string& key = open.second;
         if (key == name) {
-            fail(src, t.line, "recursive variable '" + t.text + "': it refers to the entry '" + key +
-                                  "' that is being defined",
+            fail(src, t.line,
+                 "recursive variable '" + t.text + "': it refers to the entry '" + key + "' that is being defined",
                  "a $variable can only refer to an entry defined before it");
         }
     }
@@ -44,7 +44,8 @@ void Parser::expandVariable(const Source& src, const DictImpl& dict, const Token
     if (e) {
         spend(src, t, e->isDict ? treeSize(DictionaryParser::impl(*e->dict)) : e->tokens.size());
         if (e->isDict) {
-            std::vector<Token> toks = DictionaryParser::lex(dictContentsText(DictionaryParser::impl(*e->dict)), *src.file);
+            std::vector<Token> toks = DictionaryParser::lex(dictContentsText(DictionaryParser::impl(*e->dict)),
+                                                            *src.file);
             for (auto& k : toks) k.line = t.line, k.begin = t.begin, k.end = t.end, out.push_back(std::move(k));
         } else {
             for (Token k : e->tokens) k.line = t.line, k.begin = t.begin, k.end = t.end, out.push_back(std::move(k));
@@ -79,8 +80,16 @@ std::string Parser::expandString(const Source& src, const DictImpl& dict, const 
             const std::size_t close = s.find('>', i);
             if (close != std::string::npos) {
                 const std::string tag = s.substr(i + 1, close - i - 1);
-                if (tag == "case") { out += caseDir_.string(); i = close + 1; continue; }
-                if (tag == "system" || tag == "constant") { out += (caseDir_ / tag).string(); i = close + 1; continue; }
+                if (tag == "case") {
+                    out += caseDir_.string();
+                    i = close + 1;
+                    continue;
+                }
+                if (tag == "system" || tag == "constant") {
+                    out += (caseDir_ / tag).string();
+                    i = close + 1;
+                    continue;
+                }
                 if (tag == "etc") {
                     const auto dirs = etcDirs();
                     out += dirs.empty() ? std::string("etc") : dirs.front().string();
@@ -107,10 +116,14 @@ std::string Parser::expandString(const Source& src, const DictImpl& dict, const 
                 while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_')) ++j;
                 name = s.substr(i + 1, j - i - 1);
             }
-            if (name.empty()) { out += s[i++]; continue; }
+            if (name.empty()) {
+                out += s[i++];
+                continue;
+            }
             if (const DictionaryEntry* e = dict.findScoped(name, true, false); e && !e->isDict) {
                 std::string v;
-                for (const auto& k : e->tokens) v += (v.empty() ? "" : " ") + (k.kind == TokenKind::String ? k.text : tokenToText(k));
+                for (const auto& k : e->tokens)
+                    v += (v.empty() ? "" : " ") + (k.kind == TokenKind::String ? k.text : tokenToText(k));
                 out += v;
             } else if (name == "FOAM_CASE") out += caseDir_.string();
             else if (name == "FOAM_CASENAME") out += caseDir_.filename().string();

@@ -16,7 +16,8 @@ std::string readWholeFile(const fs::path& p, const std::string& shown, int line,
         throw InputError(from, line, "cannot include '" + shown + "': it is a directory");
     }
     if (fs::exists(p, ec) && !fs::is_regular_file(p, ec)) {
-        if (from.empty()) throw InputError(shown, 0, "expected a dictionary file, found a device or other special file");
+        if (from.empty())
+            throw InputError(shown, 0, "expected a dictionary file, found a device or other special file");
         throw InputError(from, line, "cannot include '" + shown + "': not a regular file");
     }
     if (fs::exists(p, ec) && fs::file_size(p, ec) > (std::uintmax_t(1) << 30)) {
@@ -33,8 +34,8 @@ std::string readWholeFile(const fs::path& p, const std::string& shown, int line,
     return ss.str();
 }
 
-void Parser::include(Source& src, DictImpl& dict, const Token& d, const fs::path& file,
-                     const std::string& shownName, bool optional)
+void Parser::include(Source& src, DictImpl& dict, const Token& d, const fs::path& file, const std::string& shownName,
+                     bool optional)
 {
     std::error_code ec;
     if (!fs::exists(file, ec)) {
@@ -104,7 +105,8 @@ fs::path findFunctionFile(const fs::path& dir, const std::string& name)
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) return {};
     std::vector<fs::path> hits;
-    for (auto it = fs::recursive_directory_iterator(dir, ec); it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    for (auto it = fs::recursive_directory_iterator(dir, ec); it != fs::recursive_directory_iterator();
+         it.increment(ec)) {
         if (ec) break;
         if (it->is_regular_file(ec) && it->path().filename() == name) hits.push_back(it->path());
     }
@@ -181,7 +183,10 @@ void Parser::includeFunc(Source& src, DictImpl& dict, const Token& d, const std:
         for (std::size_t k = 0; k < a.size(); ++k) {
             if (a[k] == '(') ++depth;
             if (a[k] == ')') --depth;
-            if (a[k] == '=' && depth == 0) { eq = k; break; }
+            if (a[k] == '=' && depth == 0) {
+                eq = k;
+                break;
+            }
         }
         if (eq == std::string::npos) positional.push_back(a);
         else {

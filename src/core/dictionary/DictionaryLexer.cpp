@@ -15,22 +15,20 @@ namespace {
 // Characters that stand alone as punctuation tokens when they begin a token.
 bool isPunctChar(char c)
 {
-    return c == ';' || c == '(' || c == ')' || c == '[' || c == ']' || c == '{' || c == '}' ||
-           c == ':' || c == ',' || c == '=' || c == '*' || c == '/';
+    return c == ';' || c == '(' || c == ')' || c == '[' || c == ']' || c == '{' || c == '}' || c == ':' || c == ',' ||
+           c == '=' || c == '*' || c == '/';
 }
 
 // A character that may continue a word (OpenFOAM's word::valid; '[' and ']' end a word here so
 // that dimension sets such as [m^2 s^-1] split cleanly).
 bool isWordChar(char c)
 {
-    return !isSpace(c) && c != '"' && c != '/' && c != ';' && c != '{' && c != '}' && c != '[' &&
-           c != ']';
+    return !isSpace(c) && c != '"' && c != '/' && c != ';' && c != '{' && c != '}' && c != '[' && c != ']';
 }
 
 bool isNumberChar(char c)
 {
-    return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' ||
-           c == '+' || c == '-';
+    return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-';
 }
 
 bool fullyNumeric(const std::string& s)
@@ -65,8 +63,15 @@ bool Lexer::next(Token& out)
     };
     while (i < n && !got) {
         const char c = s[i];
-        if (c == '\n') { ++line; ++i; continue; }
-        if (isSpace(c)) { ++i; continue; }
+        if (c == '\n') {
+            ++line;
+            ++i;
+            continue;
+        }
+        if (isSpace(c)) {
+            ++i;
+            continue;
+        }
         if (c == '/' && i + 1 < n && s[i + 1] == '/') {
             while (i < n && s[i] != '\n') ++i;
             continue;
@@ -88,7 +93,11 @@ bool Lexer::next(Token& out)
             std::size_t j = i + 1;
             while (j < n && s[j] != '"') {
                 if (s[j] == '\\' && j + 1 < n && (s[j + 1] == '"' || s[j + 1] == '\\')) {
-                    if (s[j + 1] == '"') { text += '"'; j += 2; continue; }
+                    if (s[j + 1] == '"') {
+                        text += '"';
+                        j += 2;
+                        continue;
+                    }
                 }
                 if (s[j] == '\n') ++line;
                 text += s[j++];
@@ -128,7 +137,8 @@ bool Lexer::next(Token& out)
                     if (s[j] == '\n') break;
                     ++j;
                 }
-                if (j >= n || s[j] != '}') throw InputError(fileName, line, "unterminated variable '${'", "missing '}'");
+                if (j >= n || s[j] != '}')
+                    throw InputError(fileName, line, "unterminated variable '${'", "missing '}'");
                 ++j;
             } else {
                 int depth = 0;
@@ -184,7 +194,7 @@ bool Lexer::next(Token& out)
         push(TokenKind::Word, s.substr(i, j - i), i, j, line);
         i = j;
     }
-        return got;
+    return got;
 }
 
 } // namespace pcisph::dictionaryReading

@@ -49,8 +49,7 @@ void Parser::parseFile(Source& src, DictImpl& dict, bool untilEnd, bool fromIncl
 {
     while (true) {
         if (src.atEnd()) {
-            if (!untilEnd)
-                fail(src, dict.line, "unterminated dictionary '" + dict.name + "' (missing '}')");
+            if (!untilEnd) fail(src, dict.line, "unterminated dictionary '" + dict.name + "' (missing '}')");
             return;
         }
         const Token& t = src.cur();
@@ -98,8 +97,9 @@ void Parser::readEntry(Source& src, DictImpl& dict, bool fromInclude)
         if (!found) {
             // OpenFOAM skips an undefined $name where a keyword belongs (tutorials use it to
             // merge an optional block, e.g. ${_${FOAM_EXECUTABLE}}); say so rather than be silent.
-            std::cerr << "warning: undefined variable '" << var.text << "' where a keyword belongs, ignored (as OpenFOAM does) in "
-                      << *src.file << " line " << var.line << '\n';
+            std::cerr << "warning: undefined variable '" << var.text
+                      << "' where a keyword belongs, ignored (as OpenFOAM does) in " << *src.file << " line "
+                      << var.line << '\n';
             if (!src.atEnd() && src.cur().isPunct(';')) ++src.pos;
             return;
         }
@@ -135,8 +135,7 @@ void Parser::readEntry(Source& src, DictImpl& dict, bool fromInclude)
     e.span.valid = src.main;
     e.span.keyBegin = t.begin;
     ++src.pos;
-    if (src.atEnd())
-        fail(src, e.line, "missing value and ';' after keyword '" + e.keyword + "' (end of file)");
+    if (src.atEnd()) fail(src, e.line, "missing value and ';' after keyword '" + e.keyword + "' (end of file)");
 
     if (src.cur().isPunct('{')) {
         const Token& open = src.cur();
@@ -184,8 +183,12 @@ void Parser::readValue(Source& src, DictImpl& dict, DictionaryEntry& e)
         if (src.atEnd()) {
             if (!openers.empty()) {
                 const Opener o = openers.back();
-                fail(src, o.line, std::string("unterminated ") + (o.c == '(' ? "list" : o.c == '[' ? "dimension set" : "block") +
-                                      " '" + o.c + "' in the value of '" + e.keyword + "'",
+                fail(src, o.line,
+                     std::string("unterminated ") +
+                         (o.c == '('   ? "list"
+                          : o.c == '[' ? "dimension set"
+                                       : "block") +
+                         " '" + o.c + "' in the value of '" + e.keyword + "'",
                      std::string("missing '") + closing(o.c) + "'");
             }
             fail(src, lastLine, "missing ';' after the value of '" + e.keyword + "' (end of file reached)");
@@ -210,8 +213,9 @@ void Parser::readValue(Source& src, DictImpl& dict, DictionaryEntry& e)
                 }
                 const char want = closing(openers.back().c);
                 if (c != want)
-                    fail(src, t.line, std::string("'") + c + "' does not close '" + openers.back().c +
-                                          "' opened at line " + std::to_string(openers.back().line),
+                    fail(src, t.line,
+                         std::string("'") + c + "' does not close '" + openers.back().c + "' opened at line " +
+                             std::to_string(openers.back().line),
                          std::string("expected '") + want + "'");
                 openers.pop_back();
             }
@@ -230,7 +234,8 @@ void Parser::readValue(Source& src, DictImpl& dict, DictionaryEntry& e)
         }
         ++src.pos;
         if (e.tokens.size() > maxTokens)
-            fail(src, e.line, "the value of '" + e.keyword + "' holds more than " + std::to_string(maxTokens) + " tokens");
+            fail(src, e.line,
+                 "the value of '" + e.keyword + "' holds more than " + std::to_string(maxTokens) + " tokens");
     }
 }
 
@@ -253,12 +258,10 @@ void Parser::addEntry(DictImpl& dict, DictionaryEntry&& e, InputMode mode)
         *old = std::move(e);
         if (old->isDict) DictionaryParser::impl(*old->dict).parent = &dict;
         return;
-    case InputMode::Protect:
-        return;
+    case InputMode::Protect: return;
     case InputMode::Warn:
-        std::cerr << "warning: duplicate keyword '" << e.keyword << "' ignored (#inputMode warn) in "
-                  << *e.file << " line " << e.line << "; first given in " << *old->file << " line "
-                  << old->line << '\n';
+        std::cerr << "warning: duplicate keyword '" << e.keyword << "' ignored (#inputMode warn) in " << *e.file
+                  << " line " << e.line << "; first given in " << *old->file << " line " << old->line << '\n';
         return;
     case InputMode::Error:
         throw InputError(*e.file, e.line, "duplicate keyword '" + e.keyword + "' (#inputMode error)",
@@ -297,8 +300,8 @@ fs::path deduceCaseDir(const fs::path& file)
 
 } // namespace
 
-Dictionary DictionaryParser::parse(const std::string& text, const std::string& fileNameIn,
-                                   const fs::path& path, const DictionaryReadOptions& opts)
+Dictionary DictionaryParser::parse(const std::string& text, const std::string& fileNameIn, const fs::path& path,
+                                   const DictionaryReadOptions& opts)
 {
     const std::string fileName = displayName(fileNameIn);
     fs::path caseDir = opts.caseDir;

@@ -66,10 +66,7 @@ private:
 class Parser
 {
 public:
-    Parser(const DictionaryReadOptions& opts, fs::path caseDir)
-        : opts_(opts), caseDir_(std::move(caseDir))
-    {
-    }
+    Parser(const DictionaryReadOptions& opts, fs::path caseDir) : opts_(opts), caseDir_(std::move(caseDir)) {}
 
     void parseFile(Source& src, DictImpl& dict, bool untilEnd, bool fromInclude = false);
     std::vector<std::string>& includes() { return includes_; }
@@ -80,8 +77,7 @@ public:
     }
 
 private:
-    [[noreturn]] void fail(const Source& src, int line, const std::string& msg,
-                           const std::string& hint = "") const
+    [[noreturn]] void fail(const Source& src, int line, const std::string& msg, const std::string& hint = "") const
     {
         throw InputError(*src.file, line, msg, hint);
     }
@@ -91,13 +87,11 @@ private:
     void directive(Source& src, DictImpl& dict);
     void addEntry(DictImpl& dict, DictionaryEntry&& e, InputMode mode);
     void mergeInto(DictImpl& dst, DictImpl& src);
-    void expandVariable(const Source& src, const DictImpl& dict, const Token& t,
-                        std::vector<Token>& out);
-    const DictionaryEntry* lookupVariable(const Source& src, const DictImpl& dict, const Token& t,
-                                          std::string& name);
+    void expandVariable(const Source& src, const DictImpl& dict, const Token& t, std::vector<Token>& out);
+    const DictionaryEntry* lookupVariable(const Source& src, const DictImpl& dict, const Token& t, std::string& name);
     std::string expandString(const Source& src, const DictImpl& dict, const std::string& s, int line);
-    void include(Source& src, DictImpl& dict, const Token& d, const fs::path& file,
-                 const std::string& shownName, bool optional);
+    void include(Source& src, DictImpl& dict, const Token& d, const fs::path& file, const std::string& shownName,
+                 bool optional);
     void includeFunc(Source& src, DictImpl& dict, const Token& d, const std::string& call);
     std::vector<fs::path> etcDirs() const;
     // $variables copy what they name; a chain that doubles at every step ("billion laughs")
@@ -106,13 +100,15 @@ private:
     {
         expanded_ += n;
         if (expanded_ > maxExpanded)
-            fail(src, t.line, "$variable expansion exceeds " + std::to_string(maxExpanded) + " tokens at '" + t.text + "'",
+            fail(src, t.line,
+                 "$variable expansion exceeds " + std::to_string(maxExpanded) + " tokens at '" + t.text + "'",
                  "do $variables double in size from one to the next?");
     }
     static std::size_t treeSize(const DictImpl& d)
     {
         std::size_t n = 0;
-        for (const auto& e : d.entries) n += 2 + (e.isDict ? treeSize(DictionaryParser::impl(*e.dict)) : e.tokens.size());
+        for (const auto& e : d.entries)
+            n += 2 + (e.isDict ? treeSize(DictionaryParser::impl(*e.dict)) : e.tokens.size());
         return n;
     }
 
@@ -126,12 +122,11 @@ private:
     fs::path caseDir_;
     InputMode mode_ = InputMode::Merge;
     std::vector<std::string> includes_;
-    std::vector<std::string> includeStack_;     // canonical paths being read
+    std::vector<std::string> includeStack_;      // canonical paths being read
     std::vector<std::string> includeStackNames_; // as shown
     // Entries whose value is being read: a $var naming one of them is a recursion.
     std::vector<std::pair<const DictImpl*, std::string>> open_;
 };
-
 
 /// The whole of a dictionary file p, shown as shown in messages. from and line name the
 /// #include that asks for it ("" for the main file).

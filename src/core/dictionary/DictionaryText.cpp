@@ -58,8 +58,8 @@ void writeDict(std::ostringstream& os, const DictImpl& d, int indent)
         } else if (e.tokens.empty()) {
             os << ind << key << ";\n";
         } else {
-            os << ind << key << std::string(key.size() < 15 ? 16 - key.size() : 1, ' ')
-               << tokensToText(e.tokens) << ";\n";
+            os << ind << key << std::string(key.size() < 15 ? 16 - key.size() : 1, ' ') << tokensToText(e.tokens)
+               << ";\n";
         }
     }
 }

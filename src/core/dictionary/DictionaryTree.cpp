@@ -7,8 +7,8 @@
 namespace pcisph {
 
 DictionaryEntry::DictionaryEntry(const DictionaryEntry& o)
-    : keyword(o.keyword), quoted(o.quoted), file(o.file), line(o.line), isDict(o.isDict),
-      tokens(o.tokens), dict(o.dict ? std::make_unique<Dictionary>(*o.dict) : nullptr), span(o.span)
+    : keyword(o.keyword), quoted(o.quoted), file(o.file), line(o.line), isDict(o.isDict), tokens(o.tokens),
+      dict(o.dict ? std::make_unique<Dictionary>(*o.dict) : nullptr), span(o.span)
 {
 }
 
@@ -117,7 +117,8 @@ const DictionaryEntry* DictImpl::findScoped(const std::string& s, bool recursive
                 firstRecursive = false;
                 continue;
             }
-            const DictionaryEntry* e = firstRecursive ? d->findRecursive(parts[k], patterns) : d->find(parts[k], patterns);
+            const DictionaryEntry* e = firstRecursive ? d->findRecursive(parts[k], patterns)
+                                                      : d->find(parts[k], patterns);
             firstRecursive = false;
             if (!e) return nullptr;
             if (k + 1 == parts.size()) return e;
@@ -142,7 +143,8 @@ const DictionaryEntry* DictImpl::findScoped(const std::string& s, bool recursive
         const std::string head = s.substr(0, dot);
         const DictionaryEntry* e = recursive ? findRecursive(head, patterns) : find(head, patterns);
         if (e && e->isDict) {
-            if (const DictionaryEntry* r = DictionaryParser::impl(*e->dict).findScoped(s.substr(dot + 1), false, patterns))
+            if (const DictionaryEntry* r = DictionaryParser::impl(*e->dict).findScoped(s.substr(dot + 1), false,
+                                                                                       patterns))
                 return r;
         }
     }

@@ -32,7 +32,8 @@ public:
 
     [[noreturn]] void fail(const std::string& found) const
     {
-        throw InputError(*e_.file, e_.line, "expected " + what_ + " for '" + scopedKeyword(d_, e_.keyword) + "'", found);
+        throw InputError(*e_.file, e_.line, "expected " + what_ + " for '" + scopedKeyword(d_, e_.keyword) + "'",
+                         found);
     }
     [[noreturn]] void failFound() const
     {
@@ -189,22 +190,34 @@ template <> struct TypeInfo<Vec3>
 template <> struct TypeInfo<std::vector<double>>
 {
     static constexpr const char* what = "a list of numbers (a b ...)";
-    static std::vector<double> read(ValueReader& r) { return r.list([&] { return r.number(); }); }
+    static std::vector<double> read(ValueReader& r)
+    {
+        return r.list([&] { return r.number(); });
+    }
 };
 template <> struct TypeInfo<std::vector<int>>
 {
     static constexpr const char* what = "a list of integers (a b ...)";
-    static std::vector<int> read(ValueReader& r) { return r.list([&] { return TypeInfo<int>::read(r); }); }
+    static std::vector<int> read(ValueReader& r)
+    {
+        return r.list([&] { return TypeInfo<int>::read(r); });
+    }
 };
 template <> struct TypeInfo<std::vector<std::string>>
 {
     static constexpr const char* what = "a list of words (a b ...)";
-    static std::vector<std::string> read(ValueReader& r) { return r.list([&] { return r.word(); }); }
+    static std::vector<std::string> read(ValueReader& r)
+    {
+        return r.list([&] { return r.word(); });
+    }
 };
 template <> struct TypeInfo<std::vector<Vec3>>
 {
     static constexpr const char* what = "a list of vectors ((x y z) ...)";
-    static std::vector<Vec3> read(ValueReader& r) { return r.list([&] { return r.vec(); }); }
+    static std::vector<Vec3> read(ValueReader& r)
+    {
+        return r.list([&] { return r.vec(); });
+    }
 };
 
 template <class T> T readValue(const DictImpl& d, const DictionaryEntry& e)
@@ -229,8 +242,9 @@ void checkSwallowed(const DictImpl& d, const std::string& keyword)
                 for (const auto& u : other.tokens)
                     if (u.line < t.line) lineEnd = u.line;
                 throw InputError(*d.file, d.line, "missing keyword '" + scopedKeyword(d, keyword) + "'",
-                                 "the value of '" + other.keyword + "' runs on into it: missing ';' at the end of line " +
-                                     std::to_string(lineEnd) + "?");
+                                 "the value of '" + other.keyword +
+                                     "' runs on into it: missing ';' at the end of line " + std::to_string(lineEnd) +
+                                     "?");
             }
         }
     }
@@ -269,13 +283,12 @@ template <class T> T Dictionary::getInRange(const std::string& keyword, T lo, T 
 {
     const T v = get<T>(keyword);
     if (!(v >= lo && v <= hi))
-        error(keyword, "'" + scopedKeyword(*impl_, keyword) + "' is " + show(v) + ", out of range [" + show(lo) +
-                           ", " + show(hi) + "]");
+        error(keyword, "'" + scopedKeyword(*impl_, keyword) + "' is " + show(v) + ", out of range [" + show(lo) + ", " +
+                           show(hi) + "]");
     return v;
 }
 
-template <class T>
-T Dictionary::getInRangeOrDefault(const std::string& keyword, T lo, T hi, const T& deflt) const
+template <class T> T Dictionary::getInRangeOrDefault(const std::string& keyword, T lo, T hi, const T& deflt) const
 {
     if (!found(keyword)) checkSwallowed(*impl_, keyword);
     return found(keyword) ? getInRange<T>(keyword, lo, hi) : deflt;
@@ -308,15 +321,17 @@ std::string Dictionary::valueText(const std::string& keyword) const
     return tokensToText(e.tokens);
 }
 
-#define PCISPH_DICT_TYPES(X)                                                                        \
+// clang-format off
+#define PCISPH_DICT_TYPES(X) \
     X(bool) X(int) X(long) X(double) X(std::string) X(Vec3) X(std::vector<double>) X(std::vector<int>) \
-        X(std::vector<std::string>) X(std::vector<Vec3>)
-#define PCISPH_INSTANTIATE_GET(T)                                                                   \
-    template T Dictionary::get<T>(const std::string&) const;                                        \
+    X(std::vector<std::string>) X(std::vector<Vec3>)
+// clang-format on
+#define PCISPH_INSTANTIATE_GET(T)                                                                                      \
+    template T Dictionary::get<T>(const std::string&) const;                                                           \
     template T Dictionary::getOrDefault<T>(const std::string&, const T&) const;
 PCISPH_DICT_TYPES(PCISPH_INSTANTIATE_GET)
-#define PCISPH_INSTANTIATE_RANGE(T)                                                                 \
-    template T Dictionary::getInRange<T>(const std::string&, T, T) const;                           \
+#define PCISPH_INSTANTIATE_RANGE(T)                                                                                    \
+    template T Dictionary::getInRange<T>(const std::string&, T, T) const;                                              \
     template T Dictionary::getInRangeOrDefault<T>(const std::string&, T, T, const T&) const;
 PCISPH_INSTANTIATE_RANGE(int)
 PCISPH_INSTANTIATE_RANGE(long)

@@ -3,8 +3,7 @@
 namespace pcisph {
 
 namespace {
-std::string compose(const std::string& file, int line, const std::string& message,
-                    const std::string& hint)
+std::string compose(const std::string& file, int line, const std::string& message, const std::string& hint)
 {
     std::string s = message;
     if (!file.empty()) {
@@ -22,9 +21,6 @@ InputError::InputError(std::string file, int line, std::string message, std::str
 {
 }
 
-InputError::InputError(std::string message)
-    : std::runtime_error(message), message_(std::move(message))
-{
-}
+InputError::InputError(std::string message) : std::runtime_error(message), message_(std::move(message)) {}
 
 } // namespace pcisph

@@ -13,19 +13,15 @@
 namespace pcisph {
 
 /// Particle roles stored in the `type` array.
-enum class ParticleType : std::int32_t
-{
-    fluid = 0,
-    boundary = 1
-};
+enum class ParticleType : std::int32_t { fluid = 0, boundary = 1 };
 
 struct ParticleSet
 {
     // Field data
-    double time = 0;      ///< s
-    double dp = 0;        ///< initial lattice spacing, m
-    double h = 0;         ///< smoothing length, m
-    int dimension = 3;    ///< 2 or 3; in 2D z is 0
+    double time = 0;   ///< s
+    double dp = 0;     ///< initial lattice spacing, m
+    double h = 0;      ///< smoothing length, m
+    int dimension = 3; ///< 2 or 3; in 2D z is 0
 
     // Point data, one entry per particle
     std::vector<float> x, y, z;     ///< position, m
@@ -53,8 +49,7 @@ struct ParticleSet
     }
 
     /// Appends one particle; the id is the caller's.
-    void push_back(Vec3 position, Vec3 velocity, float pressure, float density, ParticleType t,
-                   std::int64_t identity)
+    void push_back(Vec3 position, Vec3 velocity, float pressure, float density, ParticleType t, std::int64_t identity)
     {
         x.push_back(float(position.x));
         y.push_back(float(position.y));
@@ -71,8 +66,7 @@ struct ParticleSet
     /// Appends the particles of other (its field data is not copied, except into an empty set).
     void append(const ParticleSet& other)
     {
-        if (empty())
-        {
+        if (empty()) {
             time = other.time;
             dp = other.dp;
             h = other.h;

@@ -37,10 +37,7 @@ bool parseTimeName(const std::string& name, double& value)
            !std::isspace(static_cast<unsigned char>(name[0]));
 }
 
-bool sameTime(double a, double b)
-{
-    return std::abs(a - b) <= 1e-9 * std::max({std::abs(a), std::abs(b), 1e-300});
-}
+bool sameTime(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max({std::abs(a), std::abs(b), 1e-300}); }
 
 /// k * writeInterval is a rounding error off the decimal time it stands for (3 * 0.01 is
 /// 0.030000000000000002): the double nearest that decimal, so that the time written into
@@ -72,26 +69,24 @@ struct Settings
     {
         return application == o.application && startFrom == o.startFrom && stopAt == o.stopAt &&
                writeControl == o.writeControl && timeFormat == o.timeFormat && startTime == o.startTime &&
-               endTime == o.endTime && deltaT == o.deltaT && writeInterval == o.writeInterval &&
-               maxCo == o.maxCo && maxDeltaT == o.maxDeltaT && purgeWrite == o.purgeWrite &&
-               timePrecision == o.timePrecision && runTimeModifiable == o.runTimeModifiable &&
-               adjustTimeStep == o.adjustTimeStep;
+               endTime == o.endTime && deltaT == o.deltaT && writeInterval == o.writeInterval && maxCo == o.maxCo &&
+               maxDeltaT == o.maxDeltaT && purgeWrite == o.purgeWrite && timePrecision == o.timePrecision &&
+               runTimeModifiable == o.runTimeModifiable && adjustTimeStep == o.adjustTimeStep;
     }
     bool operator!=(const Settings& o) const { return !(*this == o); }
 };
 
 /// Every key of case-format.md, plus OpenFOAM's writeFormat/writePrecision/writeCompression,
 /// which OpenFOAM controlDicts carry and which do not apply to our binary VTU files.
-const std::vector<std::string> knownKeys{
-    "application",   "startFrom",     "startTime",     "stopAt",         "endTime",
-    "deltaT",        "writeControl",  "writeInterval", "purgeWrite",     "timeFormat",
-    "timePrecision", "runTimeModifiable", "adjustTimeStep", "maxCo",     "maxDeltaT",
-    "functions",     "writeFormat",   "writePrecision", "writeCompression"};
+const std::vector<std::string> knownKeys{"application",    "startFrom",      "startTime",       "stopAt",
+                                         "endTime",        "deltaT",         "writeControl",    "writeInterval",
+                                         "purgeWrite",     "timeFormat",     "timePrecision",   "runTimeModifiable",
+                                         "adjustTimeStep", "maxCo",          "maxDeltaT",       "functions",
+                                         "writeFormat",    "writePrecision", "writeCompression"};
 
 double positive(const Dictionary& d, const std::string& key, double v)
 {
-    if (!(v > 0) || !std::isfinite(v))
-        d.error(key, key + " must be a positive number, got " + d.valueText(key));
+    if (!(v > 0) || !std::isfinite(v)) d.error(key, key + " must be a positive number, got " + d.valueText(key));
     return v;
 }
 
@@ -112,7 +107,8 @@ Settings readSettings(const Dictionary& d)
     if (s.writeControl == "timeStep" &&
         (s.writeInterval < 1 || s.writeInterval != std::floor(s.writeInterval) || s.writeInterval > 1e15))
         d.error("writeInterval", "writeInterval must be a whole number of steps (1, 2, ...) with "
-                                 "writeControl timeStep, got " + d.valueText("writeInterval"));
+                                 "writeControl timeStep, got " +
+                                     d.valueText("writeInterval"));
     s.purgeWrite = d.getOrDefault<int>("purgeWrite", 0);
     if (s.purgeWrite < 0)
         d.error("purgeWrite", "purgeWrite must be 0 (keep every time) or the number of times to keep, got " +
@@ -126,8 +122,8 @@ Settings readSettings(const Dictionary& d)
     // OpenFOAM's keys for field files: checked, so a typo in their values is still caught.
     d.getWordOrDefault("writeFormat", {"ascii", "binary"}, "binary");
     if (d.found("writePrecision")) d.getInRange<int>("writePrecision", 1, 17);
-    d.getWordOrDefault("writeCompression",
-                       {"on", "off", "yes", "no", "true", "false", "compressed", "uncompressed"}, "off");
+    d.getWordOrDefault("writeCompression", {"on", "off", "yes", "no", "true", "false", "compressed", "uncompressed"},
+                       "off");
     if (d.found("functions") && !d.isDict("functions"))
         d.error("functions", "functions must be a dictionary: functions { name { type ...; } }");
     return s;
@@ -148,10 +144,7 @@ Dictionary readControlDict(const fs::path& caseDir)
     return Dictionary::read(file, options);
 }
 
-double cpuSeconds()
-{
-    return double(std::clock()) / CLOCKS_PER_SEC;
-}
+double cpuSeconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
 
 } // namespace
 
@@ -160,8 +153,7 @@ double cpuSeconds()
 std::vector<TimeDirectory> listTimeDirectories(const fs::path& caseDir)
 {
     std::error_code ec;
-    if (!fs::is_directory(caseDir, ec))
-        throw InputError("case directory '" + caseDir.string() + "' does not exist");
+    if (!fs::is_directory(caseDir, ec)) throw InputError("case directory '" + caseDir.string() + "' does not exist");
     std::vector<TimeDirectory> dirs;
     for (const auto& entry : fs::directory_iterator(caseDir, ec)) {
         const std::string name = entry.path().filename().string();
@@ -192,14 +184,10 @@ std::string formatTimeName(double t, const std::string& timeFormat, int timePrec
 {
     const int p = std::clamp(timePrecision, 0, 17);
     char buf[64];
-    if (timeFormat == "general")
-        std::snprintf(buf, sizeof buf, "%.*g", std::max(p, 1), t);
-    else if (timeFormat == "fixed")
-        std::snprintf(buf, sizeof buf, "%.*f", p, t);
-    else if (timeFormat == "scientific")
-        std::snprintf(buf, sizeof buf, "%.*e", p, t);
-    else
-        throw InputError("unknown timeFormat '" + timeFormat + "' (expected general, fixed or scientific)");
+    if (timeFormat == "general") std::snprintf(buf, sizeof buf, "%.*g", std::max(p, 1), t);
+    else if (timeFormat == "fixed") std::snprintf(buf, sizeof buf, "%.*f", p, t);
+    else if (timeFormat == "scientific") std::snprintf(buf, sizeof buf, "%.*e", p, t);
+    else throw InputError("unknown timeFormat '" + timeFormat + "' (expected general, fixed or scientific)");
     std::string s = buf;
     // A time a rounding error below zero is still the time 0.
     if (s[0] == '-' && std::strtod(buf, nullptr) == 0) s.erase(0, 1);
@@ -257,12 +245,9 @@ struct TimeControl::State
     /// writeInterval, the next write is the next multiple still ahead.
     void resetWriteIndex()
     {
-        if (s.writeControl == "clockTime")
-            lastWriteIndex = writeIndexAt(elapsedWall(), 0);
-        else if (s.writeControl == "cpuTime")
-            lastWriteIndex = writeIndexAt(elapsedCpu(), 0);
-        else if (s.writeControl != "timeStep")
-            lastWriteIndex = long(std::floor(value / s.writeInterval + 1e-6));
+        if (s.writeControl == "clockTime") lastWriteIndex = writeIndexAt(elapsedWall(), 0);
+        else if (s.writeControl == "cpuTime") lastWriteIndex = writeIndexAt(elapsedCpu(), 0);
+        else if (s.writeControl != "timeStep") lastWriteIndex = long(std::floor(value / s.writeInterval + 1e-6));
     }
 
     void applyStopAt()
@@ -438,8 +423,7 @@ void TimeControl::advance(double dt)
         std::string name = timeName(st.value);
         if (name == st.lastWrittenName && st.value != st.lastWrittenValue && st.s.timePrecision < 17) {
             const int old = st.s.timePrecision;
-            while (st.s.timePrecision < 17 && timeName(st.value) == timeName(st.lastWrittenValue))
-                ++st.s.timePrecision;
+            while (st.s.timePrecision < 17 && timeName(st.value) == timeName(st.lastWrittenValue)) ++st.s.timePrecision;
             name = timeName(st.value);
             std::cout << "Increased the timePrecision from " << old << " to " << st.s.timePrecision
                       << " to distinguish between the time names at " << name << '\n';

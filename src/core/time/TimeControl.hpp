@@ -26,8 +26,7 @@ std::vector<TimeDirectory> listParticleTimes(const std::filesystem::path& caseDi
 
 /// Formats a time as OpenFOAM does with timeFormat (general|fixed|scientific) and
 /// timePrecision: 0.1, never 0.100000000001.
-std::string formatTimeName(double t, const std::string& timeFormat = "general",
-                           int timePrecision = 6);
+std::string formatTimeName(double t, const std::string& timeFormat = "general", int timePrecision = 6);
 
 class TimeControl
 {
@@ -52,13 +51,13 @@ public:
     std::string application() const;
 
     // ---- the clock ---------------------------------------------------------------------
-    double startTime() const;             ///< resolved from startFrom
-    std::string startTimeName() const;    ///< the directory the run starts from
+    double startTime() const;          ///< resolved from startFrom
+    std::string startTimeName() const; ///< the directory the run starts from
     double endTime() const;
-    double value() const;                 ///< current time, s
-    std::string timeName() const;         ///< directory name of the current time
-    long timeIndex() const;               ///< steps taken since the start
-    double deltaT() const;                ///< the last step's dt
+    double value() const;         ///< current time, s
+    std::string timeName() const; ///< directory name of the current time
+    long timeIndex() const;       ///< steps taken since the start
+    double deltaT() const;        ///< the last step's dt
 
     /// The controlDict's deltaT (the fixed step, or the first step when adjustable).
     double requestedDeltaT() const;

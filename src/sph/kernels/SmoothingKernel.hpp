@@ -10,12 +10,7 @@
 namespace pcisph {
 
 /// The kernels offered in system/sphSchemes (keyword `kernel`).
-enum class KernelType
-{
-    LiuQuartic,
-    cubicSpline,
-    WendlandC2
-};
+enum class KernelType { LiuQuartic, cubicSpline, WendlandC2 };
 
 /// "LiuQuartic" | "cubicSpline" | "WendlandC2"; anything else throws InputError listing them.
 inline KernelType kernelTypeFromName(const std::string& name)
@@ -29,8 +24,7 @@ inline KernelType kernelTypeFromName(const std::string& name)
 /// The name as written in system/sphSchemes.
 inline std::string kernelTypeName(KernelType t)
 {
-    switch (t)
-    {
+    switch (t) {
     case KernelType::LiuQuartic: return "LiuQuartic";
     case KernelType::cubicSpline: return "cubicSpline";
     case KernelType::WendlandC2: return "WendlandC2";
@@ -46,10 +40,10 @@ inline std::string kernelTypeName(KernelType t)
 struct SmoothingKernel
 {
     KernelType type = KernelType::LiuQuartic;
-    int dimension = 3; ///< 2 or 3
-    float h = 1;       ///< smoothing length, m
-    float sigma = 0;   ///< normalisation a_D (1/m^D), set by the constructor
-    float invH = 1;    ///< 1 / h, 1/m: multiplications, not divisions, per neighbour
+    int dimension = 3;   ///< 2 or 3
+    float h = 1;         ///< smoothing length, m
+    float sigma = 0;     ///< normalisation a_D (1/m^D), set by the constructor
+    float invH = 1;      ///< 1 / h, 1/m: multiplications, not divisions, per neighbour
     float gradSigma = 0; ///< sigma / h, 1/m^(D+1)
 
     SmoothingKernel() = default;
@@ -60,8 +54,7 @@ struct SmoothingKernel
         const float pi = 3.14159265358979f;
         const float hD = dim == 2 ? h * h : h * h * h;
         invH = 1.f / h;
-        switch (t)
-        {
+        switch (t) {
         case KernelType::LiuQuartic:
             // physics.md: a_2 = 15/(7 pi h^2), a_3 = 315/(208 pi h^3) (the paper's 305 is a typo)
             sigma = (dim == 2 ? 15.f / (7.f * pi) : 315.f / (208.f * pi)) / hD;
@@ -85,8 +78,7 @@ struct SmoothingKernel
     /// quartic, 2/3 for the cubic spline, 1/2 for Wendland C2.
     PCISPH_HD float gradientPeakRadius() const
     {
-        switch (type)
-        {
+        switch (type) {
         case KernelType::cubicSpline: return h * (2.f / 3.f);
         case KernelType::WendlandC2: return h * 0.5f;
         default: return h * ((19.f - sqrtf(91.f)) / 15.f);
@@ -96,8 +88,7 @@ struct SmoothingKernel
     /// W(r), 1/m^D; zero for r >= 2h.
     PCISPH_HD float W(float r) const
     {
-        switch (type)
-        {
+        switch (type) {
         case KernelType::cubicSpline: return W<KernelType::cubicSpline>(r);
         case KernelType::WendlandC2: return W<KernelType::WendlandC2>(r);
         default: return W<KernelType::LiuQuartic>(r);
@@ -107,8 +98,7 @@ struct SmoothingKernel
     /// dW/dr, 1/m^(D+1); zero for r >= 2h and at r = 0. grad_i W_ij = dWdr(r) r_ij / r.
     PCISPH_HD float dWdr(float r) const
     {
-        switch (type)
-        {
+        switch (type) {
         case KernelType::cubicSpline: return dWdr<KernelType::cubicSpline>(r);
         case KernelType::WendlandC2: return dWdr<KernelType::WendlandC2>(r);
         default: return dWdr<KernelType::LiuQuartic>(r);
@@ -122,14 +112,11 @@ struct SmoothingKernel
         if (q >= 2.f) return 0.f;
         if constexpr (T == KernelType::LiuQuartic)
             return sigma * (2.f / 3.f + q * q * (-9.f / 8.f + q * (19.f / 24.f - q * (5.f / 32.f))));
-        else if constexpr (T == KernelType::cubicSpline)
-        {
+        else if constexpr (T == KernelType::cubicSpline) {
             if (q < 1.f) return sigma * (1.f - 1.5f * q * q + 0.75f * q * q * q);
             const float s = 2.f - q;
             return sigma * 0.25f * s * s * s;
-        }
-        else
-        {
+        } else {
             const float s = 1.f - 0.5f * q;
             return sigma * s * s * s * s * (2.f * q + 1.f);
         }
@@ -141,16 +128,12 @@ struct SmoothingKernel
         const float q = r * invH;
         if (q >= 2.f) return 0.f;
         const float s = gradSigma;
-        if constexpr (T == KernelType::LiuQuartic)
-            return s * q * (-9.f / 4.f + q * (19.f / 8.f - q * (5.f / 8.f)));
-        else if constexpr (T == KernelType::cubicSpline)
-        {
+        if constexpr (T == KernelType::LiuQuartic) return s * q * (-9.f / 4.f + q * (19.f / 8.f - q * (5.f / 8.f)));
+        else if constexpr (T == KernelType::cubicSpline) {
             if (q < 1.f) return s * q * (-3.f + 2.25f * q);
             const float t = 2.f - q;
             return -0.75f * s * t * t;
-        }
-        else
-        {
+        } else {
             const float t = 1.f - 0.5f * q;
             return -5.f * s * q * t * t * t;
         }

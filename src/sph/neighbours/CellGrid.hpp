@@ -20,11 +20,11 @@ constexpr unsigned inWallCell = removedCell - 1;
 struct CellGrid
 {
     int dimension = 3;
-    float origin[3] = {0, 0, 0};   ///< domain minimum, m
-    float extent[3] = {0, 0, 0};   ///< domain size (the period along periodic axes), m
-    float invCell[3] = {1, 1, 1};  ///< 1 / cell size, 1/m (cell size >= 2h / reach)
-    int cells[3] = {1, 1, 1};      ///< cells covering the domain along each axis
-    int hashSize[3] = {1, 1, 1};   ///< d_a: the cells along axis a
+    float origin[3] = {0, 0, 0};  ///< domain minimum, m
+    float extent[3] = {0, 0, 0};  ///< domain size (the period along periodic axes), m
+    float invCell[3] = {1, 1, 1}; ///< 1 / cell size, 1/m (cell size >= 2h / reach)
+    int cells[3] = {1, 1, 1};     ///< cells covering the domain along each axis
+    int hashSize[3] = {1, 1, 1};  ///< d_a: the cells along axis a
     /// Cells the support spans: a particle's neighbours lie within `reach` cells of its own
     /// along each axis (1: the paper's cells of 2h).
     int reach = 1;
@@ -49,8 +49,7 @@ struct CellGrid
     /// the cells of a row along x are consecutive hashes.
     PCISPH_HD unsigned hash(int cx, int cy, int cz) const
     {
-        return (unsigned(cz) * unsigned(hashSize[1]) + unsigned(cy)) * unsigned(hashSize[0]) +
-               unsigned(cx);
+        return (unsigned(cz) * unsigned(hashSize[1]) + unsigned(cy)) * unsigned(hashSize[0]) + unsigned(cx);
     }
 
     /// A neighbour cell coordinate c + offset along axis a: wrapped on periodic axes, -1
@@ -75,10 +74,7 @@ struct CellGrid
     PCISPH_HD bool anyPeriodic() const { return periodic[0] || periodic[1] || periodic[2]; }
 
     /// x_i - x_j with the minimum-image convention on periodic axes.
-    PCISPH_HD Real4 separation(Real4 xi, Real4 xj) const
-    {
-        return anyPeriodic() ? separation<true>(xi, xj) : xi - xj;
-    }
+    PCISPH_HD Real4 separation(Real4 xi, Real4 xj) const { return anyPeriodic() ? separation<true>(xi, xj) : xi - xj; }
 
     /// separation() for a neighbour loop that knows whether anyPeriodic() (withLoopTraits):
     /// without periodic axes it is a difference. With them, on the GPU without branches (on
@@ -106,8 +102,7 @@ struct CellGrid
     {
         float c[3] = {x.x, x.y, x.z};
         for (int a = 0; a < 3; ++a)
-            if (periodic[a])
-            {
+            if (periodic[a]) {
                 c[a] -= extent[a] * floorf((c[a] - origin[a]) / extent[a]);
                 if (c[a] >= origin[a] + extent[a]) c[a] = origin[a]; // round-off at the top
             }

@@ -35,13 +35,11 @@ struct ComputeCellKey
     {
         const Real4 xi = x[i];
         index[i] = i;
-        if (isFinite(xi) && grid.outside(xi))
-        {
+        if (isFinite(xi) && grid.outside(xi)) {
             key[i] = removedCell;
             return;
         }
-        if (inWallRemoval && type[i] == fluidType && rhoWall[i] >= inWallDensity)
-        {
+        if (inWallRemoval && type[i] == fluidType && rhoWall[i] >= inWallDensity) {
             key[i] = inWallCell;
             return;
         }
@@ -148,17 +146,14 @@ struct BuildNeighbourList
         const bool fluid = type[i] == fluidType;
         // wall: the range holds boundary particles (cellKeyOf), whose W goes to rhoWall too.
         auto scan = [&](int jBegin, int jEnd, bool wall) {
-            for (int j = jBegin; j < jEnd; ++j)
-            {
+            for (int j = jBegin; j < jEnd; ++j) {
                 if (j == i) continue;
                 const Real4 d = grid.separation<L::periodic>(xi, xs[j]);
                 const float r2 = dot(d, d);
-                if (r2 < support2)
-                {
+                if (r2 < support2) {
                     ++count;
                     if (count <= capacity) list[count * NeighbourView::tile] = j;
-                    if (withDensity)
-                    {
+                    if (withDensity) {
                         const float w = density.kernel.W<L::kernel>(sqrtf(r2));
                         sumW += w;
                         if (wall) sumWall += w;
@@ -172,29 +167,23 @@ struct BuildNeighbourList
             scan(begin[hLo], begin[hHi + 1], false);
             if (!fluidOnly) scan(begin[T + hLo], begin[T + hHi + 1], fluid);
         };
-        for (int oz = -zRange; oz <= zRange; ++oz)
-        {
+        for (int oz = -zRange; oz <= zRange; ++oz) {
             const int cz = grid.dimension == 3 ? grid.neighbourCoord(c[2], oz, 2) : 0;
             if (cz < 0) continue;
             const float dz = faceDistance(xi.z, 2, oz);
-            for (int oy = -R; oy <= R; ++oy)
-            {
+            for (int oy = -R; oy <= R; ++oy) {
                 const int cy = grid.neighbourCoord(c[1], oy, 1);
                 if (cy < 0) continue;
                 const float dy = faceDistance(xi.y, 1, oy);
                 const float rest2 = reach2 - dy * dy - dz * dz;
                 if (rest2 <= 0.f) continue; // the whole row lies beyond the support
-                if (rowWraps)
-                {
+                if (rowWraps) {
                     // Cell by cell: the row wraps around the periodic x axis.
-                    for (int ox = -R; ox <= R; ++ox)
-                    {
+                    for (int ox = -R; ox <= R; ++ox) {
                         const unsigned h = grid.hash(grid.neighbourCoord(c[0], ox, 0), cy, cz);
                         scanRow(h, h);
                     }
-                }
-                else
-                {
+                } else {
                     const float reach = sqrtf(rest2);
                     const int lo = grid.coord(xi.x - reach, 0), hi = grid.coord(xi.x + reach, 0);
                     const int xLo = lo > c[0] - R ? lo : c[0] - R;
@@ -204,8 +193,7 @@ struct BuildNeighbourList
             }
         }
         list[0] = count;
-        if (withDensity)
-        {
+        if (withDensity) {
             const float base = fluid ? density.m * density.W0 : density.rhoBase[i];
             const float rho = base + density.m * sumW;
             density.rho[i] = rho;
@@ -241,14 +229,11 @@ struct NeighbourStatsOf
         const int c = nb.list[nb.base(i)];
         NeighbourStats s;
         s.maxAll = c;
-        if (type[i] == fluidType)
-        {
+        if (type[i] == fluidType) {
             s.sumFluid = c + 1;
             s.maxFluid = c + 1;
             s.inWall = rhoWall != nullptr && rhoWall[i] >= inWallDensity ? 1 : 0;
-        }
-        else
-            s.activeBoundary = c > 0 ? 1 : 0;
+        } else s.activeBoundary = c > 0 ? 1 : 0;
         return s;
     }
 };

@@ -41,7 +41,8 @@ public:
     /// packSkippedBoundary: packed particles show a boundary particle without fluid
     /// neighbours as the PCISPH correction left it (PackSampledParticle).
     NeighbourSearch(ParticleArrays<Backend>& particles, StateSnapshot<Backend>& snapshot, const CellGrid& grid,
-                    const SphConstants& constants, int listWidth, bool packSkippedBoundary, const ParticleFormat& format)
+                    const SphConstants& constants, int listWidth, bool packSkippedBoundary,
+                    const ParticleFormat& format)
         : particles_(particles), snapshot_(snapshot), grid_(grid), constants_(constants), width_(listWidth),
           packSkippedBoundary_(packSkippedBoundary), format_(format)
     {
@@ -73,8 +74,7 @@ public:
     /// fluid particles inside a wall (rhoWall of the list just built) go.
     int reorder(bool keepOutputs = true, bool inWallRemoval = false)
     {
-        if (boundaryInPlace_ && !keepOutputs && !pendingRemoval_ && !inWallRemoval)
-        {
+        if (boundaryInPlace_ && !keepOutputs && !pendingRemoval_ && !inWallRemoval) {
             reorderFluid();
             return 0;
         }
@@ -94,8 +94,7 @@ public:
         if (withDensity)
             density = ListDensity{raw(a.rho),   raw(a.v),      raw(a.rhoWall), raw(a.rhoBase), constants_.kernel,
                                   constants_.m, constants_.W0, raw(a.err),     constants_.rho0};
-        for (;;)
-        {
+        for (;;) {
             // One thread a particle: each reads its candidates in order, which lanes sharing
             // a particle would split into scattered loads.
             Backend::forEachParticleOnOneLane(0, a.count,
@@ -106,8 +105,7 @@ public:
                 NeighbourStatsOf{view(), raw(a.type), withDensity ? raw(a.rhoWall) : nullptr, constants_.inWallDensity},
                 NeighbourStats{}, CombineNeighbourStats{});
             fluidInWalls_ = st.inWall;
-            if (st.maxAll <= width_ - 1)
-            {
+            if (st.maxAll <= width_ - 1) {
                 const std::size_t fluid = std::size_t(a.count) - a.boundary;
                 meanNeighbours_ = fluid > 0 ? double(st.sumFluid) / double(fluid) : 0;
                 maxNeighbours_ = st.maxFluid;
@@ -145,7 +143,8 @@ public:
     /// Packs particles as the outputs show them.
     PackSampledParticle packer()
     {
-        return PackSampledParticle{particles_.view(), raw(particles_.id), packSkippedBoundary_ ? view() : NeighbourView{}};
+        return PackSampledParticle{particles_.view(), raw(particles_.id),
+                                   packSkippedBoundary_ ? view() : NeighbourView{}};
     }
 
     /// The particles removed since clearRemoved: those that left the domain, the fluid
@@ -197,12 +196,11 @@ private:
                                         raw(a.rhoWall), constants_.inWallDensity});
         Backend::sortPairs(raw(keyScratch_), raw(key_), raw(a.scratch.i), raw(index_), a.count, 32);
         int nValid = a.count, nInWall = 0;
-        if (pendingRemoval_)
-        {
+        if (pendingRemoval_) {
             // inWallCell and removedCell are the largest keys: those particles sort to the end.
             nValid = int(thrust::lower_bound(pol, key_.begin(), key_.begin() + a.count, inWallCell) - key_.begin());
-            nInWall =
-                int(thrust::lower_bound(pol, key_.begin(), key_.begin() + a.count, removedCell) - key_.begin()) - nValid;
+            nInWall = int(thrust::lower_bound(pol, key_.begin(), key_.begin() + a.count, removedCell) - key_.begin()) -
+                      nValid;
             pendingRemoval_ = false;
         }
         if (nValid < a.count) keepRemoved(nValid, nInWall);
@@ -212,8 +210,7 @@ private:
         };
         gather(a.x, a.scratch.x);
         gather(a.v, a.scratch.v);
-        if (keepOutputs)
-        {
+        if (keepOutputs) {
             gather(a.p, a.scratch.f);
             gather(a.rhoPred, a.scratch.f);
         }
@@ -282,7 +279,7 @@ private:
     bool packSkippedBoundary_ = false;
     ParticleFormat format_;
 
-    int fluidKeyBits_ = 32;        ///< bits that hold every fluid cell key
+    int fluidKeyBits_ = 32; ///< bits that hold every fluid cell key
     bool pendingRemoval_ = false;
     bool boundaryInPlace_ = false; ///< the boundary sorted behind the fluid
     bool grew_ = false;

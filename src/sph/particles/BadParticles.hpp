@@ -17,8 +17,7 @@ namespace pcisph {
 inline std::vector<BadParticle> badParticlesOf(const ParticleSet& ps, std::size_t maxCount)
 {
     std::vector<BadParticle> bad;
-    for (std::size_t i = 0; i < ps.size() && bad.size() < maxCount; ++i)
-    {
+    for (std::size_t i = 0; i < ps.size() && bad.size() < maxCount; ++i) {
         std::string what;
         auto check = [&](bool ok, const char* name) {
             if (!ok) what += (what.empty() ? "" : ", ") + std::string(name) + " is not finite";

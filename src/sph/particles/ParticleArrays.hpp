@@ -23,26 +23,26 @@ template <class Backend> struct ParticleArrays
 {
     template <class T> using Vec = typename Backend::template Vector<T>;
 
-    int count = 0;              ///< particles
-    int capacity = 0;           ///< particles the arrays hold
-    std::size_t boundary = 0;   ///< boundary particles, behind the fluid
+    int count = 0;            ///< particles
+    int capacity = 0;         ///< particles the arrays hold
+    std::size_t boundary = 0; ///< boundary particles, behind the fluid
 
     // The state that travels with the particles (reordered, saved, restored).
-    Vec<Real4> x;               ///< position, m
-    Vec<Real4> v;               ///< velocity, m/s
-    Vec<float> p;               ///< pressure, Pa
-    Vec<float> rho;             ///< density at the start of the step, kg/m3
-    Vec<float> rhoPred;         ///< predicted density rho*, kg/m3
-    Vec<float> rhoBase;         ///< boundary particles' base density, kg/m3
-    Vec<int> type;              ///< fluidType | boundaryType
+    Vec<Real4> x;       ///< position, m
+    Vec<Real4> v;       ///< velocity, m/s
+    Vec<float> p;       ///< pressure, Pa
+    Vec<float> rho;     ///< density at the start of the step, kg/m3
+    Vec<float> rhoPred; ///< predicted density rho*, kg/m3
+    Vec<float> rhoBase; ///< boundary particles' base density, kg/m3
+    Vec<int> type;      ///< fluidType | boundaryType
     Vec<long long> id;
 
     // Per step.
-    Vec<Real4> xPred;           ///< predicted position x*, m
-    Vec<Real4> aOther;          ///< non-pressure acceleration, m/s2
-    Vec<Real4> aPressure;       ///< pressure acceleration, m/s2
-    Vec<float> rhoWall;         ///< density from boundary neighbours alone, kg/m3
-    Vec<float> err;             ///< density error of the last prediction, fraction of rho0
+    Vec<Real4> xPred;     ///< predicted position x*, m
+    Vec<Real4> aOther;    ///< non-pressure acceleration, m/s2
+    Vec<Real4> aPressure; ///< pressure acceleration, m/s2
+    Vec<float> rhoWall;   ///< density from boundary neighbours alone, kg/m3
+    Vec<float> err;       ///< density error of the last prediction, fraction of rho0
     Vec<PressureTerm> pressureTerm;
 
     /// What the reorder gathers into before swapping (one a type of travelling array); the

@@ -128,15 +128,13 @@ private:
     {
         const bool d3 = format_.dimension == 3;
         std::vector<Real4> loHi(2 * boxes.size());
-        for (std::size_t b = 0; b < boxes.size(); ++b)
-        {
+        for (std::size_t b = 0; b < boxes.size(); ++b) {
             const auto& [lo, hi] = boxes[b];
             loHi[b] = makeReal4(float(lo.x), float(lo.y), d3 ? float(lo.z) : -1.f);
             loHi[boxes.size() + b] = makeReal4(float(hi.x), float(hi.y), d3 ? float(hi.z) : 1.f);
         }
         auto same = [](const Real4& a, const Real4& b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
-        if (loHi.size() != regionHost_.size() || !std::equal(loHi.begin(), loHi.end(), regionHost_.begin(), same))
-        {
+        if (loHi.size() != regionHost_.size() || !std::equal(loHi.begin(), loHi.end(), regionHost_.begin(), same)) {
             regionDevice_.resize(loHi.size());
             thrust::copy(loHi.begin(), loHi.end(), regionDevice_.begin()); // after the queued work reads the old
             regionHost_ = loHi;
@@ -148,7 +146,7 @@ private:
     ParticleFormat format_;
     std::array<HostStaging, 2> alternating_; ///< downloadLater's, used in turn
     int next_ = 0;
-    HostStaging synchronous_;                ///< download's
+    HostStaging synchronous_; ///< download's
     /// The boxes of the last selection: lo then hi, on the host and on the device.
     std::vector<Real4> regionHost_;
     Vec<Real4> regionDevice_;

@@ -48,7 +48,7 @@ struct PackSampledParticle
     PCISPH_HD SampledParticle operator()(int i) const
     {
         const bool wasSkipped = skipped.list != nullptr && pv.type[i] != fluidType && skipped.count(i) == 0;
-        return SampledParticle{pv.x[i], pv.v[i], wasSkipped ? 0.f : pv.p[i], wasSkipped ? pv.rho[i] : pv.rhoPred[i],
+        return SampledParticle{pv.x[i],    pv.v[i], wasSkipped ? 0.f : pv.p[i], wasSkipped ? pv.rho[i] : pv.rhoPred[i],
                                pv.type[i], id[i]};
     }
 };
@@ -87,8 +87,7 @@ inline void toParticleSet(const SampledParticle* packed, std::size_t m, const Pa
     out.dp = format.dp;
     out.h = format.h;
     const bool d3 = format.dimension == 3;
-    for (std::size_t k = 0; k < m; ++k)
-    {
+    for (std::size_t k = 0; k < m; ++k) {
         const SampledParticle& q = packed[k];
         out.x[k] = q.x.x;
         out.y[k] = q.x.y;

@@ -33,16 +33,15 @@ public:
         count_ = a.count;
         boundary_ = a.boundary;
         hasSaved_ = true;
-        auto copy = [&](auto& from, auto& to) { thrust::copy(Backend::policy(), from.begin(), from.begin() + count_, to.begin()); };
-        if (fluidReorderNext)
-        {
+        auto copy = [&](auto& from, auto& to) {
+            thrust::copy(Backend::policy(), from.begin(), from.begin() + count_, to.begin());
+        };
+        if (fluidReorderNext) {
             copy(a.p, saved_.p);
             copy(a.rho, saved_.rho);
             copy(a.rhoPred, saved_.rhoPred);
             savedIn_ = SavedIn::nextFluidReorder;
-        }
-        else
-        {
+        } else {
             forEachStateArray(copy);
             savedIn_ = SavedIn::copy;
         }
@@ -98,12 +97,7 @@ private:
     /// Where the saved state is: all of it in saved_ (copy); its outputs there and the rest
     /// still live, to be left in the scratch arrays by the next fluid reorder
     /// (nextFluidReorder); its outputs there and the rest in the scratch arrays (scratch).
-    enum class SavedIn
-    {
-        copy,
-        nextFluidReorder,
-        scratch
-    };
+    enum class SavedIn { copy, nextFluidReorder, scratch };
 
     /// Makes saved_ hold the whole saved state, before anything overwrites where it is.
     void keep()

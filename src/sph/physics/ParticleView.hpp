@@ -28,19 +28,19 @@ struct alignas(8) PressureTerm
 struct ParticleView
 {
     int n = 0;
-    Real4* x = nullptr;        ///< position, m
-    Real4* v = nullptr;        ///< velocity, m/s
-    Real4* xPred = nullptr;    ///< predicted position x*, m
-    Real4* aOther = nullptr;   ///< non-pressure acceleration (viscosity, gravity, body force), m/s2
-    Real4* aPressure = nullptr;///< pressure acceleration F^p / m, m/s2
-    float* rho = nullptr;      ///< density at the start of the step, kg/m3
-    float* rhoPred = nullptr;  ///< predicted density rho* (PCISPH), kg/m3
-    float* p = nullptr;        ///< pressure, Pa
-    float* rhoBase = nullptr;  ///< boundary particles: density of the boundary-only neighbourhood
-    float* rhoWall = nullptr;  ///< fluid particles: the part of rho from boundary neighbours, kg/m3
-    float* err = nullptr;      ///< per-particle density error measure, fraction of rho0
+    Real4* x = nullptr;                   ///< position, m
+    Real4* v = nullptr;                   ///< velocity, m/s
+    Real4* xPred = nullptr;               ///< predicted position x*, m
+    Real4* aOther = nullptr;              ///< non-pressure acceleration (viscosity, gravity, body force), m/s2
+    Real4* aPressure = nullptr;           ///< pressure acceleration F^p / m, m/s2
+    float* rho = nullptr;                 ///< density at the start of the step, kg/m3
+    float* rhoPred = nullptr;             ///< predicted density rho* (PCISPH), kg/m3
+    float* p = nullptr;                   ///< pressure, Pa
+    float* rhoBase = nullptr;             ///< boundary particles: density of the boundary-only neighbourhood
+    float* rhoWall = nullptr;             ///< fluid particles: the part of rho from boundary neighbours, kg/m3
+    float* err = nullptr;                 ///< per-particle density error measure, fraction of rho0
     PressureTerm* pressureTerm = nullptr; ///< p / rho and 1 / rho, written with p
-    int* type = nullptr;       ///< fluidType | boundaryType
+    int* type = nullptr;                  ///< fluidType | boundaryType
 };
 
 /// The neighbour list: the paper's layout (slot k of particle i next to slot k of particle
@@ -106,16 +106,16 @@ struct SingleLane
 struct SphConstants
 {
     SmoothingKernel kernel;
-    float m = 0;          ///< particle mass, kg
-    float rho0 = 1000;    ///< kg/m3
-    float nu = 0;         ///< m2/s
-    float support2 = 0;   ///< (2h)^2, m2
-    float eta2 = 0;       ///< 0.01 h^2, m2: keeps 1/r^2 finite in the viscous terms
-    float W0 = 0;         ///< W(0), 1/m^D
+    float m = 0;               ///< particle mass, kg
+    float rho0 = 1000;         ///< kg/m3
+    float nu = 0;              ///< m2/s
+    float support2 = 0;        ///< (2h)^2, m2
+    float eta2 = 0;            ///< 0.01 h^2, m2: keeps 1/r^2 finite in the viscous terms
+    float W0 = 0;              ///< W(0), 1/m^D
     Real4 bodyAcc{0, 0, 0, 0}; ///< g + body force, m/s2
     ViscosityModel viscosity = ViscosityModel::laminar;
-    float alpha = 0;      ///< Monaghan alpha
-    float c0 = 0;         ///< numerical speed of sound, m/s
+    float alpha = 0; ///< Monaghan alpha
+    float c0 = 0;    ///< numerical speed of sound, m/s
     /// A fluid particle whose density from boundary particles alone reaches this is inside
     /// a wall (kg/m3; inWallShare rho0).
     float inWallDensity = 0;
@@ -145,8 +145,7 @@ template <class F> PCISPH_HD auto withLoopTraits(KernelType kernel, bool periodi
         constexpr KernelType K = decltype(kernelTag)::type;
         return periodic ? f(LoopTraits<K, true>{}) : f(LoopTraits<K, false>{});
     };
-    switch (kernel)
-    {
+    switch (kernel) {
     case KernelType::cubicSpline: return with(KernelTag<KernelType::cubicSpline>{});
     case KernelType::WendlandC2: return with(KernelTag<KernelType::WendlandC2>{});
     default: return with(KernelTag<KernelType::LiuQuartic>{});

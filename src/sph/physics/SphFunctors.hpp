@@ -23,8 +23,7 @@ PCISPH_HD float densitySum(int i, const Lanes& lanes, const Real4* __restrict__ 
         using L = decltype(loop);
         float w = 0.f;
         PCISPH_UNROLL_NEIGHBOURS
-        for (int row = slots.first; row <= slots.last; ++row)
-        {
+        for (int row = slots.first; row <= slots.last; ++row) {
             const int j = slots.at(row);
             const Real4 d = grid.separation<L::periodic>(Pi, P[j]);
             w += k.kernel.W<L::kernel>(sqrtf(dot(d, d)));
@@ -45,16 +44,14 @@ struct ComputeBoundaryBaseDensity
 
     PCISPH_HD void operator()(int i) const
     {
-        if (pv.type[i] == fluidType)
-        {
+        if (pv.type[i] == fluidType) {
             pv.rhoBase[i] = 0.f;
             return;
         }
         // Only boundary neighbours count: the fluid contribution is added every step.
         const Real4 xi = pv.x[i];
         float sum = k.W0;
-        for (int s = 1; s <= nb.count(i); ++s)
-        {
+        for (int s = 1; s <= nb.count(i); ++s) {
             const int j = nb.list[nb.slot(i, s)];
             if (pv.type[j] == fluidType) continue;
             const Real4 d = grid.separation(xi, pv.x[j]);
@@ -82,8 +79,7 @@ struct ComputeNonPressureAcceleration
 
     template <class Lanes> PCISPH_HD void operator()(int i, const Lanes& lanes) const
     {
-        if (pv.type[i] != fluidType)
-        {
+        if (pv.type[i] != fluidType) {
             if (lanes.rank() == 0) pv.aOther[i] = Real4{0, 0, 0, 0};
             return;
         }
@@ -91,50 +87,44 @@ struct ComputeNonPressureAcceleration
         const Real4* __restrict__ v = pv.v; // w: 1 / rho (the list pass, ListDensity)
         const Real4 xi = x[i], vi = v[i];
         Real4 a = k.bodyAcc;
-        if (k.viscosity != ViscosityModel::none)
-        {
+        if (k.viscosity != ViscosityModel::none) {
             const LaneSlots slots = laneSlots(nb, i, lanes);
             const Real4 visc = withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
-            using L = decltype(loop);
-            Real4 sum{0, 0, 0, 0};
-            PCISPH_UNROLL_NEIGHBOURS
-            for (int row = slots.first; row <= slots.last; ++row)
-            {
-                const int j = slots.at(row);
-                const Real4 d = grid.separation<L::periodic>(xi, x[j]);
-                const float r2 = dot(d, d);
-                if (r2 <= 0.f) continue;
-                const float r = sqrtf(r2);
-                // dW/dr <= 0 keeps every pair dissipative (the Liu quartic's gradient turns
-                // positive for r > 1.8h, where it is tiny).
-                const float dW = fminf(k.kernel.dWdr<L::kernel>(r), 0.f);
-                const Real4 vj = v[j];
-                const Real4 vij = vi - vj;
-                const float pair = j >= firstBoundary ? k.wallViscosity : 1.f;
-                if (k.viscosity == ViscosityModel::laminar)
-                {
-                    // Morris: m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW)/(r^2 + eta^2) v_ij,
-                    // mu = rho nu, so (mu_i + mu_j)/(rho_i rho_j) = nu (1/rho_i + 1/rho_j);
-                    // r_ij . gradW = dW/dr r <= 0, so it always dissipates.
-                    const float c = pair * k.m * k.nu * (vi.w + vj.w) * (dW * r) / (r2 + k.eta2);
-                    sum += c * vij;
-                }
-                else
-                {
-                    // Monaghan: Pi_ij = -alpha c0 mu_ij / rho_ij for approaching pairs,
-                    // mu_ij = h v_ij.r_ij / (r^2 + eta^2); a_i -= m Pi_ij gradW_ij.
-                    const float vr = dot(vij, d);
-                    if (vr < 0.f)
-                    {
-                        const float mu = k.kernel.h * vr / (r2 + k.eta2);
-                        // rho_ij = (rho_i + rho_j) / 2, from 1/rho_i and 1/rho_j
-                        const float rhoij = 0.5f * (vi.w + vj.w) / (vi.w * vj.w);
-                        const float Pi = -k.alpha * k.c0 * mu / rhoij;
-                        sum += (-pair * k.m * Pi * dW / r) * d;
+                using L = decltype(loop);
+                Real4 sum{0, 0, 0, 0};
+                PCISPH_UNROLL_NEIGHBOURS
+                for (int row = slots.first; row <= slots.last; ++row) {
+                    const int j = slots.at(row);
+                    const Real4 d = grid.separation<L::periodic>(xi, x[j]);
+                    const float r2 = dot(d, d);
+                    if (r2 <= 0.f) continue;
+                    const float r = sqrtf(r2);
+                    // dW/dr <= 0 keeps every pair dissipative (the Liu quartic's gradient turns
+                    // positive for r > 1.8h, where it is tiny).
+                    const float dW = fminf(k.kernel.dWdr<L::kernel>(r), 0.f);
+                    const Real4 vj = v[j];
+                    const Real4 vij = vi - vj;
+                    const float pair = j >= firstBoundary ? k.wallViscosity : 1.f;
+                    if (k.viscosity == ViscosityModel::laminar) {
+                        // Morris: m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW)/(r^2 + eta^2) v_ij,
+                        // mu = rho nu, so (mu_i + mu_j)/(rho_i rho_j) = nu (1/rho_i + 1/rho_j);
+                        // r_ij . gradW = dW/dr r <= 0, so it always dissipates.
+                        const float c = pair * k.m * k.nu * (vi.w + vj.w) * (dW * r) / (r2 + k.eta2);
+                        sum += c * vij;
+                    } else {
+                        // Monaghan: Pi_ij = -alpha c0 mu_ij / rho_ij for approaching pairs,
+                        // mu_ij = h v_ij.r_ij / (r^2 + eta^2); a_i -= m Pi_ij gradW_ij.
+                        const float vr = dot(vij, d);
+                        if (vr < 0.f) {
+                            const float mu = k.kernel.h * vr / (r2 + k.eta2);
+                            // rho_ij = (rho_i + rho_j) / 2, from 1/rho_i and 1/rho_j
+                            const float rhoij = 0.5f * (vi.w + vj.w) / (vi.w * vj.w);
+                            const float Pi = -k.alpha * k.c0 * mu / rhoij;
+                            sum += (-pair * k.m * Pi * dW / r) * d;
+                        }
                     }
                 }
-            }
-            return sum;
+                return sum;
             });
             a += lanes.sum(visc);
         }
@@ -226,8 +216,7 @@ struct ComputePressureAcceleration
 
     template <class Lanes> PCISPH_HD void operator()(int i, const Lanes& lanes) const
     {
-        if (pv.type[i] != fluidType)
-        {
+        if (pv.type[i] != fluidType) {
             if (lanes.rank() == 0) pv.aPressure[i] = Real4{0, 0, 0, 0};
             return;
         }
@@ -238,28 +227,26 @@ struct ComputePressureAcceleration
         // (p_i + p_j) / (rho_i rho_j) = (p_i / rho_i) (1 / rho_j) + (p_j / rho_j) (1 / rho_i)
         const LaneSlots slots = laneSlots(nb, i, lanes);
         const Real4 partial = withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
-        using L = decltype(loop);
-        Real4 sum{0, 0, 0, 0};
-        PCISPH_UNROLL_NEIGHBOURS
-        for (int row = slots.first; row <= slots.last; ++row)
-        {
-            const int j = slots.at(row);
-            const Real4 d = grid.separation<L::periodic>(xi, x[j]);
-            const float r2 = dot(d, d);
-            if (r2 <= 0.f) continue;
-            const float r = sqrtf(r2);
-            const PressureTerm tj = pt[j];
-            const float c = -k.m * (ti.pOverRho * tj.invRho + tj.pOverRho * ti.invRho) *
-                            k.kernel.dWdr<L::kernel>(fmaxf(r, k.pressureGradientRadius)) / r;
-            sum += c * d;
-        }
-        return sum;
+            using L = decltype(loop);
+            Real4 sum{0, 0, 0, 0};
+            PCISPH_UNROLL_NEIGHBOURS
+            for (int row = slots.first; row <= slots.last; ++row) {
+                const int j = slots.at(row);
+                const Real4 d = grid.separation<L::periodic>(xi, x[j]);
+                const float r2 = dot(d, d);
+                if (r2 <= 0.f) continue;
+                const float r = sqrtf(r2);
+                const PressureTerm tj = pt[j];
+                const float c = -k.m * (ti.pOverRho * tj.invRho + tj.pOverRho * ti.invRho) *
+                                k.kernel.dWdr<L::kernel>(fmaxf(r, k.pressureGradientRadius)) / r;
+                sum += c * d;
+            }
+            return sum;
         });
         const Real4 a = lanes.sum(partial);
         if (lanes.rank() != 0) return;
         pv.aPressure[i] = a;
-        if (predictDt > 0.f)
-        {
+        if (predictDt > 0.f) {
             const Real4 vStar = pv.v[i] + predictDt * (pv.aOther[i] + a);
             pv.xPred[i] = xi + predictDt * vStar;
         }
@@ -306,8 +293,7 @@ struct StepStatsOf
         const Real4 x = pv.x[i], v = pv.v[i];
         const bool finite = isFinite(x) && isFinite(v) && std::isfinite(pv.rho[i]) && std::isfinite(pv.p[i]);
         s.nonFinite = finite ? 0 : 1;
-        if (pv.type[i] == fluidType && finite)
-        {
+        if (pv.type[i] == fluidType && finite) {
             s.maxSpeed2 = dot(v, v);
             const Real4 a = pv.aOther[i] + pv.aPressure[i];
             s.maxAcc2 = dot(a, a);

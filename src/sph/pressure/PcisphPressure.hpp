@@ -36,8 +36,7 @@ public:
           neighbours_(neighbours), grid_(grid), constants_(constants)
     {
         const std::size_t n = std::size_t(particles.capacity);
-        for (PressureIterate* it : {&checked_, &closest_})
-        {
+        for (PressureIterate* it : {&checked_, &closest_}) {
             it->aPressure.resize(n);
             it->p.resize(n);
         }
@@ -53,8 +52,7 @@ public:
     void solve(double dt, StepReport& r) override
     {
         ParticleArrays<Backend>& a = particles_;
-        if (dt != deltaDt_)
-        {
+        if (dt != deltaDt_) {
             delta_ = pcisphDeltaOf(prototype_, particleMass_, settings_.rho0, dt);
             deltaDt_ = dt;
         }
@@ -67,8 +65,7 @@ public:
         // before it, whose prediction is in rhoPred and err, and closest_ the iteration
         // that came closest.
         bool more = true;
-        while (more)
-        {
+        while (more) {
             a.p.swap(checked_.p); // the first iteration starts from p = 0
             // The largest density error is reduced in the prediction's own pass and read
             // while the pressure-force pass runs: the one result of an iteration the host
@@ -81,14 +78,13 @@ public:
                                                 neighbours_.activeBoundary()},
                 maxDensityError_);
             a.aPressure.swap(checked_.aPressure);
-            Backend::forEachParticle(0, a.fluidCount(),
-                                     ComputePressureAcceleration{a.view(), neighbours_.view(), grid_, constants_,
-                                                                 float(dt)});
+            Backend::forEachParticle(
+                0, a.fluidCount(),
+                ComputePressureAcceleration{a.view(), neighbours_.view(), grid_, constants_, float(dt)});
             maxErr = maxDensityError_.value();
             ++iter;
             more = (maxErr > eta || iter < settings_.minIterations) && iter < settings_.maxIterations;
-            if (more && iter >= 2 && maxErr < closestErr)
-            {
+            if (more && iter >= 2 && maxErr < closestErr) {
                 closestErr = maxErr;
                 checked_.swap(closest_);
                 a.rhoPred.swap(closest_.rhoPred);
@@ -96,15 +92,12 @@ public:
             }
         }
         r.converged = maxErr <= eta;
-        if (!r.converged && iter >= 2)
-        {
+        if (!r.converged && iter >= 2) {
             if (maxErr < closestErr) // the last check came closest
             {
                 a.p.swap(checked_.p);
                 a.aPressure.swap(checked_.aPressure);
-            }
-            else
-            {
+            } else {
                 a.p.swap(closest_.p);
                 a.aPressure.swap(closest_.aPressure);
                 a.rhoPred.swap(closest_.rhoPred);

@@ -32,8 +32,8 @@ public:
         ParticleArrays<Backend>& a = particles_;
         auto pol = Backend::policy();
         thrust::for_each(pol, a.first(), a.last(), TaitPressure{a.view(), rho0_, B_, gamma_});
-        r.maxDensityError =
-            thrust::reduce(pol, a.err.begin(), a.err.begin() + a.fluidCount(), 0.f, thrust::maximum<float>());
+        r.maxDensityError = thrust::reduce(pol, a.err.begin(), a.err.begin() + a.fluidCount(), 0.f,
+                                           thrust::maximum<float>());
         r.converged = true;
         r.iterations = 0;
         Backend::forEachParticle(0, a.fluidCount(),

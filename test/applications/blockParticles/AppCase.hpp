@@ -57,8 +57,8 @@ struct AppCase
     int run(const std::string& app, const std::string& options = "")
     {
         const fs::path log = dir / ("log." + app);
-        const std::string cmd = std::string("'") + PCISPH_BINARY_DIR + "/bin/" + app + "' -case '" +
-                                dir.string() + "' " + options + " > '" + log.string() + "' 2>&1";
+        const std::string cmd = std::string("'") + PCISPH_BINARY_DIR + "/bin/" + app + "' -case '" + dir.string() +
+                                "' " + options + " > '" + log.string() + "' 2>&1";
         const int status = std::system(cmd.c_str());
         out = readText(log);
         return WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -110,8 +110,7 @@ regions
 BOOST_AUTO_TEST_CASE(stlRegionFromTheCase)
 {
     AppCase c("blockParticles-stl");
-    writeStlBox((c.dir / "constant" / "triSurface" / "block.stl").string(), {0.2, 0.2, 0.2},
-                {0.8, 0.7, 0.6});
+    writeStlBox((c.dir / "constant" / "triSurface" / "block.stl").string(), {0.2, 0.2, 0.2}, {0.8, 0.7, 0.6});
     c.dict(R"(dimension 3;
 dp 0.1;
 regions
@@ -131,10 +130,10 @@ BOOST_AUTO_TEST_CASE(badInputNamesRegionFileLineAndWritesNothing)
         int line;
     };
     const std::vector<Bad> cases = {
-        {"dimension 2;\ndp 0.1;\nregions\n{\n    w { type cube; role fluid; min (0 0); max (1 1); }\n}\n",
-         "region 'w'", 6},
-        {"dimension 2;\ndp 0.1;\nregions\n{\n    w { type box; role liquid; min (0 0); max (1 1); }\n}\n",
-         "region 'w'", 6},
+        {"dimension 2;\ndp 0.1;\nregions\n{\n    w { type cube; role fluid; min (0 0); max (1 1); }\n}\n", "region 'w'",
+         6},
+        {"dimension 2;\ndp 0.1;\nregions\n{\n    w { type box; role liquid; min (0 0); max (1 1); }\n}\n", "region 'w'",
+         6},
         {"dimension 2;\ndp -0.1;\nregions\n{\n    w { type box; role fluid; min (0 0); max (1 1); }\n}\n",
          "dp must be positive", 3},
         {"dimension 2;\ndp 0;\nregions\n{\n    w { type box; role fluid; min (0 0); max (1 1); }\n}\n",
@@ -149,8 +148,8 @@ BOOST_AUTO_TEST_CASE(badInputNamesRegionFileLineAndWritesNothing)
          "region 't': layers must be at least 1", 8},
         {"dimension 3;\ndp 0.1;\nregions\n{\n    s { type stl; role boundary;\n        file \"open.stl\"; }\n}\n",
          "region 's'", 7},
-        {"dimension 2;\ndp 0.1;\nregions\n{\n    w { type box; role fluid; min (1 1); max (0 0); }\n}\n",
-         "region 'w'", 6},
+        {"dimension 2;\ndp 0.1;\nregions\n{\n    w { type box; role fluid; min (1 1); max (0 0); }\n}\n", "region 'w'",
+         6},
     };
     for (const Bad& b : cases) {
         AppCase c("blockParticles-bad");
@@ -189,16 +188,15 @@ BOOST_AUTO_TEST_CASE(tutorialGeometries)
         std::string name;
         std::size_t fluid;
     };
-    for (const Expect& e : {Expect{"damBreak2D", 125 * 125}, Expect{"hydrostaticTank2D", 1250},
-                            Expect{"damBreak3D", 30 * 24 * 13}}) {
+    for (const Expect& e :
+         {Expect{"damBreak2D", 125 * 125}, Expect{"hydrostaticTank2D", 1250}, Expect{"damBreak3D", 30 * 24 * 13}}) {
         AppCase c("blockParticles-" + e.name);
         fs::copy(tutorials / e.name / "system" / "blockParticlesDict", c.dir / "system" / "blockParticlesDict");
         BOOST_TEST_REQUIRE(c.run("blockParticles") == 0, c.out);
         const ParticleSet ps = readParticles(c.dir / "0" / "particles.vtu");
         BOOST_TEST(ps.count(ParticleType::fluid) == e.fluid, e.name);
         std::vector<Vec3> fluid, boundary;
-        for (std::size_t i = 0; i < ps.size(); ++i)
-            (ps.isFluid(i) ? fluid : boundary).push_back(ps.position(i));
+        for (std::size_t i = 0; i < ps.size(); ++i) (ps.isFluid(i) ? fluid : boundary).push_back(ps.position(i));
         if (e.name == "damBreak2D") {
             // Column 25 x 25 against the wall; obstacle surface on its 45-degree face.
             double maxX = 0, maxY = 0;

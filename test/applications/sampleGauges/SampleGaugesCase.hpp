@@ -15,8 +15,6 @@ namespace pcisph::test {
 
 namespace fs = std::filesystem;
 
-
-
 const char* const header = "FoamFile { format ascii; class dictionary; object x; }\n";
 
 inline void writeText(const fs::path& file, const std::string& text)
@@ -46,17 +44,15 @@ functions
 )");
         writeText(dir / "system" / "sphSchemes", "kernel LiuQuartic; hByDp 1.15;\n");
         writeText(dir / "system" / "sphSolution", "solver PCISPH;\n");
-        writeText(dir / "constant" / "transportProperties",
-                  "rho0 [1 -3 0 0 0 0 0] 1000; nu [0 2 -1 0 0 0 0] 1e-6;\n");
+        writeText(dir / "constant" / "transportProperties", "rho0 [1 -3 0 0 0 0 0] 1000; nu [0 2 -1 0 0 0 0] 1e-6;\n");
         writeText(dir / "constant" / "g", "dimensions [0 1 -2 0 0 0 0]; value (0 -9.81 0);\n");
     }
     ~SyntheticCase() { fs::remove_all(dir); }
 
     int run(const std::string& options) const
     {
-        const std::string cmd = std::string(PCISPH_BINARY_DIR) + "/bin/sampleGauges -case " +
-                                dir.string() + " " + options + " > " + (dir / "log.sampleGauges").string() +
-                                " 2>&1";
+        const std::string cmd = std::string(PCISPH_BINARY_DIR) + "/bin/sampleGauges -case " + dir.string() + " " +
+                                options + " > " + (dir / "log.sampleGauges").string() + " 2>&1";
         const int rc = std::system(cmd.c_str());
         return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
     }
@@ -89,6 +85,5 @@ inline std::map<double, std::string> rowsByTime(const fs::path& file)
     for (std::size_t i = 0; i < f.times.size(); ++i) rows[f.times[i]] = f.rowText[i];
     return rows;
 }
-
 
 } // namespace pcisph::test

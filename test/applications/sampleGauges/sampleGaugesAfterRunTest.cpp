@@ -16,7 +16,8 @@ BOOST_AUTO_TEST_CASE(after_a_pcisphFoam_run_the_rows_equal_the_run_time_rows)
     const fs::path tutorial = fs::path(PCISPH_SOURCE_DIR) / "tutorials" / "damBreak2D";
     for (const char* f : {"system/blockParticlesDict", "system/sphSchemes", "system/sphSolution"})
         fs::copy_file(tutorial / f, k.dir / f, fs::copy_options::overwrite_existing);
-    fs::copy(tutorial / "constant", k.dir / "constant", fs::copy_options::overwrite_existing | fs::copy_options::recursive);
+    fs::copy(tutorial / "constant", k.dir / "constant",
+             fs::copy_options::overwrite_existing | fs::copy_options::recursive);
     {
         std::ifstream in(k.dir / "system" / "blockParticlesDict");
         std::string text(std::istreambuf_iterator<char>(in), {});
@@ -48,8 +49,7 @@ functions
     BOOST_REQUIRE_MESSAGE(sampled == 0, k.log());
     BOOST_TEST_MESSAGE(k.log());
     for (const auto& [object, file] : std::vector<std::pair<std::string, std::string>>{
-             {"gauges", "p"}, {"gauges", "U"}, {"gauges", "rho"}, {"heights", "height.dat"},
-             {"front", "front.dat"}}) {
+             {"gauges", "p"}, {"gauges", "U"}, {"gauges", "rho"}, {"heights", "height.dat"}, {"front", "front.dat"}}) {
         BOOST_TEST_CONTEXT(object << "/" << file)
         {
             const auto runTime = rowsByTime(k.dir / "runTime" / object / "0" / file);

@@ -32,8 +32,7 @@ BOOST_AUTO_TEST_CASE(sample_gauges_equals_the_run_time_output)
     const double mass = calibratedMass(settings, latticePrototype(kernel, 2, settings.dp));
     const SampleContext c = SampleContext::from(settings, mass);
     const ParticleSet layer = restingLayer(c, 1.0, 0.3);
-    FunctionObjectList functions(Dictionary::read(running.dir / "system" / "controlDict"), running.dir,
-                                 "0", c);
+    FunctionObjectList functions(Dictionary::read(running.dir / "system" / "controlDict"), running.dir, "0", c);
     writeParticles(written.dir / "0" / "particles.vtu", stateAt(layer, 0));
     for (long step = 1; step <= 6; ++step) {
         const double t = 0.05 * double(step);
@@ -44,9 +43,11 @@ BOOST_AUTO_TEST_CASE(sample_gauges_equals_the_run_time_output)
 
     BOOST_REQUIRE(written.run("") == 0);
     BOOST_TEST_MESSAGE(written.log());
-    for (const auto& [object, file] : std::vector<std::pair<std::string, std::string>>{
-             {"gauges", "p"}, {"gauges", "U"}, {"heights", "height.dat"}, {"heights", "position.dat"},
-             {"front", "front.dat"}}) {
+    for (const auto& [object, file] : std::vector<std::pair<std::string, std::string>>{{"gauges", "p"},
+                                                                                       {"gauges", "U"},
+                                                                                       {"heights", "height.dat"},
+                                                                                       {"heights", "position.dat"},
+                                                                                       {"front", "front.dat"}}) {
         BOOST_TEST_CONTEXT(object << "/" << file)
         {
             const auto runTime = rowsByTime(running.dir / "postProcessing" / object / "0" / file);

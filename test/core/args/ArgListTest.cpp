@@ -105,7 +105,7 @@ BOOST_AUTO_TEST_CASE(singleDashOptionsAndDefaults)
     BOOST_TEST(args.found("noFunctionObjects"));
     BOOST_TEST(!args.found("latestTime"));
     BOOST_TEST(!args.found("dict"));
-    BOOST_TEST(args.get("dict") == "system/someDict");          // the option's default
+    BOOST_TEST(args.get("dict") == "system/someDict"); // the option's default
     BOOST_TEST(args.getOrDefault("time", "0:1") == "0:1");
     BOOST_TEST(args.name() == "someApp");
     BOOST_TEST(args.commandLine() == "someApp -case " + dir.string() + " -backend cpu -noFunctionObjects");
@@ -134,7 +134,8 @@ BOOST_AUTO_TEST_CASE(numbersAreChecked)
         bad.getDouble("endTime");
         BOOST_FAIL("no error");
     } catch (const InputError& e) {
-        BOOST_TEST(std::string(e.what()).find("option -endTime of app expects a number, got 'soon'") != std::string::npos);
+        BOOST_TEST(std::string(e.what()).find("option -endTime of app expects a number, got 'soon'") !=
+                   std::string::npos);
     }
     BOOST_CHECK_THROW(bad.getLong("n"), InputError);
 }
@@ -190,9 +191,9 @@ BOOST_AUTO_TEST_CASE(helpPrintsUsageAndStops)
     bool go = true;
     const std::string out = captured(std::cout, [&] { go = parse(args, {"-help"}); });
     BOOST_TEST(!go);
-    for (const char* part : {"Usage: someApp [OPTIONS]", "does something", "-backend <cpu|cuda>",
-                             "-case <dir>", "(default: .)", "-latestTime", "-time <ranges>",
-                             "-noFunctionObjects", "Examples:\n  someApp -case damBreak2D"})
+    for (const char* part :
+         {"Usage: someApp [OPTIONS]", "does something", "-backend <cpu|cuda>", "-case <dir>", "(default: .)",
+          "-latestTime", "-time <ranges>", "-noFunctionObjects", "Examples:\n  someApp -case damBreak2D"})
         BOOST_TEST(out.find(part) != std::string::npos, "no '" << part << "' in\n" << out);
 }
 
@@ -237,10 +238,10 @@ BOOST_AUTO_TEST_CASE(bannerNamesVersionBuildBackendsHostCaseAndPid)
     char host[256] = "";
     ::gethostname(host, sizeof host - 1);
     for (const std::string& part : {std::string("pcisphFoam ") + PCISPH_VERSION, std::string("Build    : "),
-                                   std::string("Backends : cpu (OpenMP)"), std::string("Exec     : someApp -case "),
-                                   std::string("Host     : ") + host, "PID      : " + std::to_string(::getpid()),
-                                   "Case     : " + fs::weakly_canonical(fs::absolute(dir)).string(),
-                                   std::string("Date     : "), std::string("Time     : ")})
+                                    std::string("Backends : cpu (OpenMP)"), std::string("Exec     : someApp -case "),
+                                    std::string("Host     : ") + host, "PID      : " + std::to_string(::getpid()),
+                                    "Case     : " + fs::weakly_canonical(fs::absolute(dir)).string(),
+                                    std::string("Date     : "), std::string("Time     : ")})
         BOOST_TEST(banner.find(part) != std::string::npos, "no '" << part << "' in\n" << banner);
 #if defined(PCISPH_HAVE_CUDA)
     BOOST_TEST(banner.find("cuda") != std::string::npos);
@@ -253,15 +254,17 @@ BOOST_AUTO_TEST_CASE(runApplicationTurnsErrorsIntoOneMessageAndExitCode)
 {
     int code = -1;
     std::string err = captured(std::cerr, [&] {
-        code = runApplication("someApp", [] () -> int {
+        code = runApplication("someApp", []() -> int {
             throw InputError("system/controlDict", 21, "unknown keyword 'endtime'", "did you mean 'endTime'?");
         });
     });
     BOOST_TEST(code == 1);
-    BOOST_TEST(err == "\n--> someApp: unknown keyword 'endtime' in system/controlDict line 21; did you mean 'endTime'?\n\n");
+    BOOST_TEST(err ==
+               "\n--> someApp: unknown keyword 'endtime' in system/controlDict line 21; did you mean 'endTime'?\n\n");
 
     err = captured(std::cerr, [&] {
-        code = runApplication("someApp", [] () -> int { throw std::runtime_error("cannot write 0/particles.vtu: disk full"); });
+        code = runApplication("someApp",
+                              []() -> int { throw std::runtime_error("cannot write 0/particles.vtu: disk full"); });
     });
     BOOST_TEST(code == 1);
     BOOST_TEST(err == "\n--> someApp: cannot write 0/particles.vtu: disk full\n\n");

@@ -247,7 +247,8 @@ BOOST_AUTO_TEST_CASE(includes)
     BOOST_TEST(contains(errorOf([&] { Dictionary::read(bad); }), "broken line 1"));
     // <case> and $FOAM_CASE point at the case folder (the one holding system/).
     t.write("constant/shared", "shared 9;\n");
-    const fs::path c = t.write("system/caseRel", "#include \"<case>/constant/shared\"\n#include \"$FOAM_CASE/constant/shared\"\n");
+    const fs::path c = t.write("system/caseRel",
+                               "#include \"<case>/constant/shared\"\n#include \"$FOAM_CASE/constant/shared\"\n");
     BOOST_TEST(Dictionary::read(c).get<int>("shared") == 9);
 }
 
@@ -335,8 +336,9 @@ merged 2;
     BOOST_TEST(d.get<int>("merged") == 2);
     BOOST_TEST(errorOf([&] { Dictionary::parse("#inputMode error\na 1;\na 2;\n", "d"); }) ==
                "duplicate keyword 'a' (#inputMode error) in d line 3; first given in d line 2");
-    BOOST_TEST(errorOf([&] { Dictionary::parse("#inputMode sometimes\n", "d"); }) ==
-               "unknown #inputMode 'sometimes' in d line 1; expected one of merge, overwrite, protect, warn, error, default");
+    BOOST_TEST(
+        errorOf([&] { Dictionary::parse("#inputMode sometimes\n", "d"); }) ==
+        "unknown #inputMode 'sometimes' in d line 1; expected one of merge, overwrite, protect, warn, error, default");
 }
 
 BOOST_AUTO_TEST_CASE(typedLookupsAndDefaults)
@@ -361,7 +363,9 @@ counts 2.5;
     BOOST_TEST(errorOf([&] { d.getInRange<double>("maxCo", 0.0, 1.0); }) ==
                "'maxCo' is 5, out of range [0, 1] in system/controlDict line 6");
     BOOST_TEST(d.getInRangeOrDefault<int>("purgeWrite", 0, 10, 0) == 0);
-    BOOST_TEST(errorOf([&] { d.getWord("writeControl", {"timeStep", "runTime", "adjustableRunTime"}); }) ==
+    BOOST_TEST(errorOf([&] {
+                   d.getWord("writeControl", {"timeStep", "runTime", "adjustableRunTime"});
+               }) ==
                "unknown writeControl 'sometimes' in system/controlDict line 5; expected one of timeStep, runTime, "
                "adjustableRunTime");
     BOOST_TEST(d.getWordOrDefault("stopAt", {"endTime", "writeNow"}, "endTime") == "endTime");
@@ -378,7 +382,8 @@ counts 2.5;
 
 BOOST_AUTO_TEST_CASE(unknownKeywordSuggestion)
 {
-    std::string text = "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n    object controlDict;\n}\n";
+    std::string text =
+        "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n    object controlDict;\n}\n";
     for (int line = 8; line < 21; ++line) text += "\n";
     text += "endtime 10;\n"; // line 21
     const auto d = Dictionary::parse(text, "system/controlDict");
@@ -386,8 +391,9 @@ BOOST_AUTO_TEST_CASE(unknownKeywordSuggestion)
     BOOST_TEST(errorOf([&] { d.checkKeywords(known); }) ==
                "unknown keyword 'endtime' in system/controlDict line 21; did you mean 'endTime'?");
     const auto far = Dictionary::parse("zzz 1;", "system/controlDict");
-    BOOST_TEST(errorOf([&] { far.checkKeywords(known); }) ==
-               "unknown keyword 'zzz' in system/controlDict line 1; expected one of application, startTime, endTime, deltaT");
+    BOOST_TEST(
+        errorOf([&] { far.checkKeywords(known); }) ==
+        "unknown keyword 'zzz' in system/controlDict line 1; expected one of application, startTime, endTime, deltaT");
     Dictionary::parse("endTime 1; deltaT 1;", "x").checkKeywords(known); // all known: no error
 }
 
@@ -453,7 +459,8 @@ BOOST_AUTO_TEST_CASE(includeCycleAndRecursion)
     BOOST_TEST(errorOf([] { Dictionary::parse("a $a;\n", "f"); }) ==
                "recursive variable '$a': it refers to the entry 'a' that is being defined in f line 1; a $variable "
                "can only refer to an entry defined before it");
-    BOOST_TEST(contains(errorOf([] { Dictionary::parse("d { x 1; y { z $d; } }\n", "f"); }), "recursive variable '$d'"));
+    BOOST_TEST(
+        contains(errorOf([] { Dictionary::parse("d { x 1; y { z $d; } }\n", "f"); }), "recursive variable '$d'"));
     BOOST_TEST(errorOf([] { Dictionary::parse("a 1;\nb $nothing;\n", "f"); }) ==
                "undefined variable '$nothing' in f line 2; no entry 'nothing' is defined before this line, nor an "
                "environment variable");
@@ -498,7 +505,8 @@ BOOST_AUTO_TEST_CASE(hostileInputIsBounded)
     std::string laughs = "a0 (x x);\n";
     for (int i = 1; i <= 40; ++i)
         laughs += "a" + std::to_string(i) + " ($a" + std::to_string(i - 1) + " $a" + std::to_string(i - 1) + ");\n";
-    BOOST_TEST(contains(errorOf([&] { Dictionary::parse(laughs, "f"); }), "$variable expansion exceeds 2000000 tokens"));
+    BOOST_TEST(
+        contains(errorOf([&] { Dictionary::parse(laughs, "f"); }), "$variable expansion exceeds 2000000 tokens"));
     // A long list is fine.
     std::string list = "values (";
     for (int i = 0; i < 200000; ++i) list += std::to_string(i % 7) + " ";

@@ -157,7 +157,8 @@ std::string foamDictionaryCommand(const fs::path& file, const std::string& args)
 {
     const fs::path caseDir = caseDirOf(file);
     return "cd " + shellQuote(caseDir.string()) + " && WM_PROJECT_DIR=" + foamDir.string() + " " +
-           foamDictionaryPath() + " " + args + " " + shellQuote("./" + file.lexically_relative(caseDir).string()); // ./ guards names like -180/U
+           foamDictionaryPath() + " " + args + " " +
+           shellQuote("./" + file.lexically_relative(caseDir).string()); // ./ guards names like -180/U
 }
 
 // Whether OpenFOAM's foamDictionary reads the file without a fatal error.
@@ -203,9 +204,8 @@ BOOST_AUTO_TEST_CASE(tutorialsParseAndAgree)
             collect(DictionaryParser::impl(d), "", f, mine);
             if (!mine.empty()) {
                 // One entry per file, chosen by a hash of its name: spread and reproducible.
-                std::sort(mine.begin(), mine.end(), [](const Candidate& a, const Candidate& b) {
-                    return fnv1a(a.entry) < fnv1a(b.entry);
-                });
+                std::sort(mine.begin(), mine.end(),
+                          [](const Candidate& a, const Candidate& b) { return fnv1a(a.entry) < fnv1a(b.entry); });
                 candidates.push_back(mine.front());
             }
         } catch (const InputError& e) {
@@ -236,8 +236,8 @@ BOOST_AUTO_TEST_CASE(tutorialsParseAndAgree)
 
     int agree = 0;
     for (const auto& c : candidates) {
-        const std::string cmd =
-            foamDictionaryCommand(c.file, "-entry " + shellQuote(c.entry) + " -value") + " 2>/dev/null";
+        const std::string cmd = foamDictionaryCommand(c.file, "-entry " + shellQuote(c.entry) + " -value") +
+                                " 2>/dev/null";
         std::string out;
         if (FILE* p = ::popen(cmd.c_str(), "r")) {
             std::array<char, 4096> buf;
@@ -251,13 +251,13 @@ BOOST_AUTO_TEST_CASE(tutorialsParseAndAgree)
                                           << "', foamDictionary '" << normalise(out) << "'");
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "parsed " << parsed << " of " << dictionaries << " files; values agree "
-              << agree << " of " << candidates.size() << "\n"
+    std::cout << "parsed " << parsed << " of " << dictionaries << " files; values agree " << agree << " of "
+              << candidates.size() << "\n"
               << "(" << dictionaries << " dictionaries found, " << rejectedByDesign
               << " rejected by design for #calc/#codeStream/#eval/#if, " << gzOnly
               << " that include a file shipped only as .gz, " << invalidInOpenFOAM
-              << " that OpenFOAM's foamDictionary rejects too; " << binary << " binary files skipped; "
-              << seconds << " s)\n";
+              << " that OpenFOAM's foamDictionary rejects too; " << binary << " binary files skipped; " << seconds
+              << " s)\n";
     BOOST_TEST(parsed == dictionaries - rejectedByDesign - gzOnly - invalidInOpenFOAM);
     BOOST_TEST(agree == static_cast<int>(candidates.size()));
     BOOST_TEST(candidates.size() >= 100u);

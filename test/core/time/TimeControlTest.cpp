@@ -86,11 +86,12 @@ template <class Wanted> Run runLoop(TimeControl& t, Wanted wanted, int maxSteps 
     return r;
 }
 
-const std::string standardBody = "application pcisphFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
-                                 "endTime 0.05;\ndeltaT 0.003;\nwriteControl adjustableRunTime;\n"
-                                 "writeInterval 0.01;\npurgeWrite 0;\ntimeFormat general;\ntimePrecision 6;\n"
-                                 "runTimeModifiable yes;\nadjustTimeStep yes;\nmaxCo 0.3;\nmaxDeltaT 0.004;\n"
-                                 "functions\n{\n    probes1 { type probes; fields (p); probeLocations ((0 0 0)); }\n}\n";
+const std::string standardBody =
+    "application pcisphFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
+    "endTime 0.05;\ndeltaT 0.003;\nwriteControl adjustableRunTime;\n"
+    "writeInterval 0.01;\npurgeWrite 0;\ntimeFormat general;\ntimePrecision 6;\n"
+    "runTimeModifiable yes;\nadjustTimeStep yes;\nmaxCo 0.3;\nmaxDeltaT 0.004;\n"
+    "functions\n{\n    probes1 { type probes; fields (p); probeLocations ((0 0 0)); }\n}\n";
 
 } // namespace
 
@@ -132,19 +133,22 @@ BOOST_AUTO_TEST_CASE(thousandStepsOfTenMicrosecondsNameExactlyPointOne)
     BOOST_TEST(t.timeIndex() == 1000);
     BOOST_TEST(t.timeName() == "0.1");
     BOOST_TEST(formatTimeName(summed, "general", 15) != "0.1"); // what summing would have given
-    BOOST_TEST(written == std::vector<std::string>({"0.025", "0.05", "0.075", "0.1"}), boost::test_tools::per_element());
+    BOOST_TEST(written == std::vector<std::string>({"0.025", "0.05", "0.075", "0.1"}),
+               boost::test_tools::per_element());
 }
 
 BOOST_AUTO_TEST_CASE(fixedAndScientificDirectoryNames)
 {
-    const fs::path dir = makeCase("fixedNames", "startFrom startTime;\nstartTime 0;\nendTime 0.2;\ndeltaT 0.05;\n"
-                                                "writeControl timeStep;\nwriteInterval 2;\ntimeFormat fixed;\ntimePrecision 3;\n");
+    const fs::path dir = makeCase("fixedNames",
+                                  "startFrom startTime;\nstartTime 0;\nendTime 0.2;\ndeltaT 0.05;\n"
+                                  "writeControl timeStep;\nwriteInterval 2;\ntimeFormat fixed;\ntimePrecision 3;\n");
     TimeControl t(dir);
     const Run r = runLoop(t, [](const TimeControl&) { return 0.05; });
     BOOST_TEST(r.written == std::vector<std::string>({"0.100", "0.200"}), boost::test_tools::per_element());
 
-    const fs::path sci = makeCase("scientificNames", "startFrom startTime;\nstartTime 0;\nendTime 0.2;\ndeltaT 0.05;\n"
-                                                     "writeControl timeStep;\nwriteInterval 2;\ntimeFormat scientific;\ntimePrecision 2;\n");
+    const fs::path sci = makeCase(
+        "scientificNames", "startFrom startTime;\nstartTime 0;\nendTime 0.2;\ndeltaT 0.05;\n"
+                           "writeControl timeStep;\nwriteInterval 2;\ntimeFormat scientific;\ntimePrecision 2;\n");
     TimeControl s(sci);
     const Run rs = runLoop(s, [](const TimeControl&) { return 0.05; });
     BOOST_TEST(rs.written == std::vector<std::string>({"1.00e-01", "2.00e-01"}), boost::test_tools::per_element());
@@ -152,8 +156,9 @@ BOOST_AUTO_TEST_CASE(fixedAndScientificDirectoryNames)
 
 BOOST_AUTO_TEST_CASE(precisionGrowsWhenTwoWriteTimesWouldShareAName)
 {
-    const fs::path dir = makeCase("precision", "startFrom startTime;\nstartTime 0.1;\nendTime 0.103;\ndeltaT 0.001;\n"
-                                               "writeControl timeStep;\nwriteInterval 1;\ntimePrecision 2;\n",
+    const fs::path dir = makeCase("precision",
+                                  "startFrom startTime;\nstartTime 0.1;\nendTime 0.103;\ndeltaT 0.001;\n"
+                                  "writeControl timeStep;\nwriteInterval 1;\ntimePrecision 2;\n",
                                   {"0.1*"});
     TimeControl t(dir);
     std::ostringstream out;
@@ -180,8 +185,7 @@ BOOST_AUTO_TEST_CASE(adjustableRunTimeLandsExactlyOnEveryWriteTimeWithoutSlivers
     BOOST_TEST(r.written == std::vector<std::string>({"0.01", "0.02", "0.03", "0.04", "0.05"}),
                boost::test_tools::per_element());
     // Exactly the decimal times, not nearly: 0.03, not 3 * 0.01 = 0.030000000000000002.
-    for (std::size_t k = 0; k < r.writtenValues.size(); ++k)
-        BOOST_TEST(r.writtenValues[k] == std::stod(r.written[k]));
+    for (std::size_t k = 0; k < r.writtenValues.size(); ++k) BOOST_TEST(r.writtenValues[k] == std::stod(r.written[k]));
     for (double dt : r.steps) {
         BOOST_TEST(dt <= 0.0035 * 1.01);
         BOOST_TEST(dt >= 0.0027 / 2); // no sliver steps
@@ -253,8 +257,7 @@ BOOST_AUTO_TEST_CASE(clockTimeWritesByWallClock)
     t.advance(0.001);
     BOOST_TEST(!t.writeTime());
     const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(60);
-    while (std::chrono::steady_clock::now() < until) {
-    }
+    while (std::chrono::steady_clock::now() < until) {}
     t.advance(0.001);
     BOOST_TEST(t.writeTime());
     BOOST_TEST(t.elapsedClockTime() >= 0.06);
@@ -318,7 +321,8 @@ BOOST_AUTO_TEST_CASE(startFromLatestFirstAndStartTime)
 
 BOOST_AUTO_TEST_CASE(listsNumericDirectoriesInNumericOrder)
 {
-    const fs::path dir = makeCase("listing", standardBody, {"10", "2*", "0.5", "0*", "1e-3", "constant", "postProcessing"});
+    const fs::path dir = makeCase("listing", standardBody,
+                                  {"10", "2*", "0.5", "0*", "1e-3", "constant", "postProcessing"});
     std::ofstream(dir / "5") << "a file, not a time directory";
     const auto dirs = listTimeDirectories(dir);
     std::vector<std::string> names;
@@ -379,7 +383,8 @@ BOOST_AUTO_TEST_CASE(runTimeModificationRereadsAndKeepsOldSettingsOnABrokenEdit)
     BOOST_TEST(t.writeInterval() == 0.02);
     BOOST_TEST(!t.readIfModified()); // read once per change
     const Run r = runLoop(t, [](const TimeControl&) { return 0.003; });
-    BOOST_TEST(r.written == std::vector<std::string>({"0.02", "0.04", "0.06", "0.08"}), boost::test_tools::per_element());
+    BOOST_TEST(r.written == std::vector<std::string>({"0.02", "0.04", "0.06", "0.08"}),
+               boost::test_tools::per_element());
 
     // A broken edit: reported, the old settings kept.
     TimeControl u(dir);

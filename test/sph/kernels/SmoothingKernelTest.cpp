@@ -20,8 +20,7 @@ double integral(const SmoothingKernel& k)
     const int n = 4000;
     const double R = k.support(), dr = R / n;
     double sum = 0;
-    for (int i = 0; i <= n; ++i)
-    {
+    for (int i = 0; i <= n; ++i) {
         const double r = i * dr;
         const double shell = k.dimension == 2 ? 2 * M_PI * r : 4 * M_PI * r * r;
         const double w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
@@ -40,8 +39,7 @@ double gridIntegral(const SmoothingKernel& k)
     double sum = 0;
     for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b)
-            for (int c = 0; c < (k.dimension == 3 ? n : 1); ++c)
-            {
+            for (int c = 0; c < (k.dimension == 3 ? n : 1); ++c) {
                 const double x = -R + (a + 0.5) * d, y = -R + (b + 0.5) * d;
                 const double z = k.dimension == 3 ? -R + (c + 0.5) * d : 0;
                 sum += k.W(float(std::sqrt(x * x + y * y + z * z)));
@@ -55,8 +53,7 @@ BOOST_AUTO_TEST_CASE(eachKernelIntegratesToOne)
 {
     for (KernelType t : allKernels)
         for (int dim : {2, 3})
-            for (float h : {0.0115f, 1.0f})
-            {
+            for (float h : {0.0115f, 1.0f}) {
                 const SmoothingKernel k(t, dim, h);
                 BOOST_TEST_INFO(kernelTypeName(t) << " " << dim << "D h = " << h);
                 BOOST_TEST(std::abs(integral(k) - 1) < 1e-3);
@@ -76,11 +73,9 @@ BOOST_AUTO_TEST_CASE(liuQuarticUsesTheCorrected3DConstant)
 BOOST_AUTO_TEST_CASE(derivativeMatchesFiniteDifferences)
 {
     for (KernelType t : allKernels)
-        for (int dim : {2, 3})
-        {
+        for (int dim : {2, 3}) {
             const SmoothingKernel k(t, dim, 1.0f);
-            for (double r = 0.05; r < 1.95; r += 0.05)
-            {
+            for (double r = 0.05; r < 1.95; r += 0.05) {
                 const double e = 1e-3;
                 const double fd = (double(k.W(float(r + e))) - k.W(float(r - e))) / (2 * e);
                 BOOST_TEST_INFO(kernelTypeName(t) << " " << dim << "D r = " << r);
@@ -93,8 +88,7 @@ BOOST_AUTO_TEST_CASE(derivativeMatchesFiniteDifferences)
 BOOST_AUTO_TEST_CASE(compactSupportAndMonotone)
 {
     for (KernelType t : allKernels)
-        for (int dim : {2, 3})
-        {
+        for (int dim : {2, 3}) {
             const SmoothingKernel k(t, dim, 0.5f);
             BOOST_TEST(k.support() == 1.0f);
             BOOST_TEST(k.W(1.0f) == 0.f);
@@ -103,16 +97,12 @@ BOOST_AUTO_TEST_CASE(compactSupportAndMonotone)
             // Monotone over the support, except the Liu quartic's small negative lobe: dW/dr
             // changes sign at r = 1.8h, and W >= -0.0024 W(0).
             const float turn = t == KernelType::LiuQuartic ? 0.9f : 2.0f;
-            for (float r = 0.01f; r < 1.0f; r += 0.01f)
-            {
+            for (float r = 0.01f; r < 1.0f; r += 0.01f) {
                 BOOST_TEST_INFO(kernelTypeName(t) << " " << dim << "D r = " << r);
-                if (r < turn - 1e-4f)
-                {
+                if (r < turn - 1e-4f) {
                     BOOST_TEST(k.W(r) <= k.W(r - 0.01f));
                     BOOST_TEST(k.dWdr(r) <= 0.f);
-                }
-                else
-                    BOOST_TEST(k.dWdr(r) >= 0.f);
+                } else BOOST_TEST(k.dWdr(r) >= 0.f);
                 BOOST_TEST(k.W(r) >= -0.0024f * k.W(0));
             }
         }
@@ -122,22 +112,18 @@ BOOST_AUTO_TEST_CASE(gradientIsAntisymmetric)
 {
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> u(-1.2f, 1.2f);
-    for (KernelType t : allKernels)
-    {
+    for (KernelType t : allKernels) {
         const SmoothingKernel k(t, 3, 1.0f);
-        for (int n = 0; n < 200; ++n)
-        {
+        for (int n = 0; n < 200; ++n) {
             const float xi[3] = {u(rng), u(rng), u(rng)}, xj[3] = {u(rng), u(rng), u(rng)};
             float rij[3], rji[3];
-            for (int a = 0; a < 3; ++a)
-            {
+            for (int a = 0; a < 3; ++a) {
                 rij[a] = xi[a] - xj[a];
                 rji[a] = xj[a] - xi[a];
             }
             const float r = std::sqrt(rij[0] * rij[0] + rij[1] * rij[1] + rij[2] * rij[2]);
             const float rr = std::sqrt(rji[0] * rji[0] + rji[1] * rji[1] + rji[2] * rji[2]);
-            for (int a = 0; a < 3; ++a)
-            {
+            for (int a = 0; a < 3; ++a) {
                 const float gi = k.dWdr(r) * rij[a] / r;   // grad_i W_ij
                 const float gj = k.dWdr(rr) * rji[a] / rr; // grad_j W_ji
                 BOOST_TEST(gi == -gj);

@@ -26,21 +26,19 @@ using Lists = std::map<std::int64_t, std::set<std::int64_t>>;
 /// The reference: every j != i within 2h (minimum image along periodic axes, period = the
 /// domain length); boundary particles keep only fluid neighbours. Pairs within 1e-5 of the
 /// support radius are ambiguous in float and left out of the comparison (`ambiguous`).
-Lists bruteForce(const ParticleSet& ps, const SphSettings& s, std::set<std::pair<std::int64_t, std::int64_t>>& ambiguous)
+Lists bruteForce(const ParticleSet& ps, const SphSettings& s,
+                 std::set<std::pair<std::int64_t, std::int64_t>>& ambiguous)
 {
     const float support2 = float(2 * s.h()) * float(2 * s.h());
     Lists ref;
-    for (std::size_t i = 0; i < ps.size(); ++i)
-    {
+    for (std::size_t i = 0; i < ps.size(); ++i) {
         ref[ps.id[i]];
-        for (std::size_t j = 0; j < ps.size(); ++j)
-        {
+        for (std::size_t j = 0; j < ps.size(); ++j) {
             if (i == j) continue;
             if (!ps.isFluid(i) && !ps.isFluid(j)) continue;
             float d[3] = {ps.x[i] - ps.x[j], ps.y[i] - ps.y[j], ps.z[i] - ps.z[j]};
             for (int a = 0; a < 3; ++a)
-                if (s.periodic[a])
-                {
+                if (s.periodic[a]) {
                     const float L = float(s.domainMax[a] - s.domainMin[a]);
                     d[a] -= L * std::rint(d[a] / L);
                 }
@@ -63,17 +61,14 @@ void compareWithBruteForce(ParticleSolver& solver, const SphSettings& s, std::si
     const Lists ref = bruteForce(ps, s, ambiguous);
     BOOST_TEST(lists.size() == ref.size());
     std::size_t pairs = 0, mismatches = 0;
-    for (const auto& [id, nb] : lists)
-    {
+    for (const auto& [id, nb] : lists) {
         std::set<std::int64_t> got(nb.begin(), nb.end());
         BOOST_TEST(got.size() == nb.size()); // no duplicates
         std::set<std::int64_t> expected = ref.at(id);
-        for (auto it = got.begin(); it != got.end();)
-            it = ambiguous.count({id, *it}) ? got.erase(it) : std::next(it);
+        for (auto it = got.begin(); it != got.end();) it = ambiguous.count({id, *it}) ? got.erase(it) : std::next(it);
         pairs += expected.size();
         if (got != expected && ++mismatches <= 5)
-            BOOST_ERROR("particle " << id << ": " << got.size() << " neighbours, brute force "
-                                    << expected.size());
+            BOOST_ERROR("particle " << id << ": " << got.size() << " neighbours, brute force " << expected.size());
     }
     BOOST_TEST(mismatches == 0u);
     if (expectedPairs) BOOST_TEST(pairs == expectedPairs);
@@ -86,8 +81,7 @@ ParticleSet randomSet(int dimension, std::size_t n, double size, double boundary
     std::uniform_real_distribution<double> u(0, size), b(0, 1);
     ParticleSet ps;
     ps.dimension = dimension;
-    for (std::size_t i = 0; i < n; ++i)
-    {
+    for (std::size_t i = 0; i < n; ++i) {
         const Vec3 x{u(rng), u(rng), dimension == 3 ? u(rng) : 0};
         ps.push_back(x, {}, 0, 1000, b(rng) < boundaryFraction ? ParticleType::boundary : ParticleType::fluid,
                      std::int64_t(i) * 3 + 11);
@@ -100,24 +94,22 @@ ParticleSet randomSet(int dimension, std::size_t n, double size, double boundary
 BOOST_AUTO_TEST_CASE(randomSets2Dand3D)
 {
     for (int dim : {2, 3})
-    for (int cellsPerSupport : {1, 2, 3})
-    {
-        BOOST_TEST_INFO_SCOPE("dimension " << dim << ", cellsPerSupport " << cellsPerSupport);
-        const double dp = 0.02;
-        SphSettings s = testSettings(dim, dp);
-        s.cellsPerSupport = cellsPerSupport;
-        ParticleSet ps = randomSet(dim, dim == 2 ? 1500 : 3000, dim == 2 ? 0.5 : 0.25, 0.3, 42 + dim);
-        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
-        compareWithBruteForce(*solver, s);
-    }
+        for (int cellsPerSupport : {1, 2, 3}) {
+            BOOST_TEST_INFO_SCOPE("dimension " << dim << ", cellsPerSupport " << cellsPerSupport);
+            const double dp = 0.02;
+            SphSettings s = testSettings(dim, dp);
+            s.cellsPerSupport = cellsPerSupport;
+            ParticleSet ps = randomSet(dim, dim == 2 ? 1500 : 3000, dim == 2 ? 0.5 : 0.25, 0.3, 42 + dim);
+            auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+            compareWithBruteForce(*solver, s);
+        }
 }
 
 BOOST_AUTO_TEST_CASE(latticeSetsHaveTheLatticeCounts)
 {
     // An interior lattice particle with hByDp = 1.15 has 20 neighbours in 2D and 56 in 3D
     // (physics.md); the default list width is 1.5 x that plus the count slot.
-    for (int dim : {2, 3})
-    {
+    for (int dim : {2, 3}) {
         const double dp = 0.01;
         SphSettings s = testSettings(dim, dp);
         ParticleSet ps;
@@ -138,63 +130,59 @@ BOOST_AUTO_TEST_CASE(latticeSetsHaveTheLatticeCounts)
 BOOST_AUTO_TEST_CASE(boundaryParticlesSkipBoundaryNeighbours)
 {
     const double dp = 0.01;
-    for (int cellsPerSupport : {1, 2})
-    {
-    BOOST_TEST_INFO_SCOPE("cellsPerSupport " << cellsPerSupport);
-    SphSettings s = testSettings(2, dp);
-    s.cellsPerSupport = cellsPerSupport;
-    ParticleSet ps = tank2D(dp, 10, 8);
-    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
-    compareWithBruteForce(*solver, s);
-    auto* inspect = dynamic_cast<SolverInspection*>(solver.get());
-    ParticleSet state;
-    solver->download(state);
-    std::map<std::int64_t, bool> fluid;
-    for (std::size_t i = 0; i < state.size(); ++i) fluid[state.id[i]] = state.isFluid(i);
-    std::size_t boundaryWithFluid = 0;
-    for (const auto& [id, nb] : inspect->neighbourLists())
-    {
-        if (fluid[id]) continue;
-        for (auto j : nb) BOOST_TEST(fluid[j]);
-        boundaryWithFluid += !nb.empty();
-    }
-    BOOST_TEST(boundaryWithFluid > 0u);
+    for (int cellsPerSupport : {1, 2}) {
+        BOOST_TEST_INFO_SCOPE("cellsPerSupport " << cellsPerSupport);
+        SphSettings s = testSettings(2, dp);
+        s.cellsPerSupport = cellsPerSupport;
+        ParticleSet ps = tank2D(dp, 10, 8);
+        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+        compareWithBruteForce(*solver, s);
+        auto* inspect = dynamic_cast<SolverInspection*>(solver.get());
+        ParticleSet state;
+        solver->download(state);
+        std::map<std::int64_t, bool> fluid;
+        for (std::size_t i = 0; i < state.size(); ++i) fluid[state.id[i]] = state.isFluid(i);
+        std::size_t boundaryWithFluid = 0;
+        for (const auto& [id, nb] : inspect->neighbourLists()) {
+            if (fluid[id]) continue;
+            for (auto j : nb) BOOST_TEST(fluid[j]);
+            boundaryWithFluid += !nb.empty();
+        }
+        BOOST_TEST(boundaryWithFluid > 0u);
     }
 }
 
 BOOST_AUTO_TEST_CASE(periodicAxesWrap)
 {
     for (int dim : {2, 3})
-    for (int cellsPerSupport : {1, 2, 3})
-    {
-        BOOST_TEST_INFO_SCOPE("dimension " << dim << ", cellsPerSupport " << cellsPerSupport);
-        const double dp = 0.02;
-        SphSettings s = testSettings(dim, dp);
-        s.cellsPerSupport = cellsPerSupport;
-        const double size = dim == 2 ? 0.4 : 0.2;
-        s.periodic = {true, dim == 3, false};
-        s.domainGiven = true;
-        s.domainMin = {0, 0, 0};
-        s.domainMax = {size, size, size};
-        ParticleSet ps = randomSet(dim, dim == 2 ? 800 : 1500, size, 0.0, 7 + dim);
-        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
-        compareWithBruteForce(*solver, s);
+        for (int cellsPerSupport : {1, 2, 3}) {
+            BOOST_TEST_INFO_SCOPE("dimension " << dim << ", cellsPerSupport " << cellsPerSupport);
+            const double dp = 0.02;
+            SphSettings s = testSettings(dim, dp);
+            s.cellsPerSupport = cellsPerSupport;
+            const double size = dim == 2 ? 0.4 : 0.2;
+            s.periodic = {true, dim == 3, false};
+            s.domainGiven = true;
+            s.domainMin = {0, 0, 0};
+            s.domainMax = {size, size, size};
+            ParticleSet ps = randomSet(dim, dim == 2 ? 800 : 1500, size, 0.0, 7 + dim);
+            auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+            compareWithBruteForce(*solver, s);
 
-        // Pairs across the periodic boundary exist and are found.
-        ParticleSet a;
-        a.dimension = dim;
-        a.push_back({0.001, 0.1, dim == 3 ? 0.1 : 0.0}, {}, 0, 1000, ParticleType::fluid, 1);
-        a.push_back({size - 0.001, 0.1, dim == 3 ? 0.1 : 0.0}, {}, 0, 1000, ParticleType::fluid, 2);
-        a.push_back({0.1, 0.1, dim == 3 ? 0.1 : 0.0}, {}, 0, 1000, ParticleType::fluid, 3);
-        auto small = makeParticleSolver(backendUnderTest(), s, a);
-        const auto lists = dynamic_cast<SolverInspection*>(small.get())->neighbourLists();
-        for (const auto& [id, nb] : lists)
-        {
-            if (id == 1) BOOST_TEST((nb == std::vector<std::int64_t>{2}));
-            if (id == 2) BOOST_TEST((nb == std::vector<std::int64_t>{1}));
-            if (id == 3) BOOST_TEST(nb.empty());
+            // Pairs across the periodic boundary exist and are found.
+            ParticleSet a;
+            a.dimension = dim;
+            a.push_back({0.001, 0.1, dim == 3 ? 0.1 : 0.0}, {}, 0, 1000, ParticleType::fluid, 1);
+            a.push_back({size - 0.001, 0.1, dim == 3 ? 0.1 : 0.0}, {}, 0, 1000, ParticleType::fluid, 2);
+            a.push_back({0.1, 0.1, dim == 3 ? 0.1 : 0.0}, {}, 0, 1000, ParticleType::fluid, 3);
+            auto small = makeParticleSolver(backendUnderTest(), s, a);
+            const auto lists = dynamic_cast<SolverInspection*>(small.get())->neighbourLists();
+            for (const auto& [id, nb] : lists) {
+                if (id == 1) BOOST_TEST((nb == std::vector<std::int64_t>{2}));
+                if (id == 2) BOOST_TEST((nb == std::vector<std::int64_t>{1}));
+                if (id == 3) BOOST_TEST(nb.empty());
+            }
         }
-    }
 }
 
 BOOST_AUTO_TEST_CASE(overflowingListRegrows)
@@ -231,8 +219,7 @@ BOOST_AUTO_TEST_CASE(everySlotHasItsOwnWordAndEachLaneWalksItsSlots)
     std::vector<int> words(NeighbourView::words(particles, width), -1);
     NeighbourView nb{width, words.data()};
     for (int i = 0; i < particles; ++i)
-        for (int s = 0; s < width; ++s)
-        {
+        for (int s = 0; s < width; ++s) {
             const std::size_t w = nb.slot(i, s);
             BOOST_TEST_REQUIRE(w < words.size());
             BOOST_TEST_REQUIRE(words[w] == -1); // no two slots share a word
@@ -246,14 +233,11 @@ BOOST_AUTO_TEST_CASE(everySlotHasItsOwnWordAndEachLaneWalksItsSlots)
         int rank() const { return r; }
     };
     for (int i = 0; i < particles; ++i)
-        for (int lanes = 1; lanes <= 32; lanes *= 2)
-        {
+        for (int lanes = 1; lanes <= 32; lanes *= 2) {
             std::vector<int> seen;
-            for (int lane = 0; lane < lanes; ++lane)
-            {
+            for (int lane = 0; lane < lanes; ++lane) {
                 const LaneSlots ls = laneSlots(nb, i, Lane{lane, lanes});
-                for (int row = ls.first; row <= ls.last; ++row)
-                {
+                for (int row = ls.first; row <= ls.last; ++row) {
                     const int s = ls.at(row) - 1000 * i;
                     BOOST_TEST(s % lanes == lane);
                     seen.push_back(s);
@@ -280,8 +264,7 @@ BOOST_AUTO_TEST_CASE(particleLeavingTheDomainIsRemovedAndCounted)
     auto solver = makeParticleSolver(backendUnderTest(), s, ps);
     BOOST_TEST(solver->fluidCount() == 65u); // the one outside is dropped at the start
     std::int64_t removed = 0;
-    for (int i = 0; i < 10; ++i)
-    {
+    for (int i = 0; i < 10; ++i) {
         const StepReport r = solver->step(1e-3);
         BOOST_TEST(r.finite);
         removed += r.removedParticles;
@@ -306,8 +289,7 @@ BOOST_AUTO_TEST_CASE(stepsThatSortTheFluidAloneEqualStepsThatSortEverything)
         if (ps.isFluid(i)) ps.ux[i] = 0.8f; // slosh: particles change cells
     auto fluidOnly = makeParticleSolver(backendUnderTest(), s, ps);
     auto fullSorts = makeParticleSolver(backendUnderTest(), s, ps);
-    for (int i = 0; i < 60; ++i)
-    {
+    for (int i = 0; i < 60; ++i) {
         fluidOnly->step(1e-3);
         fullSorts->saveState();
         fullSorts->restoreState();
@@ -358,8 +340,7 @@ BOOST_AUTO_TEST_CASE(aFluidParticleInsideAWallIsRemovedAndNamed)
     // Its compression decides nothing: the steps converge as the clean tank's do.
     BOOST_TEST(first.converged);
     BOOST_TEST(first.maxDensityError < s.maxDensityError);
-    for (int k = 0; k < 20; ++k)
-    {
+    for (int k = 0; k < 20; ++k) {
         const StepReport r = solver->step(1e-4);
         const StepReport c = reference->step(1e-4);
         BOOST_TEST(r.removedParticles == 0);

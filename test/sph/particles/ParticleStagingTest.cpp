@@ -27,8 +27,7 @@ BOOST_AUTO_TEST_CASE(aRequestCopiesExactlyTheParticlesInItsRegions)
     solver->download(request, near);
     auto inside = [&](const ParticleSet& ps, std::size_t i) {
         for (const auto& [lo, hi] : boxes)
-            if (ps.x[i] >= float(lo.x) && ps.x[i] <= float(hi.x) && ps.y[i] >= float(lo.y) &&
-                ps.y[i] <= float(hi.y))
+            if (ps.x[i] >= float(lo.x) && ps.x[i] <= float(hi.x) && ps.y[i] >= float(lo.y) && ps.y[i] <= float(hi.y))
                 return true;
         return false;
     };

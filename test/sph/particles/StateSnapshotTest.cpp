@@ -37,16 +37,15 @@ BOOST_AUTO_TEST_CASE(restoreStateUndoesOneStepAlsoOneThatRemovedParticles)
     s.domainGiven = true;
     s.domainMin = {-0.1, -0.1, 0};
     s.domainMax = {0.2, 0.2, 0};
-    for (const bool removal : {false, true})
-    {
+    for (const bool removal : {false, true}) {
         ParticleSet ps = tank2D(dp, 8, 8);
-        if (removal) ps.push_back({0.19, 0.15, 0}, {6, 0, 0}, 0, 1000, ParticleType::fluid, 5000); // out in the 2nd step
+        if (removal)
+            ps.push_back({0.19, 0.15, 0}, {6, 0, 0}, 0, 1000, ParticleType::fluid, 5000); // out in the 2nd step
         auto solver = makeParticleSolver(backendUnderTest(), s, ps);
         solver->step(1e-3);
         ParticleSet before;
         solver->download(before);
-        for (int attempt = 0; attempt < 2; ++attempt)
-        {
+        for (int attempt = 0; attempt < 2; ++attempt) {
             solver->saveState();
             const StepReport r = solver->step(1e-3);
             BOOST_TEST(r.removedParticles == (removal ? 1 : 0));

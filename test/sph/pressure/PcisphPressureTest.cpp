@@ -45,20 +45,16 @@ BOOST_AUTO_TEST_CASE(boundaryParticlesWithoutFluidNeighboursCarryNoPressure)
     solver->download(out);
     const double support = 2 * s.h();
     int far = 0, nearLoaded = 0;
-    for (std::size_t i = 0; i < out.size(); ++i)
-    {
+    for (std::size_t i = 0; i < out.size(); ++i) {
         if (out.isFluid(i)) continue;
         double closest = 1e30;
         for (std::size_t j = 0; j < out.size(); ++j)
             if (out.isFluid(j)) closest = std::min(closest, norm(out.position(i) - out.position(j)));
-        if (closest >= support)
-        {
+        if (closest >= support) {
             BOOST_TEST(out.p[i] == 0.f);
             BOOST_TEST(out.rho[i] > 0.f);
             ++far;
-        }
-        else if (closest < dp * 1.01 && out.p[i] > 0.f)
-            ++nearLoaded;
+        } else if (closest < dp * 1.01 && out.p[i] > 0.f) ++nearLoaded;
     }
     BOOST_TEST(far > 100);
     BOOST_TEST(nearLoaded > 10);
@@ -70,18 +66,21 @@ BOOST_AUTO_TEST_CASE(deltaMatchesAHandComputation)
     // neighbours of an interior lattice particle at hByDp = 1.15 listed by hand:
     // 2D: 4 at dp, 4 at sqrt2 dp, 4 at 2 dp, 8 at sqrt5 dp; 3D: 6, 12 at sqrt2, 8 at sqrt3,
     // 6 at 2, 24 at sqrt5.
-    for (int dim : {2, 3})
-    {
+    for (int dim : {2, 3}) {
         const double dp = 0.01, dt = 5e-4, rho0 = 1000;
         SphSettings s = testSettings(dim, dp, 1e-6, {0, 0, 0});
         const double h = s.h();
-        struct Shell { int count; double r; };
-        const std::vector<Shell> shells = dim == 2
-            ? std::vector<Shell>{{4, 1}, {4, std::sqrt(2.0)}, {4, 2}, {8, std::sqrt(5.0)}}
-            : std::vector<Shell>{{6, 1}, {12, std::sqrt(2.0)}, {8, std::sqrt(3.0)}, {6, 2}, {24, std::sqrt(5.0)}};
-        double sumW = liuW(0, h, dim), sumGrad2 = 0;
-        for (const Shell& sh : shells)
+        struct Shell
         {
+            int count;
+            double r;
+        };
+        const std::vector<Shell> shells =
+            dim == 2
+                ? std::vector<Shell>{{4, 1}, {4, std::sqrt(2.0)}, {4, 2}, {8, std::sqrt(5.0)}}
+                : std::vector<Shell>{{6, 1}, {12, std::sqrt(2.0)}, {8, std::sqrt(3.0)}, {6, 2}, {24, std::sqrt(5.0)}};
+        double sumW = liuW(0, h, dim), sumGrad2 = 0;
+        for (const Shell& sh : shells) {
             sumW += sh.count * liuW(sh.r * dp, h, dim);
             sumGrad2 += sh.count * std::pow(liuDW(sh.r * dp, h, dim), 2);
         }
@@ -110,8 +109,7 @@ BOOST_AUTO_TEST_CASE(pcisphStableDeltaTIgnoresThePressureItSolvesFor)
     ParticleSet ps;
     ps.dimension = 2;
     addLattice(ps, 2, 0.95 * dp, 12, 12, 1, {0, 0, 0}, ParticleType::fluid);
-    for (const SolverMethod solverName : {SolverMethod::PCISPH, SolverMethod::WCSPH})
-    {
+    for (const SolverMethod solverName : {SolverMethod::PCISPH, SolverMethod::WCSPH}) {
         SphSettings s = testSettings(2, dp, 0, {0, 0, 0});
         s.solver = solverName;
         s.soundSpeed = 20;
@@ -121,12 +119,11 @@ BOOST_AUTO_TEST_CASE(pcisphStableDeltaTIgnoresThePressureItSolvesFor)
         const double force = 0.25 * std::sqrt(h / r.maxAcceleration);
         const double cfl = 0.4 * h / r.maxSpeed;
         BOOST_TEST_MESSAGE(nameOf(solverName) << ": a " << r.maxAcceleration << " m/s2, |U| " << r.maxSpeed
-                                      << " m/s, force criterion " << force << " s, CFL " << cfl << " s");
+                                              << " m/s, force criterion " << force << " s, CFL " << cfl << " s");
         BOOST_TEST(r.maxAcceleration > 100.0);
         if (solverName == SolverMethod::PCISPH)
             BOOST_TEST(solver->stableDeltaT(0.4) == cfl, boost::test_tools::tolerance(1e-6));
-        else
-            BOOST_TEST(solver->stableDeltaT(0.4) <= force * (1 + 1e-6));
+        else BOOST_TEST(solver->stableDeltaT(0.4) <= force * (1 + 1e-6));
     }
 }
 
@@ -147,12 +144,10 @@ BOOST_AUTO_TEST_CASE(aStepThatDoesNotConvergeLeavesTheCompressionItReports)
     StepReport last = solver->step(2e-3);
     int failed = 0;
     double above = 0, below = 0; // the start compression against the report
-    for (int i = 0; i < 80; ++i)
-    {
+    for (int i = 0; i < 80; ++i) {
         const StepReport r = solver->step(2e-3);
         BOOST_REQUIRE(r.finite);
-        if (!last.converged)
-        {
+        if (!last.converged) {
             ++failed;
             above = std::max(above, r.startDensityError - last.maxDensityError);
             below = std::max(below, last.maxDensityError - r.startDensityError);
@@ -176,15 +171,13 @@ BOOST_AUTO_TEST_CASE(aCloselyPairedParticleSeparatesWithThomasCouchman)
 {
     const double dp = 0.01;
     double separation[2] = {0, 0};
-    for (int variant = 0; variant < 2; ++variant)
-    {
+    for (int variant = 0; variant < 2; ++variant) {
         SphSettings s = testSettings(2, dp);
         s.pressureGradient = variant == 0 ? PressureGradient::kernel : PressureGradient::ThomasCouchman;
         ParticleSet ps = tank2D(dp, 20, 20);
         // particle (10, 10) of the fluid lattice next to (11, 10)
         std::size_t a = 0, b = 0;
-        for (std::size_t i = 0; i < ps.size(); ++i)
-        {
+        for (std::size_t i = 0; i < ps.size(); ++i) {
             if (!ps.isFluid(i)) continue;
             if (std::abs(ps.x[i] - 10 * dp) < 1e-6 && std::abs(ps.y[i] - 10 * dp) < 1e-6) a = i;
             if (std::abs(ps.x[i] - 11 * dp) < 1e-6 && std::abs(ps.y[i] - 10 * dp) < 1e-6) b = i;
@@ -202,13 +195,13 @@ BOOST_AUTO_TEST_CASE(aCloselyPairedParticleSeparatesWithThomasCouchman)
         ParticleSet out;
         solver->download(out);
         Vec3 xa, xb;
-        for (std::size_t i = 0; i < out.size(); ++i)
-        {
+        for (std::size_t i = 0; i < out.size(); ++i) {
             if (out.id[i] == ps.id[a]) xa = out.position(i);
             if (out.id[i] == ps.id[b]) xb = out.position(i);
         }
         separation[variant] = norm(xa - xb) / dp;
-        BOOST_TEST_MESSAGE(nameOf(s.pressureGradient) << ": the pair is " << separation[variant] << " dp apart after 30 steps");
+        BOOST_TEST_MESSAGE(nameOf(s.pressureGradient)
+                           << ": the pair is " << separation[variant] << " dp apart after 30 steps");
     }
     BOOST_TEST(separation[1] > 0.5);
     BOOST_TEST(separation[1] > 2 * separation[0]);
