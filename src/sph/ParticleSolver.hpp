@@ -62,6 +62,7 @@ struct SphSettings
     /// where the box is the period).
     bool domainGiven = false;
     Vec3 domainMin, domainMax;
+    int domainLine = 0; ///< the line of `domain` in system/sphSolution, for messages
     double domainMargin = 4;
     /// Cells of the neighbour search along each support radius 2h: 1 is the paper's grid
     /// (cells of 2h, 3^D cells searched), 2 halves the cells (5^D cells of h, fewer

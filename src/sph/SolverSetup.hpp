@@ -218,6 +218,30 @@ inline SphConstants makeConstants(const SphSettings& s, double m, double c0, con
 }
 
 /// Checks settings against the particle set; throws InputError.
+/// A given domain must hold every boundary particle: the solver removes what lies outside
+/// it, and a wall that loses its outer layers lets fluid through. Along periodic axes the
+/// positions wrap, so only the other axes count.
+inline void checkWallsInsideDomain(const SphSettings& s, const ParticleSet& ps)
+{
+    if (!s.domainGiven) return;
+    std::size_t outside = 0, first = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.type[i] != boundaryType) continue;
+        const Vec3 x = ps.position(i);
+        bool in = true;
+        for (int a = 0; a < s.dimension; ++a)
+            in = in && (s.periodic[a] || (x[a] >= s.domainMin[a] && x[a] <= s.domainMax[a]));
+        if (!in && outside++ == 0) first = i;
+    }
+    if (outside == 0) return;
+    std::ostringstream what;
+    what << outside << " boundary particle" << (outside == 1 ? " lies" : "s lie") << " outside the domain "
+         << s.domainMin << " " << s.domainMax << " (the first at " << ps.position(first) << ")";
+    throw InputError("system/sphSolution", s.domainLine, what.str(),
+                     "the domain must hold the walls, which would lose their outer layers: widen it (the "
+                     "domain of system/blockParticlesDict holds every particle)");
+}
+
 inline void checkSettings(const SphSettings& s, const ParticleSet& ps)
 {
     if (s.dimension != 2 && s.dimension != 3)
@@ -234,6 +258,7 @@ inline void checkSettings(const SphSettings& s, const ParticleSet& ps)
         fluid += ps.type[i] == fluidType;
     }
     if (fluid == 0) throw InputError("the particle set has no fluid particles");
+    checkWallsInsideDomain(s, ps);
     // 32-bit particle indices, with room for the sums of counts that index arithmetic makes
     // (67,108,863 particles; about 560 bytes each on the device).
     const std::size_t maxParticles = std::size_t(std::numeric_limits<int>::max() / 32);

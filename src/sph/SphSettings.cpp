@@ -105,6 +105,7 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
             for (int a = 0; a < dimension; ++a)
                 if (!(s.domainMax[a] > s.domainMin[a])) dom.error("max", "domain max must exceed min along every axis");
             s.domainGiven = true;
+            s.domainLine = d.lineOf("domain");
         } else {
             for (int a = 0; a < dimension; ++a)
                 if (s.periodic[a]) {

@@ -243,6 +243,32 @@ BOOST_AUTO_TEST_CASE(badSettingsAreRejected)
     BOOST_CHECK_THROW(makeParticleSolver(backendUnderTest(), s, ps), InputError);
 }
 
+BOOST_AUTO_TEST_CASE(aDomainThatCutsAWallIsRejected)
+{
+    // tank2D's walls have 3 layers, the outermost at x, y = -2 dp: a domain from -1.5 dp
+    // would strip it off the floor and both side walls.
+    const double dp = 0.01;
+    const ParticleSet ps = tank2D(dp, 6, 4);
+    SphSettings s = testSettings(2, dp);
+    s.domainGiven = true;
+    s.domainLine = 21;
+    s.domainMin = {-1.5 * dp, -1.5 * dp, 0};
+    s.domainMax = {1, 1, 0};
+    std::string what;
+    try {
+        makeParticleSolver(backendUnderTest(), s, ps);
+    } catch (const InputError& e) {
+        what = e.what();
+    }
+    BOOST_TEST_MESSAGE(what);
+    BOOST_TEST(what.find("system/sphSolution") != std::string::npos);
+    BOOST_TEST(what.find("line 21") != std::string::npos);
+    BOOST_TEST(what.find("boundary particles lie outside the domain") != std::string::npos);
+    // One that holds the outer layers is fine.
+    s.domainMin = {-2 * dp, -2 * dp, 0};
+    BOOST_CHECK_NO_THROW(makeParticleSolver(backendUnderTest(), s, ps));
+}
+
 BOOST_AUTO_TEST_CASE(threeDimensionalTankWithZUp)
 {
     // Gravity along -z (physics.md: in 3D z is up): the water stays in the tank, compresses
