@@ -12,8 +12,8 @@ struct SmoothingKernel; // the solver's kernel (sph/kernels/SmoothingKernel.hpp)
 
 /// The particle mass (kg) for which an interior particle of a full square (2D) or cubic
 /// (3D) lattice of spacing dp has density rho0: m = rho0 / sum_k W(|x_k|) over the lattice
-/// nodes x_k within the support 2h, self included (physics.md, "Lattice, neighbours and
-/// mass"). The sum is taken in double over the kernel's float W.
+/// nodes x_k within the support 2h, self included (doc/physics.md, section 2). The sum is
+/// taken in double over the kernel's float W.
 double latticeParticleMass(const SmoothingKernel& kernel, double dp, double rho0);
 
 struct SampleContext

@@ -17,7 +17,7 @@
 namespace pcisph {
 
 /// Sums over the neighbourhood of a particle inside a full square/cubic lattice of spacing
-/// dp (double precision): the prototype of physics.md.
+/// dp (double precision): the prototype of doc/physics.md, section 2.
 struct LatticePrototype
 {
     double sumW = 0;      ///< sum_j W_ij, self included, 1/m^D
@@ -66,7 +66,7 @@ inline double calibratedMass(const SphSettings& s, const LatticePrototype& proto
 }
 
 /// PCISPH delta = -1 / (beta (-sum gradW . sum gradW - sum gradW.gradW)),
-/// beta = 2 dt^2 m^2 / rho0^2 (physics.md), Pa per kg/m3.
+/// beta = 2 dt^2 m^2 / rho0^2 (doc/physics.md, eq. 22), Pa per kg/m3.
 inline double pcisphDeltaOf(const LatticePrototype& proto, double m, double rho0, double dt)
 {
     const double beta = dt * dt * m * m * 2 / (rho0 * rho0);

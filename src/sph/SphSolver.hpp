@@ -1,4 +1,4 @@
-// SphSolver<Backend>: PCISPH (Solenthaler & Pajarola 2009, as in physics.md) and WCSPH on
+// SphSolver<Backend>: PCISPH (Solenthaler & Pajarola 2009, as in doc/physics.md, section 7) and WCSPH on
 // any backend of the contract in backends/BackendContract.hpp. Written once; each backend
 // instantiates it in its own translation unit (src/backends/omp/instantiate.cpp,
 // src/backends/cuda/instantiate.cu). The solver owns the particle arrays and the parts that
@@ -15,7 +15,7 @@
 //   Boundary particles get pressure but do not decide convergence; a wall that is pushed
 //   into shows as compression of the fluid beside it, which does.
 // - The pressure force uses the densities at the start of the step (eq. 1 at the current
-//   positions), p from the predicted densities; p starts at 0 every step (physics.md).
+//   positions), p from the predicted densities; p starts at 0 every step (doc/physics.md, eqs. 11 and 20).
 // - Particles outside the domain are compacted away right after the step that took them
 //   there (they sort behind every cell), so the grid never sees them.
 // - NaN particles are not removed: they stay in cell 0 (no neighbour finds them) and are

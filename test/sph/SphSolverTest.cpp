@@ -24,7 +24,7 @@ bool interior(const ParticleSet& ps, std::size_t i, Vec3 lo, Vec3 hi, double mar
     return true;
 }
 
-/// The Liu quartic, typed in again from physics.md in double precision.
+/// The Liu quartic, typed in again from doc/physics.md (eqs. 1-3) in double precision.
 double liuW(double r, double h, int dim)
 {
     const double R = r / h;
@@ -271,7 +271,7 @@ BOOST_AUTO_TEST_CASE(aDomainThatCutsAWallIsRejected)
 
 BOOST_AUTO_TEST_CASE(threeDimensionalTankWithZUp)
 {
-    // Gravity along -z (physics.md: in 3D z is up): the water stays in the tank, compresses
+    // Gravity along -z (doc/physics.md, Notation: in 3D z is up): the water stays in the tank, compresses
     // by no more than the tolerance, and the bottom carries about rho0 g H.
     const double dp = 0.02;
     SphSettings s = testSettings(3, dp, 1e-6, {0, 0, -9.81});

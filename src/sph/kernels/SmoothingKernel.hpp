@@ -1,4 +1,4 @@
-// SmoothingKernel: the SPH kernels W(r) of physics.md (Liu quartic with the corrected 3D
+// SmoothingKernel: the SPH kernels W(r) of doc/physics.md, eqs. 1-6 (Liu quartic with the corrected 3D
 // constant, cubic spline, Wendland C2), all with support 2h, usable on the host and device.
 #pragma once
 
@@ -56,7 +56,7 @@ struct SmoothingKernel
         invH = 1.f / h;
         switch (t) {
         case KernelType::LiuQuartic:
-            // physics.md: a_2 = 15/(7 pi h^2), a_3 = 315/(208 pi h^3) (the paper's 305 is a typo)
+            // doc/physics.md, eq. 2: a_2 = 15/(7 pi h^2), a_3 = 315/(208 pi h^3) (the paper's 305 is a typo)
             sigma = (dim == 2 ? 15.f / (7.f * pi) : 315.f / (208.f * pi)) / hD;
             break;
         case KernelType::cubicSpline:

@@ -1,4 +1,4 @@
-// The per-particle physics of PCISPH and WCSPH (physics.md: paper eqs. 1-2, Solenthaler &
+// The per-particle physics of PCISPH and WCSPH (doc/physics.md, eqs. 9-23; paper eqs. 1-2, Solenthaler &
 // Pajarola 2009, Morris 1997, Monaghan 1992, Tait), written once for the host and device.
 // Each functor handles one particle i and loops over its neighbour list. The functors
 // called with (i, lanes) share that loop among the backend's lanes of particle i (one

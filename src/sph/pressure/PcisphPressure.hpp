@@ -1,5 +1,5 @@
 // PcisphPressure<Backend>: PCISPH's prediction-correction loop (Solenthaler & Pajarola
-// 2009; physics.md). Iteration k predicts x*, rho* with the pressure force of p_{k-1},
+// 2009; doc/physics.md, eqs. 19-22). Iteration k predicts x*, rho* with the pressure force of p_{k-1},
 // measures the density error e_k and updates p_k from it, p_k += delta (rho* - rho0).
 //
 // A step that converges goes on with p_k, as the method has it. A step that does not goes

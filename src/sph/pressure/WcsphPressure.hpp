@@ -1,5 +1,5 @@
 // WcsphPressure<Backend>: weakly compressible SPH, p from Tait's equation of state
-// p = B ((rho / rho0)^gamma - 1), B = rho0 c0^2 / gamma, clamped at zero (physics.md).
+// p = B ((rho / rho0)^gamma - 1), B = rho0 c0^2 / gamma, clamped at zero (doc/physics.md, eqs. 17-18).
 #pragma once
 
 #include <thrust/for_each.h>

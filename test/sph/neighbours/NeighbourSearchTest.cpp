@@ -108,7 +108,7 @@ BOOST_AUTO_TEST_CASE(randomSets2Dand3D)
 BOOST_AUTO_TEST_CASE(latticeSetsHaveTheLatticeCounts)
 {
     // An interior lattice particle with hByDp = 1.15 has 20 neighbours in 2D and 56 in 3D
-    // (physics.md); the default list width is 1.5 x that plus the count slot.
+    // (doc/physics.md, sections 2-3); the default list width is 1.5 x that plus the count slot.
     for (int dim : {2, 3}) {
         const double dp = 0.01;
         SphSettings s = testSettings(dim, dp);

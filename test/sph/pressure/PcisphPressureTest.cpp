@@ -13,7 +13,7 @@ BOOST_TEST_GLOBAL_FIXTURE(RequireBackend);
 
 namespace {
 
-/// The Liu quartic, typed in again from physics.md in double precision.
+/// The Liu quartic, typed in again from doc/physics.md (eqs. 1-3) in double precision.
 double liuW(double r, double h, int dim)
 {
     const double R = r / h;
