@@ -116,7 +116,7 @@ AxisCoords boxAxisCoords(const BlockSpec& s, const Lattice& lat, const Region& r
             out.wall.push_back(true);
         }
     // Tangential lattice nodes: a node exactly dp/2 from a wall plane is left out too, so
-    // that spacings stay within (dp/2, 3/2 dp].
+    // that spacings stay above dp/2 (and within 3/2 dp, narrowed to dp below).
     auto clearOfWalls = [&](double x) {
         for (double c : out.c)
             if (std::abs(c - x) <= 0.5 * dp + tol) return false;
@@ -134,7 +134,17 @@ AxisCoords boxAxisCoords(const BlockSpec& s, const Lattice& lat, const Region& r
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](auto p, auto q) { return out.c[p] < out.c[q]; });
     AxisCoords sorted;
-    for (auto i : order) sorted.c.push_back(out.c[i]), sorted.wall.push_back(out.wall[i]);
+    for (auto i : order) {
+        // A wall off the lattice leaves up to 3/2 dp between its plane and the last lattice
+        // node. Across the layers of the face beside it that is a slot through the whole
+        // wall, down which the fluid at the corner is pressed out of the tank: a node in the
+        // middle keeps every spacing within dp.
+        if (!sorted.c.empty() && out.c[i] - sorted.c.back() > dp + tol) {
+            sorted.c.push_back(0.5 * (sorted.c.back() + out.c[i]));
+            sorted.wall.push_back(false);
+        }
+        sorted.c.push_back(out.c[i]), sorted.wall.push_back(out.wall[i]);
+    }
     return sorted;
 }
 

@@ -4,6 +4,7 @@
 #define BOOST_TEST_MODULE geometry_BlockParticles
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -176,6 +177,34 @@ BOOST_AUTO_TEST_CASE(offLatticeWallKeepsFluidOffItsPlanes)
     BOOST_TEST(f.size() == 9u * 5u);
     BOOST_TEST(minSelfDistance(b) > 0.05 + 1e-6);
     BOOST_TEST(minDistance(f, b) >= 0.1 - 1e-6);
+}
+
+BOOST_AUTO_TEST_CASE(offLatticeWallLeavesNoSlotThroughTheFloor)
+{
+    // The same tank: the floor's lattice stops at x = 0.9 and the right wall's plane is at
+    // 1.05. Every layer of the floor must still be closed up to the wall, with no spacing
+    // over dp: a 1.5 dp slot through all of them lets the water at the corner out of the tank.
+    const double dp = 0.1;
+    BlockSpec s = spec(2, dp);
+    s.regions.push_back(fluidBox("water", {0, 0, 0}, {1.05, 0.5, 0}, 2));
+    Region tank = boundary("tank", std::make_shared<BoxShape>(Vec3{0, 0, 0}, Vec3{1.05, 1, 0}, 2), SolidSide::outside);
+    tank.faces = {true, true, true, false, false, false};
+    s.regions.push_back(tank);
+    const BlockResult r = generateParticles(s);
+    const auto b = positions(r.particles, ParticleType::boundary);
+    for (int layer = 0; layer < 4; ++layer) {
+        std::vector<double> xs;
+        for (const Vec3& p : b)
+            if (std::abs(p.y + layer * dp) < 1e-6) xs.push_back(p.x);
+        std::sort(xs.begin(), xs.end());
+        BOOST_REQUIRE(xs.size() > 10u);
+        BOOST_TEST(xs.front() <= -3 * dp + 1e-6);      // under the left wall's layers
+        BOOST_TEST(xs.back() >= 1.05 + 3 * dp - 1e-6); // and under the right wall's
+        for (std::size_t k = 1; k < xs.size(); ++k)
+            BOOST_TEST(xs[k] - xs[k - 1] <= dp + 1e-6, "layer " << layer << ": " << xs[k - 1] << " to " << xs[k]);
+    }
+    BOOST_TEST(minSelfDistance(b) > 0.5 * dp + 1e-6);
+    BOOST_TEST(positions(r.particles, ParticleType::fluid).size() == 9u * 5u); // the fluid as before
 }
 
 BOOST_AUTO_TEST_CASE(offLatticeObstacleFirstLayerOnTheSurface)
