@@ -1,5 +1,9 @@
 // PointGrid: a uniform cell grid over a point cloud for fixed-radius queries in O(N)
 // (hash of integer cell coordinates, so far-away or scattered points cost no memory).
+// Points may be added between queries, as blockParticles and checkParticles do. The
+// function objects bin a fixed set once per sample instead: sampling/ParticleGrid, a dense
+// counting sort over the set's bounding box, is faster for that and grows its cells for a
+// far outlier, which would make the queries here quadratic.
 #pragma once
 
 #include <cmath>

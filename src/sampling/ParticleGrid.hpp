@@ -1,5 +1,7 @@
 // ParticleGrid: a host cell grid over the particles of one type, for finding the particles
-// near sample points in O(N) build time and O(neighbours) per query.
+// near sample points in O(N) build time and O(neighbours) per query. A dense counting sort
+// over the bounding box, built once per sample; geometry/PointGrid (hashed cells, points
+// added between queries) serves the generators, whose point sets grow as they query.
 #pragma once
 
 #include <array>
