@@ -32,18 +32,8 @@ BOOST_AUTO_TEST_CASE(startUpOfPlanePoiseuilleFlow)
     const double L = (rows + 1) * dp;    // walls (first boundary layer) at y = 0 and y = L
     const double nu = 1e-4, uMax = 0.01; // steady centreline speed F L^2 / (8 nu)
     const double F = 8 * nu * uMax / (L * L);
-    SphSettings s = testSettings(2, dp, nu, {0, 0, 0});
-    s.bodyForce = {F, 0, 0};
-    s.periodic = {true, false, false};
-    s.domainGiven = true;
-    s.domainMin = {0, -10 * dp, 0};
-    s.domainMax = {columns * dp, L + 10 * dp, 0};
-    ParticleSet ps;
-    ps.dimension = 2;
-    addLattice(ps, 2, dp, columns, rows, 1, {0.5 * dp, dp, 0}, ParticleType::fluid);
-    addLattice(ps, 2, dp, columns, layers, 1, {0.5 * dp, -(layers - 1) * dp, 0}, ParticleType::boundary);
-    addLattice(ps, 2, dp, columns, layers, 1, {0.5 * dp, L, 0}, ParticleType::boundary);
-    auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+    const Channel2D channel(dp, columns, rows, layers, nu, F);
+    auto solver = makeParticleSolver(backendUnderTest(), channel.settings, channel.particles);
 
     const double tScale = L * L / nu; // 9 s
     double t = 0;

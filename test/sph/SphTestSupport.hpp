@@ -90,6 +90,32 @@ inline ParticleSet tank3D(double dp, int n, int nz, int layers, int wallTop)
     return ps;
 }
 
+/// A 2D channel, periodic in x over `columns` dp: fluid of `rows` rows from y = dp, walls of
+/// `layers` layers whose first lies at y = 0 and y = (rows + 1) dp; no gravity, a body force
+/// F (m/s2) along x, laminar viscosity nu.
+struct Channel2D
+{
+    SphSettings settings;
+    ParticleSet particles;
+    Channel2D(double dp, int columns, int rows, int layers, double nu, double F)
+    {
+        const double L = (rows + 1) * dp;
+        settings.dimension = 2;
+        settings.dp = dp;
+        settings.nu = nu;
+        settings.g = {0, 0, 0};
+        settings.bodyForce = {F, 0, 0};
+        settings.periodic = {true, false, false};
+        settings.domainGiven = true;
+        settings.domainMin = {0, -10 * dp, 0};
+        settings.domainMax = {columns * dp, L + 10 * dp, 0};
+        particles.dimension = 2;
+        addLattice(particles, 2, dp, columns, rows, 1, {0.5 * dp, dp, 0}, ParticleType::fluid);
+        addLattice(particles, 2, dp, columns, layers, 1, {0.5 * dp, -(layers - 1) * dp, 0}, ParticleType::boundary);
+        addLattice(particles, 2, dp, columns, layers, 1, {0.5 * dp, L, 0}, ParticleType::boundary);
+    }
+};
+
 /// Settings for tests: dimension, dp, laminar viscosity nu, gravity g.
 inline SphSettings testSettings(int dimension, double dp, double nu = 1e-6, Vec3 g = {0, -9.81, 0})
 {

@@ -25,19 +25,9 @@ struct Channel
     /// Mean ux of the fluid rows nearest the wall and at the centre after time t (s).
     static std::pair<double, double> wallAndCentreSpeed(WallSlip slip, double t)
     {
-        SphSettings s = testSettings(2, dp, nu, {0, 0, 0});
-        s.bodyForce = {F, 0, 0};
-        s.periodic = {true, false, false};
-        s.domainGiven = true;
-        s.domainMin = {0, -10 * dp, 0};
-        s.domainMax = {columns * dp, L + 10 * dp, 0};
-        s.wallSlip = slip;
-        ParticleSet ps;
-        ps.dimension = 2;
-        addLattice(ps, 2, dp, columns, rows, 1, {0.5 * dp, dp, 0}, ParticleType::fluid);
-        addLattice(ps, 2, dp, columns, layers, 1, {0.5 * dp, -(layers - 1) * dp, 0}, ParticleType::boundary);
-        addLattice(ps, 2, dp, columns, layers, 1, {0.5 * dp, L, 0}, ParticleType::boundary);
-        auto solver = makeParticleSolver(backendUnderTest(), s, ps);
+        Channel2D channel(dp, columns, rows, layers, nu, F);
+        channel.settings.wallSlip = slip;
+        auto solver = makeParticleSolver(backendUnderTest(), channel.settings, channel.particles);
         for (double time = 0; time < t - 1e-12;) {
             const double dt = std::min(solver->stableDeltaT(0.4), t - time);
             BOOST_REQUIRE(solver->step(dt).finite);
