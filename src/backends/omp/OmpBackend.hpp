@@ -153,7 +153,9 @@ struct OmpBackend
             if (v != v) nan = true;
             else if (v > m) m = v;
         }
-        return nan ? std::numeric_limits<float>::quiet_NaN() : m;
+        // Each thread's m starts at the lowest float (OpenMP's identity for max), so a thread
+        // that saw only values below zero brings one of them: those count as +0.
+        return nan ? std::numeric_limits<float>::quiet_NaN() : (m > 0.f ? m : 0.f);
     }
 
     class Timer
