@@ -12,7 +12,8 @@ CXXFLAGS := -std=c++17 -Wall -Wextra $(FUZZ_CXXFLAGS) $(SANITIZE) \
   -I$(SRC)/src -I$(SRC)/test/fuzz $(addprefix -isystem ,$(filter-out /usr/include /usr/include/,$(VTK_INCLUDES))) \
   -DPCISPH_SOURCE_DIR='"$(SRC)"' -DPCISPH_VERSION='"fuzz"' -MMD -MP
 
-CORE := $(wildcard $(SRC)/src/core/dictionary/*.cpp) $(wildcard $(SRC)/src/core/error/*.cpp)
+CORE := $(wildcard $(SRC)/src/core/dictionary/*.cpp) $(wildcard $(SRC)/src/core/error/*.cpp) \
+  $(SRC)/src/core/AtomicFile.cpp
 IO := $(wildcard $(SRC)/src/io/*.cpp)
 obj = $(patsubst $(SRC)/%.cpp,$(OUT)/obj/%.o,$(1))
 CORE_OBJ := $(call obj,$(CORE))
