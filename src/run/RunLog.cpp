@@ -15,6 +15,7 @@ void logSetup(std::ostream& os, const ParticleSolver& solver, const SphSettings&
     os << "Backend  : " << solver.backendDescription() << (backendNote.empty() ? "" : " (" + backendNote + ")") << '\n'
        << "Solver   : " << nameOf(settings.solver) << ", kernel " << nameOf(settings.kernel) << ", h = " << settings.h()
        << " m, particle mass " << solver.particleMass() << " kg\n"
+       << "Walls    : slip " << nameOf(settings.wallSlip) << ", pressure " << nameOf(settings.wallPressure) << '\n'
        << "Particles: " << solver.fluidCount() << " fluid, " << solver.boundaryCount() << " boundary, from "
        << runTime.startTimeName() << "/particles.vtu\n";
     const std::size_t outside = particlesRead - solver.fluidCount() - solver.boundaryCount();

@@ -55,6 +55,8 @@ struct SphSettings
     PressureGradient pressureGradient = PressureGradient::kernel;
     /// The viscous term between fluid and boundary particles (sphSchemes boundary.slip).
     WallSlip wallSlip = WallSlip::noSlip;
+    /// Where a boundary particle's pressure comes from (sphSchemes boundary.pressure).
+    WallPressure wallPressure = WallPressure::density;
 
     std::array<bool, 3> periodic{false, false, false};
     /// Domain: particles outside are removed. Defaults to the bounding box of the initial

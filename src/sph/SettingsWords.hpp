@@ -43,6 +43,13 @@ enum class WallSlip {
     freeSlip ///< no viscous force between fluid and wall particles: the wall holds only by pressure
 };
 
+/// system/sphSchemes `boundary { pressure ...; }`: where a boundary particle's pressure
+/// comes from.
+enum class WallPressure {
+    density,     ///< its own density error, through the same update as the fluid (the paper, §5.4)
+    extrapolated ///< the fluid's around it, plus the hydrostatic difference (Adami et al. 2012)
+};
+
 inline const char* nameOf(SolverMethod m) { return m == SolverMethod::PCISPH ? "PCISPH" : "WCSPH"; }
 
 inline const char* nameOf(ViscosityModel m)
@@ -56,6 +63,8 @@ inline const char* nameOf(ViscosityModel m)
 }
 
 inline const char* nameOf(WallSlip w) { return w == WallSlip::noSlip ? "noSlip" : "freeSlip"; }
+
+inline const char* nameOf(WallPressure w) { return w == WallPressure::density ? "density" : "extrapolated"; }
 
 inline const char* nameOf(MassCalibration m) { return m == MassCalibration::lattice ? "lattice" : "volume"; }
 

@@ -54,8 +54,10 @@ SphSettings readSphSettings(const fs::path& caseDir, int dimension, double dp)
             d, "viscosity", {ViscosityModel::laminar, ViscosityModel::artificial, ViscosityModel::none}, s.viscosity);
         if (d.found("boundary")) {
             const Dictionary& b = d.subDict("boundary");
-            b.checkKeywords({"slip"});
+            b.checkKeywords({"slip", "pressure"});
             s.wallSlip = readWord(b, "slip", {WallSlip::noSlip, WallSlip::freeSlip}, s.wallSlip);
+            s.wallPressure = readWord(b, "pressure", {WallPressure::density, WallPressure::extrapolated},
+                                      s.wallPressure);
         }
         if (d.found("artificialCoeffs")) {
             const Dictionary& a = d.subDict("artificialCoeffs");

@@ -181,6 +181,61 @@ struct PredictDensityAndUpdatePressure
     }
 };
 
+/// The wall pressure of Adami, Hu & Adams (2012) for a boundary particle w with fluid
+/// neighbours (slot k of activeBoundary): the fluid's pressure around it, Shepard-weighted,
+/// plus the hydrostatic difference to it of a wall at rest,
+///   p_w = (sum_f p_f W_wf + (g + bodyForce) . sum_f rho_f (x_w - x_f) W_wf) / sum_f W_wf,
+/// clamped at 0, with rho_w = rho0 in the pressure force, and W clamped at 0 so that p_w
+/// is a weighted mean. A boundary particle's list holds
+/// its fluid neighbours only. It reads the fluid's pressure of the same iteration, so it
+/// runs after the fluid's update; the wall's own density takes no part in it.
+struct ExtrapolateWallPressure
+{
+    ParticleView pv;
+    NeighbourView nb;
+    CellGrid grid;
+    SphConstants k;
+    const int* activeBoundary;
+
+    template <class Lanes> PCISPH_HD void operator()(int slot, const Lanes& lanes) const
+    {
+        const int w = activeBoundary[slot];
+        const LaneSlots slots = laneSlots(nb, w, lanes);
+        const Real4 xw = pv.x[w];
+        Real4 moment{0, 0, 0, 0}; // sum_f rho_f (x_w - x_f) W_wf, kg/m^(D+2)
+        float pressureSum = 0.f;  // sum_f p_f W_wf, Pa/m^D
+        float weight = 0.f;       // sum_f W_wf, 1/m^D
+        withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
+            using L = decltype(loop);
+            PCISPH_UNROLL_NEIGHBOURS
+            for (int row = slots.first; row <= slots.last; ++row) {
+                const int f = slots.at(row);
+                const Real4 d = grid.separation<L::periodic>(xw, pv.x[f]);
+                // W >= 0: the weights of a mean (the Liu quartic dips below zero near 2h).
+                const float W = fmaxf(k.kernel.W<L::kernel>(sqrtf(dot(d, d))), 0.f);
+                const float rhoW = pv.rho[f] * W;
+                moment.x += rhoW * d.x;
+                moment.y += rhoW * d.y;
+                moment.z += rhoW * d.z;
+                pressureSum += pv.p[f] * W;
+                weight += W;
+            }
+            return 0;
+        });
+        moment = lanes.sum(moment);
+        pressureSum = lanes.sum(pressureSum);
+        weight = lanes.sum(weight);
+        if (lanes.rank() != 0) return;
+        const float hydrostatic = k.bodyAcc.x * moment.x + k.bodyAcc.y * moment.y + k.bodyAcc.z * moment.z;
+        float p = weight > 0.f ? (pressureSum + hydrostatic) / weight : 0.f;
+        p = p > 0.f ? p : 0.f;
+        pv.p[w] = p;
+        const float invRho = 1.f / k.rho0;
+        pv.pressureTerm[w] = PressureTerm{p * invRho, invRho};
+        pv.err[w] = 0.f;
+    }
+};
+
 /// WCSPH: Tait p_i = B ((rho_i/rho0)^gamma - 1) for rho_i > rho0, else 0; the error measure
 /// is the compression (rho - rho0)/rho0 of fluid particles.
 struct TaitPressure

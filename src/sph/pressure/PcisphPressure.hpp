@@ -20,6 +20,7 @@
 #include "sph/particles/ParticleArrays.hpp"
 #include "sph/physics/SphFunctors.hpp"
 #include "sph/pressure/PressureSolver.hpp"
+#include "sph/pressure/WallPressure.hpp"
 
 namespace pcisph {
 
@@ -57,6 +58,9 @@ public:
             deltaDt_ = dt;
         }
         const float eta = float(settings_.maxDensityError);
+        // Boundary particles take the update of eq. 20 (the paper), or the pressure of the
+        // fluid around them once it has taken it (Adami et al. 2012).
+        const bool extrapolatedWalls = settings_.wallPressure == WallPressure::extrapolated;
         int iter = 0;
         float maxErr = 0;
         float closestErr = std::numeric_limits<float>::infinity();
@@ -72,11 +76,12 @@ public:
             // waits for. That pass predicts x* for a next iteration in any case (unused
             // after the last one).
             Backend::forEachParticleWithMax(
-                0, a.fluidCount() + neighbours_.activeBoundaryCount(),
+                0, a.fluidCount() + (extrapolatedWalls ? 0 : neighbours_.activeBoundaryCount()),
                 PredictDensityAndUpdatePressure{a.view(), neighbours_.view(), grid_, constants_, float(delta_),
                                                 iter == 0 ? nullptr : raw(checked_.p), a.fluidCount(),
                                                 neighbours_.activeBoundary()},
                 maxDensityError_);
+            if (extrapolatedWalls) extrapolateWallPressure(particles_, neighbours_, grid_, constants_);
             a.aPressure.swap(checked_.aPressure);
             Backend::forEachParticle(
                 0, a.fluidCount(),

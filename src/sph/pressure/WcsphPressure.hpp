@@ -10,6 +10,7 @@
 #include "sph/particles/ParticleArrays.hpp"
 #include "sph/physics/SphFunctors.hpp"
 #include "sph/pressure/PressureSolver.hpp"
+#include "sph/pressure/WallPressure.hpp"
 
 namespace pcisph {
 
@@ -20,8 +21,8 @@ public:
     WcsphPressure(const SphSettings& settings, double c0, ParticleArrays<Backend>& particles,
                   NeighbourSearch<Backend>& neighbours, const CellGrid& grid, const SphConstants& constants)
         : rho0_(float(settings.rho0)), B_(float(settings.rho0 * c0 * c0 / settings.gamma)),
-          gamma_(float(settings.gamma)), particles_(particles), neighbours_(neighbours), grid_(grid),
-          constants_(constants)
+          gamma_(float(settings.gamma)), extrapolatedWalls_(settings.wallPressure == WallPressure::extrapolated),
+          particles_(particles), neighbours_(neighbours), grid_(grid), constants_(constants)
     {
     }
 
@@ -32,6 +33,7 @@ public:
         ParticleArrays<Backend>& a = particles_;
         auto pol = Backend::policy();
         thrust::for_each(pol, a.first(), a.last(), TaitPressure{a.view(), rho0_, B_, gamma_});
+        if (extrapolatedWalls_) extrapolateWallPressure(particles_, neighbours_, grid_, constants_);
         r.maxDensityError = thrust::reduce(pol, a.err.begin(), a.err.begin() + a.fluidCount(), 0.f,
                                            thrust::maximum<float>());
         r.converged = true;
@@ -44,6 +46,7 @@ private:
     float rho0_; ///< kg/m3
     float B_;    ///< Pa
     float gamma_;
+    bool extrapolatedWalls_; ///< boundary pressure from the fluid's (Adami et al. 2012), not from Tait
     ParticleArrays<Backend>& particles_;
     NeighbourSearch<Backend>& neighbours_;
     const CellGrid& grid_;
