@@ -1,6 +1,7 @@
-// CPU vs CUDA: the same small 2D dam break for 200 steps on both backends; positions must
-// agree within 1% of dp RMS (float round-off differs between the backends, the physics
-// must not). Skipped (exit 77) without a CUDA device.
+// CPU vs CUDA: the same small 2D dam break for 200 steps on both backends, with the
+// paper's walls and with free-slip walls of extrapolated pressure; positions must agree
+// within 1% of dp RMS (float round-off differs between the backends, the physics must
+// not). Skipped (exit 77) without a CUDA device.
 #define BOOST_TEST_MODULE cpuCudaComparison
 #include <boost/test/unit_test.hpp>
 
@@ -36,14 +37,10 @@ ParticleSet damBreak(double dp)
     return ps;
 }
 
-} // namespace
-
-BOOST_TEST_GLOBAL_FIXTURE(RequireCuda);
-
-BOOST_AUTO_TEST_CASE(damBreak200StepsAgree)
+/// The two backends' fluid positions after 200 steps of the dam break with settings s.
+void compareBackends(SphSettings s)
 {
     const double dp = 0.01, dt = 5e-4;
-    SphSettings s;
     s.dimension = 2;
     s.dp = dp;
     s.g = {0, -9.81, 0};
@@ -90,4 +87,18 @@ BOOST_AUTO_TEST_CASE(damBreak200StepsAgree)
               << " cuda " << gpuMs / 200 << '\n';
     BOOST_TEST(maxMove > 2 * dp); // the column did collapse
     BOOST_TEST(rms < 0.01 * dp);
+}
+
+} // namespace
+
+BOOST_TEST_GLOBAL_FIXTURE(RequireCuda);
+
+BOOST_AUTO_TEST_CASE(damBreak200StepsAgree) { compareBackends(SphSettings{}); }
+
+BOOST_AUTO_TEST_CASE(damBreak200StepsAgreeWithFreeSlipExtrapolatedWalls)
+{
+    SphSettings s;
+    s.wallSlip = WallSlip::freeSlip;
+    s.wallPressure = WallPressure::extrapolated;
+    compareBackends(s);
 }
