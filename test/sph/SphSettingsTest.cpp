@@ -25,8 +25,9 @@ struct Case
               ("sphSettings-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
         fs::create_directories(dir / "system");
         fs::create_directories(dir / "constant");
-        write("system/sphSchemes", "kernel WendlandC2;\nhByDp 1.3;\nviscosity artificial;\n"
-                                   "artificialCoeffs { alpha 0.05; }\nboundary { slip freeSlip; }\n");
+        write("system/sphSchemes",
+              "kernel WendlandC2;\nhByDp 1.3;\nviscosity artificial;\n"
+              "artificialCoeffs { alpha 0.05; }\nboundary { slip freeSlip; pressure extrapolated; }\n");
         write("system/sphSolution",
               "solver WCSPH;\nPCISPH { minIterations 2; maxIterations 25; maxDensityError 0.005; }\n"
               "WCSPH { soundSpeed 40; gamma 7; }\nperiodic (x);\n"
@@ -67,6 +68,7 @@ BOOST_AUTO_TEST_CASE(readsEveryEntry)
     BOOST_TEST((s.viscosity == ViscosityModel::artificial));
     BOOST_TEST(s.artificialAlpha == 0.05);
     BOOST_TEST((s.wallSlip == WallSlip::freeSlip));
+    BOOST_TEST((s.wallPressure == WallPressure::extrapolated));
     BOOST_TEST((s.solver == SolverMethod::WCSPH));
     BOOST_TEST(s.minIterations == 2);
     BOOST_TEST(s.maxIterations == 25);
@@ -93,6 +95,7 @@ BOOST_AUTO_TEST_CASE(defaultsApplyToMissingEntries)
     BOOST_TEST(s.hByDp == d.hByDp);
     BOOST_TEST((s.viscosity == d.viscosity));
     BOOST_TEST((s.wallSlip == WallSlip::noSlip));
+    BOOST_TEST((s.wallPressure == WallPressure::density));
     BOOST_TEST((s.solver == SolverMethod::PCISPH));
     BOOST_TEST(s.maxIterations == 18);
     BOOST_TEST(!s.domainGiven);
@@ -144,6 +147,14 @@ BOOST_AUTO_TEST_CASE(badInputNamesFileAndLine)
         BOOST_TEST(e.find("sphSchemes") != std::string::npos);
         BOOST_TEST(e.find("line 10") != std::string::npos);
         BOOST_TEST(e.find("freeSlip") != std::string::npos);
+    }
+    {
+        Case c;
+        c.write("system/sphSchemes", "kernel LiuQuartic;\nboundary\n{\n    slip noSlip;\n    pressure mirrored;\n}\n");
+        const std::string e = errorOf([&] { readSphSettings(c.dir, 2, 0.01); });
+        BOOST_TEST(e.find("sphSchemes") != std::string::npos);
+        BOOST_TEST(e.find("line 11") != std::string::npos);
+        BOOST_TEST(e.find("extrapolated") != std::string::npos);
     }
     {
         Case c;
