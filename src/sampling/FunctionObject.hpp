@@ -37,6 +37,13 @@ public:
 
     /// Writes the row of `time` from the sampled state.
     virtual void write(const ParticleSampler& sampler, double time) = 0;
+    /// The window before each row whose every step the object reads (s; a probe's
+    /// timeAverage); 0 when it reads the steps of its rows alone.
+    virtual double sampleLead() const { return 0; }
+    /// Reads a step that writes no row (one within sampleLead() before a row).
+    virtual void accumulate(const ParticleSampler&, double) {}
+    /// Whether the object reads a step whose row is not due: a row within sampleLead().
+    bool accumulating(double time) const { return sampleLead() > 0 && control_.rowWithin(time, sampleLead()); }
     /// Adds the boxes whose particles write() reads (point or line plus the kernel
     /// support) and returns true; false when it needs every particle.
     virtual bool addRegion(std::vector<Box>& boxes) const = 0;

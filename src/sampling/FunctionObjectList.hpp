@@ -47,7 +47,8 @@ public:
     void select(const std::vector<std::string>& names);
 
     /// Whether any function object writes a row at this step (timeIndex steps after the
-    /// start, at `time` s; writeTime when the solver writes the particles this step).
+    /// start, at `time` s; writeTime when the solver writes the particles this step), or
+    /// reads it for a time average (a probe's timeAverage, within its window before a row).
     /// Costs a few comparisons: the solver copies particles from the device only when true.
     bool due(long timeIndex, double time, bool writeTime) const;
     /// The particles the function objects due at this step read (call when due() is
@@ -76,12 +77,19 @@ public:
     /// step to land on (s); +inf when none. The solver may shorten its step to meet it.
     double nextSampleTime(double time) const;
 
+    /// A function object that reads a step: to write its row, or only to accumulate.
+    struct Taken
+    {
+        FunctionObject* object;
+        bool row;
+    };
+
 private:
-    /// The objects due at a step, their time control told that they ran.
-    std::vector<FunctionObject*> takeDue(long timeIndex, double time, bool writeTime);
-    /// Starts the evaluation of the objects due on the sampling thread, the set first
+    /// The objects that read a step, the time control of those that write a row told so.
+    std::vector<Taken> takeDue(long timeIndex, double time, bool writeTime);
+    /// Starts the evaluation of the objects taken on the sampling thread, the set first
     /// filled there by `transfer` when there is one.
-    void submit(std::vector<FunctionObject*> due, std::shared_ptr<ParticleTransfer> transfer, double time);
+    void submit(std::vector<Taken> due, std::shared_ptr<ParticleTransfer> transfer, double time);
 
     std::vector<std::unique_ptr<FunctionObject>> objects_;
     SampleContext context_;

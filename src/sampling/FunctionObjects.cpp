@@ -1,6 +1,7 @@
 // The function objects (probes, interfaceHeight, surgeFront) and the list that runs them.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -8,6 +9,7 @@
 
 #include "sampling/FunctionObject.hpp"
 #include "sampling/FunctionObjectList.hpp"
+#include "sampling/TimeAverage.hpp"
 #include "sph/ParticleSolver.hpp"
 
 namespace pcisph {
@@ -52,6 +54,8 @@ std::string vectorText(Vec3 v)
 // ---- probes ------------------------------------------------------------------------------
 
 /// Kernel-interpolated p, U, rho at points; one file per field (OpenFOAM's probes layout).
+/// With `timeAverage T` each row is the time-weighted mean over the last T s of steps
+/// (TimeAverage), so the steps within T before a row are read too.
 class Probes : public FunctionObject
 {
 public:
@@ -59,9 +63,9 @@ public:
            const SampleContext& context)
         : FunctionObject(name, dict, caseDir, startTimeName),
           support_(2.001 * context.h), // the kernel support, with room for float rounding
-          twoD_(context.dimension == 2)
+          twoD_(context.dimension == 2), lastSampleTime_(std::strtod(startTimeName.c_str(), nullptr))
     {
-        dict.checkKeywords(withCommon({"fields", "probeLocations", "dryThreshold"}));
+        dict.checkKeywords(withCommon({"fields", "probeLocations", "dryThreshold", "timeAverage"}));
         fields_ = dict.get<std::vector<std::string>>("fields");
         if (fields_.empty()) dict.error("fields", "'fields' is empty; expected some of (p U rho)");
         for (const std::string& f : fields_)
@@ -69,13 +73,29 @@ public:
                 dict.error("fields", "probes cannot sample field '" + f + "'; expected p, U or rho");
         locations_ = readPoints(dict, "probeLocations");
         dryThreshold_ = readThreshold(dict);
+        if (dict.found("timeAverage")) {
+            const double window = dict.get<double>("timeAverage");
+            if (!(window > 0) || !std::isfinite(window))
+                dict.error("timeAverage", "timeAverage must be a positive time in seconds (the length of the mean)");
+            average_ = std::make_unique<TimeAverage>(window);
+        }
     }
 
     void write(const ParticleSampler& sampler, double time) override
     {
-        std::vector<PointSample> samples;
-        samples.reserve(locations_.size());
-        for (const Vec3& x : locations_) samples.push_back(sampler.sample(x, dryThreshold_));
+        std::vector<PointSample> samples = sampleAll(sampler);
+        if (average_) {
+            // The row's own step: its interval reaches back to the step before, clipped to
+            // the window.
+            add(samples, std::max(lastSampleTime_, time - average_->window()), time);
+            const std::vector<double> mean = average_->mean(time);
+            for (std::size_t i = 0; i < samples.size(); ++i) {
+                samples[i].p = mean[valuesPerProbe * i];
+                samples[i].rho = mean[valuesPerProbe * i + 1];
+                samples[i].U = Vec3{mean[valuesPerProbe * i + 2], mean[valuesPerProbe * i + 3],
+                                    mean[valuesPerProbe * i + 4]};
+            }
+        }
         for (const std::string& f : fields_) {
             std::ofstream& os = file(f);
             writeTimeValue(os, time);
@@ -86,6 +106,16 @@ public:
             }
             endRow(os);
         }
+    }
+
+    double sampleLead() const override { return average_ ? average_->window() : 0.0; }
+
+    void accumulate(const ParticleSampler& sampler, double time) override
+    {
+        if (!average_) return;
+        // A step after a gap in the sampling (the first of a window) holds from the window's
+        // start: the step before it lies before that start.
+        add(sampleAll(sampler), std::max(lastSampleTime_, control().windowStart(time, average_->window())), time);
     }
 
     bool addRegion(std::vector<Box>& boxes) const override
@@ -103,6 +133,9 @@ public:
 protected:
     void writeHeader(const std::string&, std::ostream& os) const override
     {
+        if (average_)
+            os << "# Time average: the mean over the last " << average_->window()
+               << " s of steps, each weighted by its time step; dry steps left out\n";
         for (std::size_t i = 0; i < locations_.size(); ++i)
             os << "# Probe " << i << ' ' << vectorText(locations_[i]) << '\n';
         os << '#' << std::setw(13) << "Probe";
@@ -111,11 +144,33 @@ protected:
     }
 
 private:
+    /// p, rho and the three components of U of each probe, in TimeAverage's values.
+    static constexpr std::size_t valuesPerProbe = 5;
+
+    std::vector<PointSample> sampleAll(const ParticleSampler& sampler) const
+    {
+        std::vector<PointSample> samples;
+        samples.reserve(locations_.size());
+        for (const Vec3& x : locations_) samples.push_back(sampler.sample(x, dryThreshold_));
+        return samples;
+    }
+
+    void add(const std::vector<PointSample>& samples, double t0, double time)
+    {
+        std::vector<double> values;
+        values.reserve(valuesPerProbe * samples.size());
+        for (const PointSample& s : samples) values.insert(values.end(), {s.p, s.rho, s.U.x, s.U.y, s.U.z});
+        average_->add(t0, time, std::move(values));
+        lastSampleTime_ = std::max(lastSampleTime_, time);
+    }
+
     std::vector<std::string> fields_;
     std::vector<Vec3> locations_;
     double dryThreshold_ = 0.5;
     double support_;
     bool twoD_;
+    std::unique_ptr<TimeAverage> average_; ///< null without timeAverage
+    double lastSampleTime_;                ///< s, the latest step read (the start time before any)
 };
 
 // ---- interfaceHeight ---------------------------------------------------------------------
@@ -304,52 +359,70 @@ bool FunctionObjectList::due(long timeIndex, double time, bool writeTime) const
 {
     bool any = false;
     // Every control sees the step (writeTime counting), so no early exit.
-    for (const auto& o : objects_) any = o->control().due(timeIndex, time, writeTime) || any;
+    for (const auto& o : objects_) any = o->control().due(timeIndex, time, writeTime) || o->accumulating(time) || any;
     return any;
 }
 
 namespace {
+using Taken = FunctionObjectList::Taken;
+
+/// The objects that read a step, whether or not the row is due.
+std::vector<Taken> taken(const std::vector<std::unique_ptr<FunctionObject>>& objects, long timeIndex, double time,
+                         bool writeTime)
+{
+    std::vector<Taken> out;
+    for (const auto& o : objects) {
+        const bool row = o->control().due(timeIndex, time, writeTime);
+        if (row || o->accumulating(time)) out.push_back(Taken{o.get(), row});
+    }
+    return out;
+}
+
 /// The particles the function objects read: empty when one of them needs all.
-std::vector<Box> regionOf(const std::vector<FunctionObject*>& objects)
+std::vector<Box> regionOf(const std::vector<Taken>& objects)
 {
     std::vector<Box> boxes;
-    for (const FunctionObject* o : objects)
-        if (!o->addRegion(boxes)) return {};
+    for (const Taken& t : objects)
+        if (!t.object->addRegion(boxes)) return {};
     return boxes;
+}
+
+void evaluate(const std::vector<Taken>& objects, const ParticleSampler& sampler, double time)
+{
+    for (const Taken& t : objects) {
+        if (t.row) t.object->write(sampler, time);
+        else t.object->accumulate(sampler, time);
+    }
 }
 } // namespace
 
 ParticleRequest FunctionObjectList::request(long timeIndex, double time, bool writeTime) const
 {
-    std::vector<FunctionObject*> due;
-    for (const auto& o : objects_)
-        if (o->control().due(timeIndex, time, writeTime)) due.push_back(o.get());
-    return ParticleRequest{regionOf(due)};
+    return ParticleRequest{regionOf(taken(objects_, timeIndex, time, writeTime))};
 }
 
-std::vector<FunctionObject*> FunctionObjectList::takeDue(long timeIndex, double time, bool writeTime)
+std::vector<Taken> FunctionObjectList::takeDue(long timeIndex, double time, bool writeTime)
 {
-    std::vector<FunctionObject*> due;
-    for (const auto& o : objects_)
-        if (o->control().due(timeIndex, time, writeTime)) due.push_back(o.get());
-    for (FunctionObject* o : due) o->control().executed(timeIndex, time);
+    std::vector<Taken> due = taken(objects_, timeIndex, time, writeTime);
+    for (const Taken& t : due)
+        if (t.row) t.object->control().executed(timeIndex, time);
     return due;
 }
 
 void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, double time, bool writeTime)
 {
     finish();
-    const std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
+    const std::vector<Taken> due = takeDue(timeIndex, time, writeTime);
     if (due.empty()) return;
     // Binning only the particles near the gauges keeps sampling every step cheap on large sets.
     const ParticleSampler sampler(particles, context_, regionOf(due));
-    for (FunctionObject* o : due) o->write(sampler, time);
+    evaluate(due, sampler, time);
 }
 
 void FunctionObjectList::executeInBackground(ParticleSet& particles, long timeIndex, double time, bool writeTime)
 {
     finish();
-    std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
+    std::vector<Taken> due = takeDue(timeIndex, time, writeTime);
     if (due.empty()) return;
     // The caller's set is swapped with the one the job before read, which is then free.
     if (!sampled_) sampled_ = std::make_unique<ParticleSet>();
@@ -361,14 +434,13 @@ void FunctionObjectList::executeInBackground(std::unique_ptr<ParticleTransfer> t
                                              bool writeTime)
 {
     finish();
-    std::vector<FunctionObject*> due = takeDue(timeIndex, time, writeTime);
+    std::vector<Taken> due = takeDue(timeIndex, time, writeTime);
     if (due.empty()) return;
     if (!sampled_) sampled_ = std::make_unique<ParticleSet>();
     submit(std::move(due), std::move(transfer), time);
 }
 
-void FunctionObjectList::submit(std::vector<FunctionObject*> due, std::shared_ptr<ParticleTransfer> transfer,
-                                double time)
+void FunctionObjectList::submit(std::vector<Taken> due, std::shared_ptr<ParticleTransfer> transfer, double time)
 {
     if (!queue_) queue_ = std::make_unique<OrderedBackgroundQueue>(1);
     // The job holds what it reads by value or by stable pointer (the objects and the set
@@ -377,7 +449,7 @@ void FunctionObjectList::submit(std::vector<FunctionObject*> due, std::shared_pt
     job.work = [transfer = std::move(transfer), set = sampled_.get(), context = context_, due = std::move(due), time] {
         if (transfer) transfer->complete(*set);
         const ParticleSampler sampler(*set, context, regionOf(due));
-        for (FunctionObject* o : due) o->write(sampler, time);
+        evaluate(due, sampler, time);
     };
     queue_->submit(std::move(job));
 }
@@ -390,10 +462,10 @@ void FunctionObjectList::finish()
 void FunctionObjectList::executeAll(const ParticleSet& particles, double time)
 {
     if (objects_.empty()) return;
-    std::vector<FunctionObject*> all;
-    for (const auto& o : objects_) all.push_back(o.get());
+    std::vector<Taken> all;
+    for (const auto& o : objects_) all.push_back(Taken{o.get(), true});
     const ParticleSampler sampler(particles, context_, regionOf(all));
-    for (FunctionObject* o : all) o->write(sampler, time);
+    evaluate(all, sampler, time);
 }
 
 double FunctionObjectList::nextSampleTime(double time) const

@@ -79,4 +79,22 @@ double WriteControl::nextTime(double time) const
     return next < timeStart_ ? timeStart_ : next;
 }
 
+double WriteControl::rowTimeAtOrAfter(double time) const
+{
+    return startTime_ + std::ceil((time - startTime_) / interval_ - onTimeTolerance) * interval_;
+}
+
+bool WriteControl::rowWithin(double time, double lead) const
+{
+    if (time < timeStart_ - lead || time > timeEnd_) return false;
+    if (kind_ == Kind::timeStep || kind_ == Kind::writeTime) return true;
+    return time >= rowTimeAtOrAfter(time) - lead - onTimeTolerance * interval_;
+}
+
+double WriteControl::windowStart(double time, double lead) const
+{
+    if (kind_ == Kind::timeStep || kind_ == Kind::writeTime) return -std::numeric_limits<double>::infinity();
+    return rowTimeAtOrAfter(time) - lead;
+}
+
 } // namespace pcisph

@@ -35,6 +35,15 @@ public:
     /// The next time (s) after `time` that an adjustableRunTime control wants to land on;
     /// +inf for the other kinds.
     double nextTime(double time) const;
+    /// Whether a row may come within `lead` s of `time` (a time-averaged probe samples the
+    /// steps before its rows): for runTime and adjustableRunTime when the next multiple of
+    /// writeInterval at or after `time` is at most `lead` away; for timeStep and writeTime,
+    /// whose rows are not known ahead, always; never outside [timeStart - lead, timeEnd].
+    bool rowWithin(double time, double lead) const;
+    /// The earliest time a window of `lead` s before the next row may start, seen from a
+    /// step at `time` that writes no row: that row's multiple of writeInterval less `lead`
+    /// for runTime and adjustableRunTime; -inf for timeStep and writeTime.
+    double windowStart(double time, double lead) const;
 
     Kind kind() const { return kind_; }
     /// The keyword as written in the dictionary.
@@ -42,6 +51,8 @@ public:
 
 private:
     long runTimeIndex(double time) const;
+    /// The first multiple of writeInterval (from startTime) at or after `time`, s.
+    double rowTimeAtOrAfter(double time) const;
 
     Kind kind_ = Kind::timeStep;
     long steps_ = 1;       ///< writeInterval for timeStep / writeTime

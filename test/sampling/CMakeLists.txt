@@ -6,3 +6,4 @@ pcisph_add_test(NAME sampling_FunctionObjects SOURCES FunctionObjectsTest.cpp
   LIBS pcisphSampling LABELS unit)
 pcisph_add_test(NAME sampling_ValidationReport SOURCES ValidationReportTest.cpp LABELS integration)
 pcisph_add_test(NAME sampling_PlotGauges SOURCES PlotGaugesTest.cpp LIBS pcisphSampling LABELS integration)
+pcisph_add_test(NAME sampling_TimeAverage SOURCES TimeAverageTest.cpp LIBS pcisphSampling LABELS unit)
