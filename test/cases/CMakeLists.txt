@@ -22,5 +22,12 @@ add_test(NAME tutorial_damBreak2D COMMAND
 add_test(NAME tutorial_damBreak3D COMMAND bash -c
   "${run} damBreak3D ${work}/damBreak3D system/controlDict:endTime=0.4 system/controlDict:writeInterval=0.1 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/checkDamBreak3D.py ${work}/damBreak3D 0.4")
 
-set_tests_properties(tutorial_hydrostaticTank2D tutorial_damBreak2D tutorial_damBreak3D PROPERTIES
+# Martin & Moyce's n^2 = 2 column at the coarse a/dp = 20 (800 fluid particles, seconds on
+# one core): Allrun's report keeps the front's unshifted mean relative error to their
+# Z(T) within 10% (the tutorial's a/dp = 40 is in doc/validation/damBreakColumn2D.md).
+add_test(NAME tutorial_damBreakColumn2D COMMAND
+  env PCISPH_VALIDATION_TOLERANCE=0.1 OMP_NUM_THREADS=1 ${run} damBreakColumn2D ${work}/damBreakColumn2D
+  system/blockParticlesDict:dp=0.0028575)
+
+set_tests_properties(tutorial_hydrostaticTank2D tutorial_damBreak2D tutorial_damBreak3D tutorial_damBreakColumn2D PROPERTIES
   LABELS integration ENVIRONMENT "${env}" TIMEOUT 1200)
