@@ -97,7 +97,6 @@ BOOST_AUTO_TEST_CASE(ours_equal_to_the_experiment_passes_every_row)
         BOOST_TEST(md.find(expectedRow(r, r.srExp, false)) != std::string::npos);
     }
     BOOST_TEST(md.find("8 of 8 values; not worse than Monaghan: 8 of 8") != std::string::npos, md);
-    BOOST_TEST(md.find("(met)") != std::string::npos);
     BOOST_TEST(md.find("tolerance 0.1: passed") != std::string::npos);
     BOOST_TEST(fs::file_size(c.dir / "validation.png") > 10000u);
 }
@@ -116,7 +115,7 @@ BOOST_AUTO_TEST_CASE(values_are_also_judged_at_the_tables_two_decimals)
     BOOST_TEST(c.report("-tolerance 10") == 0, c.read("log"));
     const std::string md = c.read("validation.md");
     BOOST_TEST(md.find("7 of 8 values; not worse than Monaghan: 7 of 8") != std::string::npos, md);
-    BOOST_TEST(md.find("(not met)") != std::string::npos);
+    BOOST_TEST(md.find("they are no target") != std::string::npos);
     BOOST_TEST(md.find("At the table's two decimals (ours rounded as its values are): closer than the paper in 7 of 8, "
                        "not worse than Monaghan in 8 of 8.") != std::string::npos,
                md);
@@ -168,6 +167,11 @@ BOOST_AUTO_TEST_CASE(a_restart_replaces_the_rows_from_its_start)
     c.writeFront("0", {{0, 25, 25}, {1, 30, 24}, {2, 40, 20}, {3, 50, 15}, {6, 80, 5}});
     c.writeFront("2", {{2, 60, 20}, {3, 70, 15}, {6, 100, 5}});
     BOOST_TEST(c.report("-tolerance 100") == 0, c.read("log"));
+    // no tolerance: said so, never as a huge number that "passed"
+    BOOST_TEST(c.report("-tolerance none") == 0, c.read("log"));
+    const std::string none = c.read("validation.md");
+    BOOST_TEST(none.find("no tolerance set") != std::string::npos, none);
+    BOOST_TEST(none.find("passed") == std::string::npos, none);
     const std::string md = c.read("validation.md");
     // at t = 2.22 s: between (2, 60) and (3, 70) of the restart, not (2, 40) and (3, 50)
     BOOST_TEST(md.find(expectedRow(table[1], (60 + 10 * 0.22) / 25, false)) != std::string::npos, md);
