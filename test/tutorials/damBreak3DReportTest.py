@@ -206,6 +206,31 @@ class KnownCase(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(self.r.case, "validation")))
 
 
+class FilteredProbe(unittest.TestCase):
+    def test_p1_filtered_in_the_run_is_shown_beside_the_raw(self):
+        r = Report(self)
+        write_record(r.record)
+        write_case(r.case)
+        # A second probes object of P1-P4 with timeAverage 0.005: its header's first line
+        # says so; its P1 peaks at 11 kPa at 0.46 s.
+        header = ("# Time average: the mean over the last 0.005 s of steps, each weighted by its time step; "
+                  "dry steps left out\n" + "".join("# Probe %d %s\n" % (i, p) for i, p in enumerate(PROBES[:4])) +
+                  "#        Probe" + "".join("%15d" % i for i in range(4)) + "\n#         Time\n")
+        times = [0.01 * (i + 1) for i in range(600)]
+        write_rows(os.path.join(r.case, "postProcessing", "pressureFiltered", "0", "p"), header, times,
+                   lambda t: [11000.0 if 0.455 < t < 0.465 else 2000.0, 1500.0, 1200.0, 0.0])
+        rc, _, err = r.run("-record", r.record, figures=True)
+        self.assertEqual(rc, 0, err)
+        md = r.markdown()
+        # the raw probes still give the judged rows
+        self.assertIn("| P1 5 ms-mean peak (kPa) | 12.00 | 10.00 | +20.0 % | within 15.0 % | **not met** |", md)
+        self.assertIn("`postProcessing/pressureFiltered/0/p` (a probes object with `timeAverage 0.005`", md)
+        self.assertIn("| P1 peak of the run's `timeAverage 0.005` probe (kPa) | 11.00 | 10.00 | +10.0 % | "
+                      "for information |", md)
+        self.assertIn("| its time (s) | 0.460 | 0.4", md)
+        self.assertGreater(os.path.getsize(os.path.join(r.case, "validation", "validation-pressures.png")), 10000)
+
+
 class ShortRun(unittest.TestCase):
     def test_a_run_shorter_than_the_comparison_is_compared_where_it_covers(self):
         r = Report(self)

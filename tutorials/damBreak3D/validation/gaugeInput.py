@@ -139,16 +139,39 @@ def matching(points, position):
     return None
 
 
-def series(case, file_name, wanted, kind, column_of):
-    """From the one output whose header holds every wanted location: {gauge: (times, values
-    with nan as 0)}, {gauge: values as written}, and its files relative to the case."""
+def time_average_of(path):
+    """The window of a probes file written with timeAverage (its first header line says
+    "# Time average: the mean over the last T s ..."), s; None for raw rows."""
+    with open(path) as f:
+        for line in f:
+            if not line.startswith("#"):
+                break
+            m = re.match(r"#\s*Time average: the mean over the last\s+(\S+)\s+s", line)
+            if m:
+                try:
+                    return float(m.group(1))
+                except ValueError:
+                    raise InputProblem("%s: expected a window in seconds in '%s'" % (path, line.strip()))
+    return None
+
+
+def series(case, file_name, wanted, kind, column_of, averaged=False, required=True):
+    """From the one output whose header holds every wanted location, raw rows or (averaged)
+    rows of a probes object with timeAverage: {gauge: (times, values with nan as 0)},
+    {gauge: values as written}, its files relative to the case and its window (None for raw
+    rows). None where none is there and it is not required."""
     candidates = []
     for name, files in outputs(case, file_name).items():
+        window = time_average_of(files[0])
+        if (window is not None) != averaged:
+            continue
         points, times, values = join_restarts(files)
         index = {g: matching(points, pos) for g, pos in wanted.items()}
         if all(i is not None for i in index.values()):
-            candidates.append((name, files, times, values, index))
+            candidates.append((name, files, times, values, index, window))
     if not candidates:
+        if not required:
+            return None
         raise InputProblem("case %s: no postProcessing/<name>/<time>/%s of a %s function object with %s "
                            "(run pcisphFoam with the tutorial's system/controlDict)"
                            % (case, file_name, kind, ", ".join("%s at (%s)" % (g, " ".join("%g" % c for c in p))
@@ -156,10 +179,10 @@ def series(case, file_name, wanted, kind, column_of):
     if len(candidates) > 1:
         raise InputProblem("case %s: several %s outputs hold the gauges (%s)"
                            % (case, kind, ", ".join(c[0] for c in candidates)))
-    name, files, times, values, index = candidates[0]
+    name, files, times, values, index, window = candidates[0]
     out = {g: (times, np.nan_to_num(values[:, column_of(i)], nan=0.0)) for g, i in index.items()}
     raw = {g: values[:, column_of(i)] for g, i in index.items()}
-    return out, raw, [os.path.relpath(f, case) for f in files]
+    return out, raw, [os.path.relpath(f, case) for f in files], window
 
 
 def case_spacing(case):
