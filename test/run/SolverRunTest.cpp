@@ -81,14 +81,17 @@ private:
     ParticleSet particles_;
 };
 
-/// A 2D case: a block of water at rest, a controlDict with probes and surgeFront.
+const std::string probeAndFront = "    gauge { type probes; fields (p); probeLocations ((0.05 0.05 0)); }\n"
+                                  "    front { type surgeFront; writeControl timeStep; writeInterval 2; }\n";
+
+/// A 2D case: a block of water at rest, a controlDict with (by default) probes and surgeFront.
 struct TempCase
 {
     fs::path dir;
     SphSettings settings;
     ParticleSet particles;
 
-    explicit TempCase(const std::string& controlEntries)
+    explicit TempCase(const std::string& controlEntries, const std::string& functions = probeAndFront)
     {
         static std::atomic<int> counter{0};
         dir = fs::temp_directory_path() /
@@ -100,8 +103,7 @@ struct TempCase
             << "application pcisphFoam;\nstartFrom startTime;\nstartTime 0;\nstopAt endTime;\n"
             << "endTime 0.05;\ndeltaT 0.01;\nadjustTimeStep no;\nwriteControl timeStep;\nwriteInterval 2;\n"
             << controlEntries << "\nfunctions\n{\n"
-            << "    gauge { type probes; fields (p); probeLocations ((0.05 0.05 0)); }\n"
-            << "    front { type surgeFront; writeControl timeStep; writeInterval 2; }\n}\n";
+            << functions << "}\n";
         settings.dimension = 2;
         settings.dp = 0.01;
         particles.dimension = 2;
@@ -178,6 +180,30 @@ BOOST_AUTO_TEST_CASE(steps_writes_and_function_objects_come_in_their_order)
     BOOST_TEST(rows(c.dir / "postProcessing" / "front" / "0" / "front.dat") == 2u);
     BOOST_TEST(solver.laterDownloads >= 2);
     BOOST_TEST(solver.regionDownloads.load() == solver.laterDownloads);
+}
+
+BOOST_AUTO_TEST_CASE(a_time_averaged_probe_copies_only_the_steps_of_its_window)
+{
+    // Steps every 10 ms, particles written at 20 and 40 ms; one row at 40 ms, the mean over
+    // the 15 ms before it: steps 30 and 40 ms are read, 30 ms (no write) through a copy of the
+    // probe's region, 40 ms from the written set; the steps at 10, 20 and 50 ms copy nothing
+    // for it.
+    TempCase c("", "    filtered { type probes; fields (p); probeLocations ((0.05 0.05 0)); writeControl runTime; "
+                   "writeInterval 0.04; timeAverage 0.015; }\n");
+    StillSolver solver(c.particles);
+    c.run(solver);
+    BOOST_TEST(solver.laterDownloads == 1);
+    BOOST_TEST(solver.regionDownloads.load() == 1);
+    const fs::path p = c.dir / "postProcessing" / "filtered" / "0" / "p";
+    BOOST_TEST(rows(p) == 1u);
+    std::ifstream in(p);
+    std::string line;
+    while (std::getline(in, line) && line[0] == '#') {}
+    std::istringstream row(line);
+    double t = 0, value = 0;
+    row >> t >> value;
+    BOOST_TEST(t == 0.04, boost::test_tools::tolerance(1e-9));
+    BOOST_TEST(value == 1.0, boost::test_tools::tolerance(1e-6)); // every particle's p
 }
 
 BOOST_AUTO_TEST_CASE(a_failed_write_stops_the_run_saying_what_is_complete)
