@@ -14,3 +14,10 @@ add_test(NAME tutorial_damBreak3DReport COMMAND /usr/bin/python3
   ${CMAKE_CURRENT_SOURCE_DIR}/damBreak3DReportTest.py)
 set_tests_properties(tutorial_damBreak3DReport PROPERTIES LABELS unit TIMEOUT 120
   ENVIRONMENT "PCISPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};${recordEnv}")
+
+# The column tutorial's report on synthetic runs of known error (Martin & Moyce's own curves,
+# run early by the gate correction, scaled); each run draws its figure, so integration.
+add_test(NAME tutorial_damBreakColumn2DReport COMMAND /usr/bin/python3
+  ${CMAKE_CURRENT_SOURCE_DIR}/damBreakColumn2DReportTest.py)
+set_tests_properties(tutorial_damBreakColumn2DReport PROPERTIES LABELS integration TIMEOUT 120
+  ENVIRONMENT "PCISPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
