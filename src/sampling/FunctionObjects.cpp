@@ -90,10 +90,11 @@ public:
             add(samples, std::max(lastSampleTime_, time - average_->window()), time);
             const std::vector<double> mean = average_->mean(time);
             for (std::size_t i = 0; i < samples.size(); ++i) {
-                samples[i].p = mean[valuesPerProbe * i];
-                samples[i].rho = mean[valuesPerProbe * i + 1];
-                samples[i].U = Vec3{mean[valuesPerProbe * i + 2], mean[valuesPerProbe * i + 3],
-                                    mean[valuesPerProbe * i + 4]};
+                const double* m = &mean[valuesPerProbe * i];
+                // Wet in no step of the window: NaN, as a dry probe's raw row.
+                samples[i].p = m[1] > 0 ? m[0] : std::numeric_limits<double>::quiet_NaN();
+                samples[i].rho = m[2];
+                samples[i].U = Vec3{m[3], m[4], m[5]};
             }
         }
         for (const std::string& f : fields_) {
@@ -135,7 +136,7 @@ protected:
     {
         if (average_)
             os << "# Time average: the mean over the last " << average_->window()
-               << " s of steps, each weighted by its time step; dry steps left out\n";
+               << " s of steps, each weighted by its time step; p of a dry step 0\n";
         for (std::size_t i = 0; i < locations_.size(); ++i)
             os << "# Probe " << i << ' ' << vectorText(locations_[i]) << '\n';
         os << '#' << std::setw(13) << "Probe";
@@ -144,8 +145,10 @@ protected:
     }
 
 private:
-    /// p, rho and the three components of U of each probe, in TimeAverage's values.
-    static constexpr std::size_t valuesPerProbe = 5;
+    /// Each probe's values in TimeAverage: p with a dry step's as 0 Pa (the air's gauge
+    /// pressure, as a pressure sensor reads it), whether wet (1 or 0), then rho and the three
+    /// components of U, NaN when dry (left out of their means).
+    static constexpr std::size_t valuesPerProbe = 6;
 
     std::vector<PointSample> sampleAll(const ParticleSampler& sampler) const
     {
@@ -159,7 +162,8 @@ private:
     {
         std::vector<double> values;
         values.reserve(valuesPerProbe * samples.size());
-        for (const PointSample& s : samples) values.insert(values.end(), {s.p, s.rho, s.U.x, s.U.y, s.U.z});
+        for (const PointSample& s : samples)
+            values.insert(values.end(), {s.wet ? s.p : 0.0, s.wet ? 1.0 : 0.0, s.rho, s.U.x, s.U.y, s.U.z});
         average_->add(t0, time, std::move(values));
         lastSampleTime_ = std::max(lastSampleTime_, time);
     }

@@ -169,6 +169,44 @@ BOOST_AUTO_TEST_CASE(filtered_probes_give_the_mean_of_a_signal_that_jumps_every_
     BOOST_TEST(raw.rows[0][0] == 1000.0, boost::test_tools::tolerance(1e-6));
 }
 
+BOOST_AUTO_TEST_CASE(a_dry_step_counts_as_zero_pressure_and_a_window_dry_throughout_is_nan)
+{
+    TempCase tc;
+    const SampleContext c = context(2, 0.02);
+    const ParticleSet layer = restingLayer(c, 0.5, 0.3);
+    ParticleSet air = layer; // the floor alone: every probe dry
+    air.resize(0);
+    for (std::size_t i = 0; i < layer.size(); ++i)
+        if (layer.type[i] == std::int32_t(ParticleType::boundary))
+            air.push_back(layer.position(i), {0, 0, 0}, 0.f, layer.rho[i], ParticleType::boundary, layer.id[i]);
+    FunctionObjectList functions(controlDict(R"(
+    filtered
+    {
+        type            probes;
+        fields          (p U);
+        probeLocations  ((0.25 0.1 0));
+        writeControl    adjustableRunTime;
+        writeInterval   0.01;
+        timeAverage     0.005;
+    })"),
+                                 tc.dir, "0", c);
+    // Steps of 1 ms: wet at 2000 Pa on even steps, dry on odd ones, up to 10 ms; then dry.
+    for (long i = 1; i <= 20; ++i) {
+        const double t = double(i) * 0.001;
+        if (!functions.due(i, t, false)) continue;
+        functions.execute(i <= 10 && i % 2 == 0 ? withPressure(layer, 2000.0) : air, i, t, false);
+    }
+    functions.finish();
+    const auto p = PostProcessingFile::read(tc.dir / "postProcessing" / "filtered" / "0" / "p");
+    const auto U = PostProcessingFile::read(tc.dir / "postProcessing" / "filtered" / "0" / "U");
+    BOOST_REQUIRE(p.rows.size() == 2u);
+    // (5, 10] ms: wet at 6, 8, 10, dry at 7, 9: (3 x 2000 + 2 x 0) / 5
+    BOOST_TEST(p.rows[0][0] == 1200.0, boost::test_tools::tolerance(1e-6));
+    BOOST_TEST(std::abs(U.rows.at(0).at(0)) < 1e-9); // U over the wet steps alone: at rest
+    BOOST_TEST(std::isnan(p.rows[1][0]));            // (15, 20] ms: dry throughout
+    BOOST_TEST(std::isnan(U.rows.at(1).at(0)));
+}
+
 BOOST_AUTO_TEST_CASE(a_bad_time_average_names_file_and_line)
 {
     for (const std::string value : {"-0.005", "0", "fast", "(0.005)"}) {

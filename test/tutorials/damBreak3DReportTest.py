@@ -214,7 +214,7 @@ class FilteredProbe(unittest.TestCase):
         # A second probes object of P1-P4 with timeAverage 0.005: its header's first line
         # says so; its P1 peaks at 11 kPa at 0.46 s.
         header = ("# Time average: the mean over the last 0.005 s of steps, each weighted by its time step; "
-                  "dry steps left out\n" + "".join("# Probe %d %s\n" % (i, p) for i, p in enumerate(PROBES[:4])) +
+                  "p of a dry step 0\n" + "".join("# Probe %d %s\n" % (i, p) for i, p in enumerate(PROBES[:4])) +
                   "#        Probe" + "".join("%15d" % i for i in range(4)) + "\n#         Time\n")
         times = [0.01 * (i + 1) for i in range(600)]
         write_rows(os.path.join(r.case, "postProcessing", "pressureFiltered", "0", "p"), header, times,
