@@ -32,6 +32,16 @@ struct WallOption
 const std::vector<WallOption> wallOptions{
     {"boundary { slip noSlip; }", [](SphSettings& s) { s.wallSlip = WallSlip::noSlip; }},
     {"boundary { slip freeSlip; }", [](SphSettings& s) { s.wallSlip = WallSlip::freeSlip; }},
+    {"boundary { slip noSlip; pressure extrapolated; }",
+     [](SphSettings& s) {
+         s.wallSlip = WallSlip::noSlip;
+         s.wallPressure = WallPressure::extrapolated;
+     }},
+    {"boundary { slip freeSlip; pressure extrapolated; }",
+     [](SphSettings& s) {
+         s.wallSlip = WallSlip::freeSlip;
+         s.wallPressure = WallPressure::extrapolated;
+     }},
 };
 
 struct Settled
