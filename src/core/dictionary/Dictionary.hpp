@@ -21,8 +21,8 @@ class DictionaryEntry; // one keyword and its value: a sub-dictionary or a token
 /// Options for reading a file.
 struct DictionaryReadOptions
 {
-    /// Directories searched by #includeEtc, in order (default: $PCISPH_ETC, then the
-    /// project's etc/ folder).
+    /// Directories searched by #includeEtc, in order (default: $PCISPH_ETC, the project's
+    /// etc/ folder, then OpenFOAM's: $FOAM_ETC, else $WM_PROJECT_DIR/etc, when set).
     std::vector<std::filesystem::path> etcDirs;
     /// Expand $macros and #include directives (true), or keep them verbatim (false, for
     /// sphDictionary edits that must keep the file as written).

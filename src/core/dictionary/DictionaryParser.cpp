@@ -42,6 +42,12 @@ std::vector<fs::path> Parser::etcDirs() const
 #ifdef PCISPH_SOURCE_DIR
     dirs.emplace_back(fs::path(PCISPH_SOURCE_DIR) / "etc");
 #endif
+    // OpenFOAM's own etc/ after ours, so that a user's dictionaries that include its
+    // caseDicts read here too: $FOAM_ETC, else $WM_PROJECT_DIR/etc (as OpenFOAM's
+    // etcFiles search its project folder).
+    if (const char* foamEtc = std::getenv("FOAM_ETC"); foamEtc && *foamEtc) dirs.emplace_back(foamEtc);
+    else if (const char* project = std::getenv("WM_PROJECT_DIR"); project && *project)
+        dirs.emplace_back(fs::path(project) / "etc");
     return dirs;
 }
 

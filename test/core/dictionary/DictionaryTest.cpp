@@ -268,6 +268,37 @@ BOOST_AUTO_TEST_CASE(includeEtc)
     ::unsetenv("PCISPH_ETC");
 }
 
+BOOST_AUTO_TEST_CASE(includeEtcOpenFoam)
+{
+    // OpenFOAM's etc/ ($FOAM_ETC, else $WM_PROJECT_DIR/etc) is searched after ours.
+    TempDir t;
+    t.write("ours/caseDicts/both", "from ours;\n");
+    t.write("foam/etc/caseDicts/both", "from foam;\n");
+    t.write("foam/etc/caseDicts/postProcessing/forces/forces.cfg", "type forces;\n");
+    ::setenv("PCISPH_ETC", (t.path / "ours").c_str(), 1);
+    ::setenv("FOAM_ETC", (t.path / "foam/etc").c_str(), 1);
+    BOOST_TEST(Dictionary::parse("#includeEtc \"caseDicts/both\"\n").get<std::string>("from") == "ours");
+    BOOST_TEST(
+        Dictionary::parse("#includeEtc \"caseDicts/postProcessing/forces/forces.cfg\"\n").get<std::string>("type") ==
+        "forces");
+    // A file in neither place: the message names the file, the line and every folder searched.
+    const std::string e = errorOf([&] { Dictionary::parse("a 1;\n#includeEtc \"caseDicts/nothere\"\n", "system/x"); });
+    BOOST_TEST(contains(e, "#includeEtc: cannot find 'caseDicts/nothere' in system/x line 2"));
+    BOOST_TEST(contains(e, (t.path / "ours").string()));
+    BOOST_TEST(contains(e, (t.path / "foam/etc").string()));
+    // Without $FOAM_ETC, $WM_PROJECT_DIR/etc.
+    ::unsetenv("FOAM_ETC");
+    ::setenv("WM_PROJECT_DIR", (t.path / "foam").c_str(), 1);
+    BOOST_TEST(
+        Dictionary::parse("#includeEtc \"caseDicts/postProcessing/forces/forces.cfg\"\n").get<std::string>("type") ==
+        "forces");
+    ::unsetenv("WM_PROJECT_DIR");
+    ::unsetenv("PCISPH_ETC");
+    BOOST_TEST(
+        contains(errorOf([&] { Dictionary::parse("#includeEtc \"caseDicts/postProcessing/forces/forces.cfg\"\n"); }),
+                 "cannot find"));
+}
+
 BOOST_AUTO_TEST_CASE(projectEtcDefaults)
 {
     // The defaults shipped in etc/caseDicts hold the values of case-format.md.
