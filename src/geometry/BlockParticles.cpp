@@ -394,10 +394,16 @@ BlockResult generateParticles(const BlockSpec& s)
                 if (s.wcsph && B > 0) rho = s.rho0 * std::pow(1 + pressure / B, 1 / gamma);
             }
             ps.push_back(p, r.U, float(pressure), float(rho), ParticleType::fluid, id++);
+            ps.region.push_back(std::int32_t(ri));
         }
     }
     for (std::size_t ri = 0; ri < s.regions.size(); ++ri)
-        for (const Vec3& p : boundaryPts[ri]) ps.push_back(p, {}, 0.0f, float(s.rho0), ParticleType::boundary, id++);
+        for (const Vec3& p : boundaryPts[ri]) {
+            ps.push_back(p, {}, 0.0f, float(s.rho0), ParticleType::boundary, id++);
+            ps.region.push_back(std::int32_t(ri));
+        }
+    // Each particle's region by index, and the names (the forces function object's patches).
+    for (const Region& r : s.regions) ps.regionNames.push_back(r.name);
 
     // Mass check of the fluid regions.
     const double cell = std::pow(dp, s.dimension);

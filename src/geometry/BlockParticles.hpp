@@ -30,6 +30,8 @@
 //   30% at the start); a node inside several fluid regions belongs to the first of them.
 // - Ids run 0..N-1: fluid first, then boundary; within each, regions in dictionary order;
 //   within a region, lattice order (ascending z, then y, then x).
+// - Every particle records its region (ParticleSet::region, an index into regionNames, the
+//   regions in dictionary order).
 #pragma once
 
 #include <array>

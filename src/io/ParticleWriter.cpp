@@ -142,12 +142,17 @@ void writeParticles(const fs::path& file, const ParticleSet& particles, int comp
     pd->AddArray(wrap<vtkIntArray>("type", particles.type.data(), n, 1));
     static_assert(sizeof(vtkTypeInt64Array::ValueType) == sizeof(std::int64_t));
     pd->AddArray(wrap<vtkTypeInt64Array>("id", particles.id.data(), n, 1));
+    if (particles.hasRegions()) pd->AddArray(wrap<vtkIntArray>("region", particles.region.data(), n, 1));
 
     vtkFieldData* fd = grid->GetFieldData();
     fd->AddArray(scalarField<vtkDoubleArray>("TimeValue", particles.time));
     fd->AddArray(scalarField<vtkDoubleArray>("dp", particles.dp));
     fd->AddArray(scalarField<vtkDoubleArray>("h", particles.h));
     fd->AddArray(scalarField<vtkIntArray>("dimension", particles.dimension));
+    // The region names: one value "region:<name>" each, holding the name's index.
+    if (particles.hasRegions())
+        for (std::size_t r = 0; r < particles.regionNames.size(); ++r)
+            fd->AddArray(scalarField<vtkIntArray>(("region:" + particles.regionNames[r]).c_str(), int(r)));
 
     io::VtkMessageCapture capture;
     auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();

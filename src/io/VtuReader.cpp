@@ -102,6 +102,8 @@ private:
     ArrayData pointArray(const XmlElement* pointData, const char* name, ValueType type, const char* typeName,
                          int components, void* into = nullptr) const;
     double fieldValue(const XmlElement* fieldData, const char* name) const;
+    /// The optional point-data array 'region' and its names in the field data.
+    void readRegions(const XmlElement* pointData, const XmlElement* fieldData, ParticleSet& s) const;
 
     const fs::path& file_;
     std::string_view bytes_;
@@ -320,6 +322,36 @@ ArrayData VtuReader::pointArray(const XmlElement* pointData, const char* name, V
     return decode(*a, where, type, numberOfPoints_ * comps, into);
 }
 
+void VtuReader::readRegions(const XmlElement* pointData, const XmlElement* fieldData, ParticleSet& s) const
+{
+    // The names: field-data values "region:<name>" holding the index of <name>.
+    std::vector<std::string> names;
+    if (fieldData)
+        for (const XmlElement* a : fieldData->childrenNamed("DataArray")) {
+            const std::string* name = a->attribute("Name");
+            if (!name || name->rfind("region:", 0) != 0) continue;
+            const double v = fieldValue(fieldData, name->c_str());
+            if (v != std::floor(v) || v < 0 || v >= 1e6)
+                error("field-data '" + *name + "' is " + shortestDecimal(v) + ", expected a region index");
+            const std::size_t r = std::size_t(v);
+            if (names.size() <= r) names.resize(r + 1);
+            if (!names[r].empty()) error("two region names with index " + std::to_string(r));
+            names[r] = name->substr(7);
+        }
+    const bool haveArray = array(pointData, "region", "point-data") != nullptr;
+    if (!haveArray && names.empty()) return;
+    if (!haveArray) error("region names in the field data but no point-data array 'region' (expected Int32)");
+    for (std::size_t r = 0; r < names.size(); ++r)
+        if (names[r].empty()) error("no region name with index " + std::to_string(r));
+    s.region.resize(s.size());
+    pointArray(pointData, "region", ValueType::int32, "Int32", 1, s.region.data());
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (s.region[i] < 0 || std::size_t(s.region[i]) >= names.size())
+            error("particle " + std::to_string(i) + " has region " + std::to_string(s.region[i]) + ", expected 0 to " +
+                  std::to_string(int(names.size()) - 1) + " (the region names of the field data)");
+    s.regionNames = std::move(names);
+}
+
 double VtuReader::fieldValue(const XmlElement* fieldData, const char* name) const
 {
     const std::string where = std::string("field-data '") + name + "'";
@@ -498,6 +530,7 @@ ParticleSet VtuReader::read()
         if (s.type[i] < 0)
             error("particle " + std::to_string(i) + " has type " + std::to_string(s.type[i]) +
                   ", expected 0 (fluid), 1 (boundary) or another non-negative role");
+    readRegions(pointData, fieldData, s);
     return s;
 }
 

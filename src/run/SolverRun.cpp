@@ -1,6 +1,7 @@
 // SolverRun: one step at a time, and what is due after it.
 #include "run/SolverRun.hpp"
 
+#include <memory>
 #include <ostream>
 #include <stdexcept>
 #include <utility>
@@ -38,9 +39,10 @@ SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, Particle
                    [this](ParticleSet& lastGood) {
                        if (runTime_.timeIndex() > writtenIndex_) writeState(lastGood, false);
                    }),
-      summary_(started)
+      summary_(started), regions_(ParticleRegions::of(particles))
 {
     StopSignals::install();
+    solver_.keepBoundaryForces(functions_.readsBoundaryForces());
     guardedStep_.checkStart(particles_);
     summary_.loopStarts();
     log_ << "Starting time loop\n\n";
@@ -89,13 +91,21 @@ bool SolverRun::loop()
 void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
 {
     const double time = runTime_.value();
+    const ParticleRequest request = functions_.request(timeIndex, time, writeTime);
+    if (request.boundaryForces) {
+        auto forces = std::make_shared<BoundaryForces>();
+        solver_.downloadBoundaryForces(*forces);
+        functions_.setBoundaryForces(std::move(forces));
+    }
     if (particlesCopied) {
         functions_.execute(particles_, timeIndex, time, writeTime);
         return;
     }
     // Sampled on a host thread while the next step runs.
-    const ParticleRequest request = functions_.request(timeIndex, time, writeTime);
-    if (!request.everyParticle()) {
+    if (!request.particles) {
+        ParticleSet none; // the forces alone
+        functions_.executeInBackground(none, timeIndex, time, writeTime);
+    } else if (!request.everyParticle()) {
         // The particles around the gauges: the copy completes on the sampling thread, no
         // wait here.
         functions_.executeInBackground(solver_.downloadLater(request), timeIndex, time, writeTime);
@@ -117,6 +127,7 @@ void SolverRun::writeState(ParticleSet& state, bool inBackground)
 {
     const std::string name = runTime_.timeName();
     state.time = runTime_.value();
+    regions_.apply(state); // the solver's sets carry no regions
     try {
         if (inBackground) {
             writer_.writeInBackground(name, runTime_.value(), std::move(state), runTime_.purgeList());

@@ -9,6 +9,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "core/particles/ParticleRegions.hpp"
 #include "core/particles/ParticleSet.hpp"
 #include "core/time/TimeControl.hpp"
 #include "run/GuardedStep.hpp"
@@ -71,6 +72,8 @@ private:
     long writtenIndex_ = 0; ///< time index of the newest write; the start time is on disk
     bool stopped_ = false;  ///< a stop signal ended the loop
     RunSummary summary_;
+    /// The regions of the start time's particles, by id, for the times written.
+    ParticleRegions regions_;
 };
 
 } // namespace pcisph

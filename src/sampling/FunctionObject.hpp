@@ -11,6 +11,7 @@
 #include "core/dictionary/Dictionary.hpp"
 #include "sampling/ParticleSampler.hpp"
 #include "sampling/WriteControl.hpp"
+#include "sph/ParticleSolver.hpp"
 
 namespace pcisph {
 
@@ -23,7 +24,7 @@ public:
                    const std::string& startTimeName);
     virtual ~FunctionObject() = default;
 
-    /// probes | interfaceHeight | surgeFront, reads the type's keys and checks that no key
+    /// probes | interfaceHeight | surgeFront | forces, reads the type's keys and checks that no key
     /// is unknown. InputError naming the file and line for an unknown type or a bad key.
     static std::unique_ptr<FunctionObject> make(const std::string& name, const Dictionary& dict,
                                                 const std::filesystem::path& caseDir, const std::string& startTimeName,
@@ -40,6 +41,13 @@ public:
     /// Adds the boxes whose particles write() reads (point or line plus the kernel
     /// support) and returns true; false when it needs every particle.
     virtual bool addRegion(std::vector<Box>& boxes) const = 0;
+
+    /// Whether write() reads particles (all but forces), and whether it reads the force of
+    /// the fluid on the boundary particles (forces), which the list hands over first with
+    /// setBoundaryForces.
+    virtual bool readsParticles() const { return true; }
+    virtual bool readsBoundaryForces() const { return false; }
+    virtual void setBoundaryForces(std::shared_ptr<const BoundaryForces>) {}
 
     /// The keys every type accepts.
     static const std::vector<std::string>& commonKeys();

@@ -1,5 +1,5 @@
 // FunctionObjectList: the function objects of a controlDict `functions { ... }` (probes,
-// interfaceHeight, surgeFront), evaluated by pcisphFoam during the run and by sampleGauges
+// interfaceHeight, surgeFront, forces), evaluated by pcisphFoam during the run and by sampleGauges
 // on written time directories, writing postProcessing/<name>/<startTime>/ in OpenFOAM's
 // layouts. The keys of each type are documented in etc/caseDicts/functions/.
 #pragma once
@@ -19,6 +19,7 @@ namespace pcisph {
 
 class FunctionObject;   // one function object; defined in FunctionObject.hpp
 struct ParticleRequest; // what a sampler asks the solver for (sph/ParticleSolver.hpp)
+struct BoundaryForces;  // the force of the fluid on each boundary particle (sph/ParticleSolver.hpp)
 class ParticleTransfer; // a copy from the solver that completes later (sph/ParticleSolver.hpp)
 
 class FunctionObjectList
@@ -55,6 +56,12 @@ public:
     /// every particle when one of them needs all (surgeFront). A solver copies just those
     /// (ParticleSolver::download / downloadLater).
     ParticleRequest request(long timeIndex, double time, bool writeTime) const;
+    /// Whether a function object reads the boundary forces (forces): the solver then keeps
+    /// them (ParticleSolver::keepBoundaryForces).
+    bool readsBoundaryForces() const;
+    /// The boundary forces of the state the next execute, executeInBackground or executeAll
+    /// evaluates (call when request() says boundaryForces); handed to the objects due then.
+    void setBoundaryForces(std::shared_ptr<const BoundaryForces> forces);
     /// Evaluates the function objects that are due on `particles` (the state at `time`),
     /// after the evaluation in the background, if any, has finished.
     void execute(const ParticleSet& particles, long timeIndex, double time, bool writeTime);
@@ -83,7 +90,11 @@ private:
     /// filled there by `transfer` when there is one.
     void submit(std::vector<FunctionObject*> due, std::shared_ptr<ParticleTransfer> transfer, double time);
 
+    /// Gives the objects that read them the forces of setBoundaryForces.
+    void handOverBoundaryForces(const std::vector<FunctionObject*>& due);
+
     std::vector<std::unique_ptr<FunctionObject>> objects_;
+    std::shared_ptr<const BoundaryForces> boundaryForces_;
     SampleContext context_;
     /// The set the sampling thread reads, on the heap so that the list may be moved.
     std::unique_ptr<ParticleSet> sampled_;

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <utility>
 
+#include "sampling/ForcesFunctionObject.hpp"
 #include "sampling/FunctionObject.hpp"
 #include "sampling/FunctionObjectList.hpp"
 #include "sph/ParticleSolver.hpp"
@@ -246,7 +247,9 @@ std::unique_ptr<FunctionObject> FunctionObject::make(const std::string& name, co
     if (type == "interfaceHeight")
         return std::make_unique<InterfaceHeightObject>(name, dict, caseDir, startTimeName, context);
     if (type == "surgeFront") return std::make_unique<SurgeFrontObject>(name, dict, caseDir, startTimeName, context);
-    dict.error("type", "unknown function object type '" + type + "'; expected probes, interfaceHeight or surgeFront");
+    if (type == "forces") return std::make_unique<ForcesFunctionObject>(name, dict, caseDir, startTimeName, context);
+    dict.error("type", "unknown function object type '" + type +
+                           "'; expected probes, interfaceHeight, surgeFront or forces");
 }
 
 // ---- the list ----------------------------------------------------------------------------
@@ -269,7 +272,7 @@ FunctionObjectList::FunctionObjectList(const Dictionary& controlDict, const fs::
         if (!functions.isDict(name))
             functions.error(name, "'" + name +
                                       "' is not a function object; expected 'name { type probes|"
-                                      "interfaceHeight|surgeFront; ... }'");
+                                      "interfaceHeight|surgeFront|forces; ... }'");
         auto object = FunctionObject::make(name, functions.subDict(name), caseDir, startTimeName, context);
         if (object->enabled()) objects_.push_back(std::move(object));
     }
@@ -324,7 +327,28 @@ ParticleRequest FunctionObjectList::request(long timeIndex, double time, bool wr
     std::vector<FunctionObject*> due;
     for (const auto& o : objects_)
         if (o->control().due(timeIndex, time, writeTime)) due.push_back(o.get());
-    return ParticleRequest{regionOf(due)};
+    ParticleRequest r{regionOf(due)};
+    r.particles = std::any_of(due.begin(), due.end(), [](const FunctionObject* o) { return o->readsParticles(); });
+    r.boundaryForces =
+        std::any_of(due.begin(), due.end(), [](const FunctionObject* o) { return o->readsBoundaryForces(); });
+    return r;
+}
+
+bool FunctionObjectList::readsBoundaryForces() const
+{
+    return std::any_of(objects_.begin(), objects_.end(), [](const auto& o) { return o->readsBoundaryForces(); });
+}
+
+void FunctionObjectList::setBoundaryForces(std::shared_ptr<const BoundaryForces> forces)
+{
+    boundaryForces_ = std::move(forces);
+}
+
+void FunctionObjectList::handOverBoundaryForces(const std::vector<FunctionObject*>& due)
+{
+    for (FunctionObject* o : due)
+        if (o->readsBoundaryForces()) o->setBoundaryForces(boundaryForces_);
+    boundaryForces_.reset();
 }
 
 std::vector<FunctionObject*> FunctionObjectList::takeDue(long timeIndex, double time, bool writeTime)
@@ -333,6 +357,7 @@ std::vector<FunctionObject*> FunctionObjectList::takeDue(long timeIndex, double 
     for (const auto& o : objects_)
         if (o->control().due(timeIndex, time, writeTime)) due.push_back(o.get());
     for (FunctionObject* o : due) o->control().executed(timeIndex, time);
+    handOverBoundaryForces(due);
     return due;
 }
 
@@ -392,6 +417,7 @@ void FunctionObjectList::executeAll(const ParticleSet& particles, double time)
     if (objects_.empty()) return;
     std::vector<FunctionObject*> all;
     for (const auto& o : objects_) all.push_back(o.get());
+    handOverBoundaryForces(all);
     const ParticleSampler sampler(particles, context_, regionOf(all));
     for (FunctionObject* o : all) o->write(sampler, time);
 }

@@ -2,9 +2,11 @@
 // lattice spacing, kernel, rest density, particle mass, gravity), and the lattice mass.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "core/Vec3.hpp"
+#include "core/particles/ParticleRegions.hpp"
 
 namespace pcisph {
 
@@ -25,6 +27,9 @@ struct SampleContext
     double rho0 = 1000;                ///< rest density, kg/m3
     double particleMass = 0;           ///< kg; 0 means latticeParticleMass(kernel, dp, rho0)
     Vec3 g{0, -9.81, 0};               ///< gravity, m/s2 (its opposite is "up")
+    /// The particles' blockParticlesDict regions (the forces function object's patches);
+    /// none when the start time's file has no region array.
+    std::shared_ptr<const ParticleRegions> regions;
 
     /// From the solver's settings (any type with dimension, dp, h(), kernel, rho0, g, e.g.
     /// SphSettings) and the mass the solver uses.

@@ -116,6 +116,20 @@ struct ParticleRequest
 {
     std::vector<Box> regions;
     bool everyParticle() const { return regions.empty(); }
+    /// false: no particle is read at all (the due function objects read boundary forces only).
+    bool particles = true;
+    /// The boundary forces are read too (downloadBoundaryForces).
+    bool boundaryForces = false;
+};
+
+/// The force of the fluid on each boundary particle (the forces function object), the
+/// reaction to the wall terms of the fluid's pressure and viscous accelerations.
+struct BoundaryForces
+{
+    std::vector<std::int64_t> id;
+    std::vector<Vec3> position;          ///< m
+    std::vector<Vec3> pressure, viscous; ///< N (per unit depth in 2D)
+    std::size_t size() const { return id.size(); }
 };
 
 /// A copy of particles from the solver that completes later (ParticleSolver::downloadLater).
@@ -149,6 +163,17 @@ public:
     /// flight; the third call reuses the first one's buffers, so complete a transfer before
     /// asking for the one after the next. This default copies at once.
     virtual std::unique_ptr<ParticleTransfer> downloadLater(const ParticleRequest& request);
+
+    /// With on, every step from now on keeps the force of the fluid on each boundary
+    /// particle, from the pair terms that made the fluid's forces (one pass over the boundary
+    /// particles a step); off by default, and then it costs nothing.
+    virtual void keepBoundaryForces(bool on) = 0;
+    /// The forces the last step kept, one entry per boundary particle, in any order (empty
+    /// before the first step that kept them): a copy to the host.
+    virtual void downloadBoundaryForces(BoundaryForces& out) const = 0;
+    /// The forces of the current state, as a written time holds it (its p, the densities of
+    /// its positions), for downloadBoundaryForces: forces on written times (sampleGauges).
+    virtual void evaluateBoundaryForces() = 0;
 
     /// The particles the last step removed, as they were when it removed them: those that
     /// left the domain, and the fluid particles found inside a wall (empty when none). Only

@@ -45,6 +45,7 @@
 #include "sph/particles/ParticleArrays.hpp"
 #include "sph/particles/ParticleStaging.hpp"
 #include "sph/particles/StateSnapshot.hpp"
+#include "sph/physics/BoundaryForce.hpp"
 #include "sph/physics/SphFunctors.hpp"
 #include "sph/pressure/PcisphPressure.hpp"
 #include "sph/pressure/WcsphPressure.hpp"
@@ -96,6 +97,7 @@ public:
         phases_.run(Phase::compression, [&] { startCompression_.start(raw(particles_.err), particles_.fluidCount()); });
         phases_.run(Phase::nonPressureForces, [&] { nonPressureForces(pressure_->predictionDt(dt)); });
         phases_.run(Phase::pressureIterations, [&] { pressure_->solve(dt, r); });
+        if (keepBoundaryForces_) boundaryForces();
         phases_.run(Phase::integration, [&] { integrate(dt, r); });
         r.startDensityError = startCompression_.value();
         r.neighbourListWidth = neighbours_.width();
@@ -122,6 +124,39 @@ public:
     {
         if (request.everyParticle()) return ParticleSolver::downloadLater(request);
         return staging_.transferWithin(request.regions, neighbours_.packer(), raw(particles_.x), particles_.count);
+    }
+
+    void keepBoundaryForces(bool on) override { keepBoundaryForces_ = on; }
+
+    void downloadBoundaryForces(BoundaryForces& out) const override
+    {
+        const std::size_t n = boundaryForcesKept_;
+        const bool d3 = settings_.dimension == 3;
+        std::vector<Real4> x(n), fp(n), fv(n);
+        std::vector<long long> id(n);
+        const std::ptrdiff_t first = particles_.fluidCount();
+        thrust::copy(particles_.x.begin() + first, particles_.x.begin() + first + std::ptrdiff_t(n), x.begin());
+        thrust::copy(particles_.id.begin() + first, particles_.id.begin() + first + std::ptrdiff_t(n), id.begin());
+        thrust::copy(boundaryPressureForce_.begin(), boundaryPressureForce_.begin() + std::ptrdiff_t(n), fp.begin());
+        thrust::copy(boundaryViscousForce_.begin(), boundaryViscousForce_.begin() + std::ptrdiff_t(n), fv.begin());
+        auto vec = [d3](const Real4& a) { return Vec3{a.x, a.y, d3 ? a.z : 0.f}; };
+        out.id.assign(id.begin(), id.end());
+        out.position.resize(n);
+        out.pressure.resize(n);
+        out.viscous.resize(n);
+        for (std::size_t b = 0; b < n; ++b) {
+            out.position[b] = vec(x[b]);
+            out.pressure[b] = vec(fp[b]);
+            out.viscous[b] = vec(fv[b]);
+        }
+    }
+
+    void evaluateBoundaryForces() override
+    {
+        neighbours_.reorder();
+        neighbours_.build(false, true);
+        thrust::for_each(Backend::policy(), particles_.first(), particles_.last(), SetPressureTerm{particles_.view()});
+        boundaryForces();
     }
 
     void removedInLastStep(ParticleSet& leftDomain, ParticleSet& enteredWalls) const override
@@ -262,6 +297,22 @@ private:
                                                                 constants_, predictDt, particles_.fluidCount()});
     }
 
+    /// The force of the fluid on every boundary particle from the arrays that made the
+    /// fluid's forces (ComputeBoundaryForce): after the pressure solve, before integration.
+    void boundaryForces()
+    {
+        const std::size_t n = particles_.boundary;
+        if (boundaryPressureForce_.size() < n) {
+            boundaryPressureForce_.resize(n);
+            boundaryViscousForce_.resize(n);
+        }
+        const int first = particles_.fluidCount();
+        Backend::forEachParticle(first, first + int(n),
+                                 ComputeBoundaryForce{particles_.view(), neighbours_.view(), grid_, constants_, first,
+                                                      raw(boundaryPressureForce_), raw(boundaryViscousForce_)});
+        boundaryForcesKept_ = n;
+    }
+
     /// v and x of the fluid over dt with all forces, the step's maxima; the particles that
     /// left the domain are removed.
     void integrate(double dt, StepReport& r)
@@ -326,6 +377,11 @@ private:
     typename Backend::AsyncMax startCompression_; ///< the largest compression at the start of a step
 
     MotionMaxima motion_, savedMotion_;
+
+    /// The force of the fluid on each boundary particle, N (keepBoundaryForces).
+    bool keepBoundaryForces_ = false;
+    typename Backend::template Vector<Real4> boundaryPressureForce_, boundaryViscousForce_;
+    std::size_t boundaryForcesKept_ = 0;
 };
 
 } // namespace pcisph

@@ -72,7 +72,12 @@ public:
     std::vector<std::pair<std::string, double>> phaseTimes() const override { return {}; }
     void resetPhaseTimes() override {}
     double pcisphDelta() const override { return 0; }
+    // Still water exerts no force on the walls in this stand-in.
+    void keepBoundaryForces(bool on) override { keepsForces = on; }
+    void downloadBoundaryForces(BoundaryForces& out) const override { out = BoundaryForces(); }
+    void evaluateBoundaryForces() override {}
 
+    bool keepsForces = false;
     int steps = 0;
     mutable std::atomic<int> downloads{0}, regionDownloads{0};
     int laterDownloads = 0;

@@ -1,9 +1,10 @@
 // sampleGauges: evaluates the function objects of a case (probes, interfaceHeight,
-// surgeFront) on its written time directories, as OpenFOAM's postProcess does, with the
+// surgeFront, forces) on its written time directories, as OpenFOAM's postProcess does, with the
 // same code the solver runs during the run.
 
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "core/args/ArgList.hpp"
@@ -26,7 +27,8 @@ Reads the function objects of system/controlDict (its `functions { ... }`), or o
 every one of them on each selected time directory's particles.vtu, whatever their
 writeControl. Output goes to postProcessing/<name>/<first selected time>/ in the layouts
 the solver writes during a run (probes: one file per field; interfaceHeight: height.dat
-and position.dat; surgeFront: front.dat); as with OpenFOAM's postProcess, a folder of that
+and position.dat; surgeFront: front.dat; forces: force.dat and moment.dat, from the
+forces of the written state: its positions and pressures, the densities of its positions); as with OpenFOAM's postProcess, a folder of that
 name from the run is overwritten. The particle mass and kernel come from the case
 (system/sphSchemes, constant/transportProperties, constant/g) exactly as the solver takes
 them, so the values equal the solver's at the same times.
@@ -85,7 +87,7 @@ int main(int argc, char** argv)
         const Dictionary dict = Dictionary::read(dictFile, options);
         if (!dict.found("functions"))
             throw InputError(dictFile.string(), 0, "no 'functions' dictionary",
-                             "expected functions { name { type probes|interfaceHeight|surgeFront; ... } }");
+                             "expected functions { name { type probes|interfaceHeight|surgeFront|forces; ... } }");
 
         std::vector<std::string> available;
         for (const TimeDirectory& t : listParticleTimes(caseDir)) available.push_back(t.name);
@@ -99,7 +101,9 @@ int main(int argc, char** argv)
         const SmoothingKernel kernel(settings.kernel, settings.dimension, float(settings.h()));
         const double mass = calibratedMass(settings, latticePrototype(kernel, settings.dimension, settings.dp));
 
-        FunctionObjectList functions(dict, caseDir, times.front(), SampleContext::from(settings, mass));
+        SampleContext context = SampleContext::from(settings, mass);
+        context.regions = std::make_shared<const ParticleRegions>(ParticleRegions::of(first));
+        FunctionObjectList functions(dict, caseDir, times.front(), context);
         if (args.found("func")) functions.select(splitNames(args.get("func")));
         if (functions.empty())
             throw InputError(dictFile.string(), dict.lineOf("functions"), "no enabled function object in 'functions'");
@@ -118,6 +122,14 @@ int main(int argc, char** argv)
             double t = 0;
             std::istringstream(name) >> t;
             std::cout << "Time = " << name << '\n';
+            if (functions.readsBoundaryForces()) {
+                // The forces of the written state, with the solver's own pair terms on the CPU.
+                const std::unique_ptr<ParticleSolver> solver = makeParticleSolver(Backend::cpu, settings, particles);
+                solver->evaluateBoundaryForces();
+                auto forces = std::make_shared<BoundaryForces>();
+                solver->downloadBoundaryForces(*forces);
+                functions.setBoundaryForces(std::move(forces));
+            }
             functions.executeAll(particles, t);
         }
         std::cout << "\nWrote postProcessing/<name>/" << times.front() << "/ of";

@@ -30,6 +30,12 @@ struct ParticleSet
     std::vector<float> rho;         ///< density, kg/m3
     std::vector<std::int32_t> type; ///< ParticleType
     std::vector<std::int64_t> id;   ///< identity, stable across the times of a run
+    /// The blockParticlesDict region of each particle, an index into regionNames; optional:
+    /// empty, or one entry per particle (resize, reserve and push_back leave it alone).
+    std::vector<std::int32_t> region;
+    std::vector<std::string> regionNames; ///< the regions' names, in dictionary order
+
+    bool hasRegions() const { return !regionNames.empty() && region.size() == size(); }
 
     std::size_t size() const { return x.size(); }
     bool empty() const { return x.empty(); }
@@ -75,6 +81,14 @@ struct ParticleSet
         for (auto field : {&ParticleSet::x, &ParticleSet::y, &ParticleSet::z, &ParticleSet::ux, &ParticleSet::uy,
                            &ParticleSet::uz, &ParticleSet::p, &ParticleSet::rho})
             (this->*field).insert((this->*field).end(), (other.*field).begin(), (other.*field).end());
+        const bool regions = hasRegions() || (empty() && regionNames.empty());
+        if (regions && other.hasRegions() && (regionNames.empty() || regionNames == other.regionNames)) {
+            regionNames = other.regionNames;
+            region.insert(region.end(), other.region.begin(), other.region.end());
+        } else {
+            region.clear();
+            regionNames.clear();
+        }
         type.insert(type.end(), other.type.begin(), other.type.end());
         id.insert(id.end(), other.id.begin(), other.id.end());
     }

@@ -61,6 +61,44 @@ struct ComputeBoundaryBaseDensity
     }
 };
 
+/// The viscous pair term (Morris laminar or Monaghan artificial): the acceleration of i from
+/// j (m/s2), for d = x_i - x_j, r = |d| > 0, dW = min(dW/dr(r), 0) and pair 1 between fluid
+/// particles, constants.wallViscosity with a boundary particle (its velocity is zero). v.w
+/// is 1 / rho. Antisymmetric in i and j: the force on j from i is minus the force on i from
+/// j, which is what the wall feels (ComputeBoundaryForce).
+PCISPH_HD inline Real4 viscousPairAcceleration(const SphConstants& k, const Real4& vi, const Real4& vj, const Real4& d,
+                                               float r2, float r, float dW, float pair)
+{
+    const Real4 vij = vi - vj;
+    if (k.viscosity == ViscosityModel::laminar) {
+        // Morris: m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW)/(r^2 + eta^2) v_ij,
+        // mu = rho nu, so (mu_i + mu_j)/(rho_i rho_j) = nu (1/rho_i + 1/rho_j);
+        // r_ij . gradW = dW/dr r <= 0, so it always dissipates.
+        const float c = pair * k.m * k.nu * (vi.w + vj.w) * (dW * r) / (r2 + k.eta2);
+        return c * vij;
+    }
+    // Monaghan: Pi_ij = -alpha c0 mu_ij / rho_ij for approaching pairs,
+    // mu_ij = h v_ij.r_ij / (r^2 + eta^2); a_i -= m Pi_ij gradW_ij.
+    const float vr = dot(vij, d);
+    if (!(vr < 0.f)) return Real4{0, 0, 0, 0};
+    const float mu = k.kernel.h * vr / (r2 + k.eta2);
+    // rho_ij = (rho_i + rho_j) / 2, from 1/rho_i and 1/rho_j
+    const float rhoij = 0.5f * (vi.w + vj.w) / (vi.w * vj.w);
+    const float Pi = -k.alpha * k.c0 * mu / rhoij;
+    return (-pair * k.m * Pi * dW / r) * d;
+}
+
+/// The pressure pair term of eq. 1 (doc/physics.md, eq. 11): the acceleration of i from j
+/// (m/s2), -m (p_i + p_j)/(rho_i rho_j) dW/dr d / r for d = x_i - x_j, r = |d| > 0 and dWdr
+/// the gradient at max(r, pressureGradientRadius). Antisymmetric in i and j.
+PCISPH_HD inline Real4 pressurePairAcceleration(const PressureTerm& ti, const PressureTerm& tj, float dWdr, float r,
+                                                const Real4& d, float m)
+{
+    // (p_i + p_j) / (rho_i rho_j) = (p_i / rho_i) (1 / rho_j) + (p_j / rho_j) (1 / rho_i)
+    const float c = -m * (ti.pOverRho * tj.invRho + tj.pOverRho * ti.invRho) * dWdr / r;
+    return c * d;
+}
+
 /// a_i^{v,g}: viscosity (Morris laminar or Monaghan artificial), gravity and body force, for
 /// fluid particles; zero for boundary particles. Boundary velocities are zero: a noSlip wall
 /// is fluid at rest in the viscous term; with freeSlip walls (constants.wallViscosity 0)
@@ -102,27 +140,8 @@ struct ComputeNonPressureAcceleration
                     // dW/dr <= 0 keeps every pair dissipative (the Liu quartic's gradient turns
                     // positive for r > 1.8h, where it is tiny).
                     const float dW = fminf(k.kernel.dWdr<L::kernel>(r), 0.f);
-                    const Real4 vj = v[j];
-                    const Real4 vij = vi - vj;
                     const float pair = j >= firstBoundary ? k.wallViscosity : 1.f;
-                    if (k.viscosity == ViscosityModel::laminar) {
-                        // Morris: m_j (mu_i + mu_j)/(rho_i rho_j) (r_ij . gradW)/(r^2 + eta^2) v_ij,
-                        // mu = rho nu, so (mu_i + mu_j)/(rho_i rho_j) = nu (1/rho_i + 1/rho_j);
-                        // r_ij . gradW = dW/dr r <= 0, so it always dissipates.
-                        const float c = pair * k.m * k.nu * (vi.w + vj.w) * (dW * r) / (r2 + k.eta2);
-                        sum += c * vij;
-                    } else {
-                        // Monaghan: Pi_ij = -alpha c0 mu_ij / rho_ij for approaching pairs,
-                        // mu_ij = h v_ij.r_ij / (r^2 + eta^2); a_i -= m Pi_ij gradW_ij.
-                        const float vr = dot(vij, d);
-                        if (vr < 0.f) {
-                            const float mu = k.kernel.h * vr / (r2 + k.eta2);
-                            // rho_ij = (rho_i + rho_j) / 2, from 1/rho_i and 1/rho_j
-                            const float rhoij = 0.5f * (vi.w + vj.w) / (vi.w * vj.w);
-                            const float Pi = -k.alpha * k.c0 * mu / rhoij;
-                            sum += (-pair * k.m * Pi * dW / r) * d;
-                        }
-                    }
+                    sum += viscousPairAcceleration(k, vi, v[j], d, r2, r, dW, pair);
                 }
                 return sum;
             });
@@ -224,7 +243,6 @@ struct ComputePressureAcceleration
         const PressureTerm* __restrict__ pt = pv.pressureTerm;
         const Real4 xi = x[i];
         const PressureTerm ti = pt[i];
-        // (p_i + p_j) / (rho_i rho_j) = (p_i / rho_i) (1 / rho_j) + (p_j / rho_j) (1 / rho_i)
         const LaneSlots slots = laneSlots(nb, i, lanes);
         const Real4 partial = withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
             using L = decltype(loop);
@@ -236,10 +254,8 @@ struct ComputePressureAcceleration
                 const float r2 = dot(d, d);
                 if (r2 <= 0.f) continue;
                 const float r = sqrtf(r2);
-                const PressureTerm tj = pt[j];
-                const float c = -k.m * (ti.pOverRho * tj.invRho + tj.pOverRho * ti.invRho) *
-                                k.kernel.dWdr<L::kernel>(fmaxf(r, k.pressureGradientRadius)) / r;
-                sum += c * d;
+                sum += pressurePairAcceleration(ti, pt[j], k.kernel.dWdr<L::kernel>(fmaxf(r, k.pressureGradientRadius)),
+                                                r, d, k.m);
             }
             return sum;
         });

@@ -1,0 +1,72 @@
+// The force of the fluid on each boundary particle (the forces function object): the
+// reaction to the wall terms of the fluid's pressure and viscous accelerations, from the same
+// pair terms (SphFunctors.hpp), written once for the host and device.
+#pragma once
+
+#include "sph/physics/SphFunctors.hpp"
+
+namespace pcisph {
+
+/// F_i = m sum_j a_(i from j) over the fluid neighbours j of boundary particle i (N), split
+/// into the pressure term (eq. 11) and the viscous term (none with freeSlip walls,
+/// constants.wallViscosity 0): the pair terms are antisymmetric, so this is minus the sum of
+/// what particle i adds to its fluid neighbours' accelerations, times their mass m. It reads
+/// the arrays that made the step's forces (x and v at the start of the step, pressureTerm),
+/// so called after the pressure solve and before the integration it is the reaction to the
+/// wall terms the fluid got. Called for i in [firstBoundary, count) (the boundary particles
+/// sort behind the fluid); writes entry i - firstBoundary.
+struct ComputeBoundaryForce
+{
+    ParticleView pv;
+    NeighbourView nb;
+    CellGrid grid;
+    SphConstants k;
+    int firstBoundary;
+    Real4* pressureForce; ///< N, one per boundary particle
+    Real4* viscousForce;  ///< N, one per boundary particle
+
+    template <class Lanes> PCISPH_HD void operator()(int i, const Lanes& lanes) const
+    {
+        const Real4* __restrict__ x = pv.x;
+        const Real4* __restrict__ v = pv.v; // w: 1 / rho
+        const PressureTerm* __restrict__ pt = pv.pressureTerm;
+        const Real4 xi = x[i], vi = v[i];
+        const PressureTerm ti = pt[i];
+        const bool viscous = k.viscosity != ViscosityModel::none && k.wallViscosity != 0.f;
+        const LaneSlots slots = laneSlots(nb, i, lanes);
+        Real4 sumP{0, 0, 0, 0}, sumV{0, 0, 0, 0};
+        withLoopTraits(k.kernel.type, grid.anyPeriodic(), [&](auto loop) {
+            using L = decltype(loop);
+            for (int row = slots.first; row <= slots.last; ++row) {
+                const int j = slots.at(row);
+                if (j >= firstBoundary) continue; // boundary pairs exert nothing on each other
+                const Real4 d = grid.separation<L::periodic>(xi, x[j]);
+                const float r2 = dot(d, d);
+                if (r2 <= 0.f) continue;
+                const float r = sqrtf(r2);
+                sumP += pressurePairAcceleration(ti, pt[j], k.kernel.dWdr<L::kernel>(fmaxf(r, k.pressureGradientRadius)),
+                                                 r, d, k.m);
+                if (viscous) {
+                    const float dW = fminf(k.kernel.dWdr<L::kernel>(r), 0.f);
+                    sumV += viscousPairAcceleration(k, vi, v[j], d, r2, r, dW, k.wallViscosity);
+                }
+            }
+            return 0;
+        });
+        const Real4 fp = lanes.sum(sumP), fv = lanes.sum(sumV);
+        if (lanes.rank() != 0) return;
+        pressureForce[i - firstBoundary] = k.m * fp;
+        viscousForce[i - firstBoundary] = k.m * fv;
+    }
+};
+
+/// PressureTerm{p / rho, 1 / rho} of every particle from p and rho, as WCSPH's TaitPressure
+/// writes it: for the forces of a state read from a file (evaluateBoundaryForces), where no
+/// step has set it.
+struct SetPressureTerm
+{
+    ParticleView pv;
+    PCISPH_HD void operator()(int i) const { pv.pressureTerm[i] = PressureTerm{pv.p[i] / pv.rho[i], 1.f / pv.rho[i]}; }
+};
+
+} // namespace pcisph
