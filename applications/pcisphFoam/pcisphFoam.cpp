@@ -86,9 +86,10 @@ int main(int argc, char** argv)
 
         SampleContext context = SampleContext::from(settings, solver->particleMass());
         context.regions = std::make_shared<const ParticleRegions>(ParticleRegions::of(particles));
-        FunctionObjectList functions = args.found("noFunctionObjects") ? FunctionObjectList()
-                                                                       : FunctionObjectList(runTime.controlDict(), caseDir,
-                                                                                            runTime.startTimeName(), context);
+        FunctionObjectList functions = args.found("noFunctionObjects")
+                                           ? FunctionObjectList()
+                                           : FunctionObjectList(runTime.controlDict(), caseDir, runTime.startTimeName(),
+                                                                context);
         TimeWriter writer(caseDir, runTime.startTimeName(), runTime.startTime());
         for (const std::string& line : writer.tidied()) std::cout << "Tidied   : " << line << '\n';
         std::cout << '\n';

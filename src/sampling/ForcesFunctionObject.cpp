@@ -83,8 +83,10 @@ void ForcesFunctionObject::write(const ParticleSampler&, double time)
 void ForcesFunctionObject::writeHeader(const std::string& fileName, std::ostream& os) const
 {
     os << (fileName == "force.dat" ? "# Force" : "# Moment") << '\n';
-    os << "# " << std::left << std::setw(20) << "CofR" << ": " << vectorText(CofR_) << '\n';
-    os << "# " << std::setw(20) << "patches" << ":";
+    os << "# " << std::left << std::setw(20) << "CofR"
+       << ": " << vectorText(CofR_) << '\n';
+    os << "# " << std::setw(20) << "patches"
+       << ":";
     for (const std::string& p : patches_) os << ' ' << p;
     os << std::right << "\n#\n";
     os << "# Time" << std::string(8, ' ') << "\t(total_x total_y total_z)\t(pressure_x pressure_y pressure_z)"

@@ -248,8 +248,8 @@ std::unique_ptr<FunctionObject> FunctionObject::make(const std::string& name, co
         return std::make_unique<InterfaceHeightObject>(name, dict, caseDir, startTimeName, context);
     if (type == "surgeFront") return std::make_unique<SurgeFrontObject>(name, dict, caseDir, startTimeName, context);
     if (type == "forces") return std::make_unique<ForcesFunctionObject>(name, dict, caseDir, startTimeName, context);
-    dict.error("type", "unknown function object type '" + type +
-                           "'; expected probes, interfaceHeight, surgeFront or forces");
+    dict.error("type",
+               "unknown function object type '" + type + "'; expected probes, interfaceHeight, surgeFront or forces");
 }
 
 // ---- the list ----------------------------------------------------------------------------
@@ -329,8 +329,8 @@ ParticleRequest FunctionObjectList::request(long timeIndex, double time, bool wr
         if (o->control().due(timeIndex, time, writeTime)) due.push_back(o.get());
     ParticleRequest r{regionOf(due)};
     r.particles = std::any_of(due.begin(), due.end(), [](const FunctionObject* o) { return o->readsParticles(); });
-    r.boundaryForces =
-        std::any_of(due.begin(), due.end(), [](const FunctionObject* o) { return o->readsBoundaryForces(); });
+    r.boundaryForces = std::any_of(due.begin(), due.end(),
+                                   [](const FunctionObject* o) { return o->readsBoundaryForces(); });
     return r;
 }
 

@@ -155,7 +155,6 @@ public:
     {
         neighbours_.reorder();
         neighbours_.build(false, true);
-        thrust::for_each(Backend::policy(), particles_.first(), particles_.last(), SetPressureTerm{particles_.view()});
         boundaryForces();
     }
 
@@ -306,6 +305,9 @@ private:
             boundaryPressureForce_.resize(n);
             boundaryViscousForce_.resize(n);
         }
+        // The pressure whose force the fluid got: a PCISPH step that does not converge goes on
+        // with the iteration that came closest, whose p is in p but not in pressureTerm.
+        thrust::for_each(Backend::policy(), particles_.first(), particles_.last(), SetPressureTerm{particles_.view()});
         const int first = particles_.fluidCount();
         Backend::forEachParticle(first, first + int(n),
                                  ComputeBoundaryForce{particles_.view(), neighbours_.view(), grid_, constants_, first,

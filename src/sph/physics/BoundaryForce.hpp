@@ -44,8 +44,8 @@ struct ComputeBoundaryForce
                 const float r2 = dot(d, d);
                 if (r2 <= 0.f) continue;
                 const float r = sqrtf(r2);
-                sumP += pressurePairAcceleration(ti, pt[j], k.kernel.dWdr<L::kernel>(fmaxf(r, k.pressureGradientRadius)),
-                                                 r, d, k.m);
+                sumP += pressurePairAcceleration(
+                    ti, pt[j], k.kernel.dWdr<L::kernel>(fmaxf(r, k.pressureGradientRadius)), r, d, k.m);
                 if (viscous) {
                     const float dW = fminf(k.kernel.dWdr<L::kernel>(r), 0.f);
                     sumV += viscousPairAcceleration(k, vi, v[j], d, r2, r, dW, k.wallViscosity);
