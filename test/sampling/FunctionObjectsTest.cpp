@@ -64,7 +64,60 @@ const std::string threeFunctions = R"(
     }
 )";
 
+/// A context whose particle file has the regions water, tank and obstacle (indices 0, 1, 2):
+/// particle id k is in region k % 3.
+SampleContext withRegions(SampleContext c)
+{
+    ParticleSet ps;
+    for (int k = 0; k < 9; ++k) {
+        ps.push_back({}, {}, 0.f, 1000.f, ParticleType::boundary, k);
+        ps.region.push_back(k % 3);
+    }
+    ps.regionNames = {"water", "tank", "obstacle"};
+    c.regions = std::make_shared<const ParticleRegions>(ParticleRegions::of(ps));
+    return c;
+}
+
 } // namespace
+
+BOOST_AUTO_TEST_CASE(forces_sum_the_patches_in_openfoams_layout)
+{
+    TempCase tc;
+    const SampleContext c = withRegions(context(3, 0.02));
+    FunctionObjectList functions(
+        controlDict("    loads { type forces; patches (obstacle); CofR (1 0 0); writeControl timeStep; }"), tc.dir, "0",
+        c);
+    BOOST_TEST(functions.readsBoundaryForces());
+    const ParticleRequest request = functions.request(1, 0.1, false);
+    BOOST_TEST(!request.particles); // no particle copied for the forces alone
+    BOOST_TEST(request.boundaryForces);
+    auto f = std::make_shared<BoundaryForces>();
+    // ids 2 and 5 are on the obstacle, 1 on the tank.
+    f->id = {2, 1, 5};
+    f->position = {{1, 1, 0}, {0, 0, 0}, {2, 0, 0}};
+    f->pressure = {{3, 0, 0}, {100, 100, 100}, {0, 4, 0}};
+    f->viscous = {{0, 0.5, 0}, {7, 7, 7}, {0, 0, 0.25}};
+    functions.setBoundaryForces(f);
+    functions.execute(ParticleSet(), 1, 0.1, false);
+    const auto force = PostProcessingFile::read(tc.file("force.dat", "loads"));
+    const auto moment = PostProcessingFile::read(tc.file("moment.dat", "loads"));
+    BOOST_TEST(force.comments.at(0) == " Force");
+    BOOST_TEST(moment.comments.at(0) == " Moment");
+    BOOST_TEST(force.comments.at(1).find("CofR") != std::string::npos);
+    BOOST_TEST(force.comments.at(1).find("(1 0 0)") != std::string::npos);
+    BOOST_TEST(force.comments.back().find("(total_x total_y total_z)\t(pressure_x pressure_y pressure_z)\t"
+                                          "(viscous_x viscous_y viscous_z)") != std::string::npos);
+    BOOST_REQUIRE(force.rows.size() == 1u);
+    BOOST_TEST(force.times.at(0) == 0.1);
+    // total, pressure, viscous: the obstacle's two particles only.
+    const std::vector<double> expectForce{3, 4.5, 0.25, 3, 4, 0, 0, 0.5, 0.25};
+    BOOST_TEST(force.rows.at(0) == expectForce, boost::test_tools::per_element());
+    // Arms from CofR: (0 1 0) and (1 0 0). Pressure: (0 1 0) x (3 0 0) + (1 0 0) x (0 4 0) =
+    // (0 0 -3) + (0 0 4); viscous: (0 1 0) x (0 0.5 0) + (1 0 0) x (0 0 0.25) = (0 -0.25 0).
+    const std::vector<double> expectMoment{0, -0.25, 1, 0, 0, 1, 0, -0.25, 0};
+    BOOST_TEST(moment.rows.at(0) == expectMoment, boost::test_tools::per_element());
+    BOOST_TEST(force.rowText.at(0).find("\t(3 4.5 0.25)\t(3 4 0)\t(0 0.5 0.25)") != std::string::npos);
+}
 
 BOOST_AUTO_TEST_CASE(files_are_in_openfoams_layouts)
 {
@@ -318,6 +371,10 @@ BOOST_AUTO_TEST_CASE(bad_input_names_file_and_line_and_writes_nothing)
         {"a { type surgeFront; dryThreshold 0.3; }", "dryThreshold", 6},
         {"a { type probes; fields (p); probeLocations ((0 0 0)); dryThreshold 2; }", "dryThreshold", 6},
         {"a 1;", "function object", 6},
+        {"a { type forces; patches (obstacl); }", "no region 'obstacl'", 6},
+        {"a\n{\n type forces;\n patches ();\n}", "patches", 9},
+        {"a { type forces; patches (obstacle); rhoInf 1000; }", "rhoInf", 6},
+        {"a { type forces; patches (obstacle); CofR (0 0); }", "CofR", 6},
     };
     for (const Case& k : cases) {
         TempCase tc;
@@ -325,7 +382,7 @@ BOOST_AUTO_TEST_CASE(bad_input_names_file_and_line_and_writes_nothing)
         {
             bool thrown = false;
             try {
-                FunctionObjectList list(controlDict("\n" + k.functions), tc.dir, "0", context(2, 0.05));
+                FunctionObjectList list(controlDict("\n" + k.functions), tc.dir, "0", withRegions(context(2, 0.05)));
             } catch (const InputError& e) {
                 thrown = true;
                 const std::string what = e.what();
@@ -385,7 +442,16 @@ BOOST_AUTO_TEST_CASE(the_tutorials_function_objects_are_valid)
             options.caseDir = entry.path();
             const Dictionary dict = Dictionary::read(cd, options);
             const int dim = entry.path().filename().string().find("3D") != std::string::npos ? 3 : 2;
-            FunctionObjectList list(dict, tc.dir, "0", context(dim, 0.01));
+            // The regions of the case's blockParticlesDict, for the forces' patches.
+            const Dictionary blocks = Dictionary::read(entry.path() / "system" / "blockParticlesDict", options);
+            ParticleSet named;
+            for (const std::string& k : blocks.keywords())
+                if (blocks.isDict(k)) named.regionNames.push_back(k);
+            named.push_back({}, {}, 0.f, 1000.f, ParticleType::boundary, 0);
+            named.region.push_back(0);
+            SampleContext c = context(dim, 0.01);
+            c.regions = std::make_shared<const ParticleRegions>(ParticleRegions::of(named));
+            FunctionObjectList list(dict, tc.dir, "0", c);
             objects += list.size();
         }
     }
