@@ -445,8 +445,9 @@ BOOST_AUTO_TEST_CASE(the_tutorials_function_objects_are_valid)
             // The regions of the case's blockParticlesDict, for the forces' patches.
             const Dictionary blocks = Dictionary::read(entry.path() / "system" / "blockParticlesDict", options);
             ParticleSet named;
-            for (const std::string& k : blocks.keywords())
-                if (blocks.isDict(k)) named.regionNames.push_back(k);
+            const Dictionary& regions = blocks.isDict("regions") ? blocks.subDict("regions") : blocks;
+            for (const std::string& k : regions.keywords())
+                if (regions.isDict(k)) named.regionNames.push_back(k);
             named.push_back({}, {}, 0.f, 1000.f, ParticleType::boundary, 0);
             named.region.push_back(0);
             SampleContext c = context(dim, 0.01);
