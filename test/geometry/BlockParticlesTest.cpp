@@ -120,6 +120,12 @@ BOOST_AUTO_TEST_CASE(tank2DExactCountsAndMass)
     BOOST_TEST(minDistance(f, b) == 0.1, boost::test_tools::tolerance(1e-5));
     // Fluid first, then boundary.
     for (std::size_t i = 0; i < 45; ++i) BOOST_TEST(r.particles.isFluid(i));
+    // Each particle records its region, by index into the names in dictionary order.
+    BOOST_REQUIRE(r.particles.hasRegions());
+    BOOST_TEST(r.particles.regionNames == (std::vector<std::string>{"water", "tank"}),
+               boost::test_tools::per_element());
+    for (std::size_t i = 0; i < r.particles.size(); ++i)
+        BOOST_TEST(r.particles.region[i] == (r.particles.isFluid(i) ? 0 : 1));
 }
 
 BOOST_AUTO_TEST_CASE(columnAgainstTwoWallsHasExactMass)

@@ -18,6 +18,34 @@ BOOST_AUTO_TEST_CASE(roundTripKeepsEveryArrayAndFieldExactly)
     BOOST_TEST(read.id[999] == 999LL * 4000000000LL + 7);
 }
 
+BOOST_AUTO_TEST_CASE(regionsRoundTripWithTheirNames)
+{
+    const fs::path dir = scratch("regions");
+    ParticleSet written = sample(10);
+    BOOST_TEST(!written.hasRegions());
+    writeParticles(dir / "none.vtu", written);
+    BOOST_TEST(readParticles(dir / "none.vtu").region.empty()); // optional: absent stays absent
+    written.regionNames = {"water", "tank", "obstacle"};
+    for (std::size_t i = 0; i < written.size(); ++i) written.region.push_back(std::int32_t(i % 3));
+    writeParticles(dir / "regions.vtu", written);
+    const ParticleSet read = readParticles(dir / "regions.vtu");
+    checkEqual(written, read);
+    BOOST_TEST(read.regionNames == written.regionNames, boost::test_tools::per_element());
+    BOOST_TEST(read.region == written.region, boost::test_tools::per_element());
+    // A region index beyond the names is an error naming the file.
+    written.region[4] = 3;
+    written.regionNames.push_back("x");
+    writeParticles(dir / "bad.vtu", written);
+    spit(dir / "bad2.vtu", [&] {
+        std::string t = slurp(dir / "bad.vtu");
+        const std::size_t at = t.find("Name=\"region:x\"");
+        BOOST_REQUIRE(at != std::string::npos);
+        t.replace(at, 15, "Name=\"regionXYx\"");
+        return t;
+    }());
+    requireInputError([&] { readParticles(dir / "bad2.vtu"); }, {"bad2.vtu", "has region 3, expected 0 to 2"});
+}
+
 BOOST_AUTO_TEST_CASE(blocksDeflatedOnSeveralThreadsReadBackExactly)
 {
     // 500,000 particles: the points and U span two 4 MB blocks, p and rho one of 2 MB; each
