@@ -5,7 +5,7 @@ add_dependencies(app_sampleGauges sampleGauges)
 
 # The same after a real run: needs the generator and the solver built.
 pcisph_add_test(NAME app_sampleGaugesAfterRun SOURCES sampleGaugesAfterRunTest.cpp
-  LIBS pcisphSampling pcisphCore LABELS integration)
+  LIBS pcisphSampling pcisphIO pcisphCore LABELS integration)
 add_dependencies(app_sampleGaugesAfterRun sampleGauges)
 foreach(app blockParticles pcisphFoam)
   if(TARGET ${app})
