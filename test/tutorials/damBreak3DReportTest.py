@@ -88,7 +88,28 @@ def write_rows(path, header, times, values):
             f.write("%14.10g" % t + "".join(" %14.8g" % v for v in values(t)) + "\n")
 
 
-def write_case(case, end=6.0, dp_line="dp          0.01;"):
+FORCE_HEADER = ("# Force\n# CofR                : (0.744 0.4965 0)\n# patches             : obstacle\n#\n"
+                "# Time        \t(total_x total_y total_z)\t(pressure_x pressure_y pressure_z)"
+                "\t(viscous_x viscous_y viscous_z)\n")
+
+
+def ours_force(t):
+    """F_x on the box (N): -100, the impact -1500 at 0.44 and 0.46 s and -2000 at 0.45 s."""
+    if abs(t - 0.45) < 1e-9:
+        return -2000.0
+    return -1500.0 if abs(t - 0.44) < 1e-9 or abs(t - 0.46) < 1e-9 else -100.0
+
+
+def write_force(path, times):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write(FORCE_HEADER)
+        for t in times:
+            fx = ours_force(t)
+            f.write("%14.10g\t(%g 0 3)\t(%g 0 3)\t(0.25 0 0)\n" % (t, fx, fx - 0.25))
+
+
+def write_case(case, end=6.0, dp_line="dp          0.01;", force=True):
     """Our run every 10 ms from 0.01 s, its pressures restarted at 3 s (the first folder's
     P3 after 3 s is wrong, to be replaced by the restart's)."""
     n = int(round(end / 0.01))
@@ -102,6 +123,8 @@ def write_case(case, end=6.0, dp_line="dp          0.01;"):
         write_rows(os.path.join(p, "3", "p"), PROBE_HEADER, [t for t in times if t >= 3.0 - 1e-9], ours_pressures)
     else:
         write_rows(os.path.join(p, "0", "p"), PROBE_HEADER, times, ours_pressures)
+    if force:
+        write_force(os.path.join(case, "postProcessing", "forces", "0", "force.dat"), times)
     os.makedirs(os.path.join(case, "system"), exist_ok=True)
     with open(os.path.join(case, "system", "blockParticlesDict"), "w") as f:
         f.write("FoamFile\n{\n    object blockParticlesDict;\n}\n// dp 0.3;\n/* dp 0.2; */\n"
@@ -176,6 +199,31 @@ class KnownCase(unittest.TestCase):
         self.assertNotIn("png", md)   # -figures no
         self.assertIn("| H2 above 1 cm |", out)
 
+    def test_the_force_on_the_box_has_its_peak_and_time(self):
+        rc, _, err = self.r.run("-record", self.r.record)
+        self.assertEqual(rc, 0, err)
+        md = self.r.markdown()
+        self.assertIn("## Force on the box", md)
+        self.assertIn("`postProcessing/forces/0/force.dat`", md)
+        self.assertIn("| F_x peak, the row of largest magnitude (N) | -2000.0 | 0.4500 |", md)
+        self.assertIn("| F_x peak, 5 ms centred mean of largest magnitude (N) | -1937.5 | 0.4500 |", md)
+        self.assertIn("| its viscous part at the largest row (N) | 0.25 | 0.4500 |", md)
+        self.assertIn("Rows meeting their targets: 5 of 10.", md)   # not judged
+
+    def test_a_case_without_the_forces_says_so(self):
+        shutil.rmtree(os.path.join(self.r.case, "postProcessing", "forces"))
+        rc, _, err = self.r.run("-record", self.r.record)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("No forces output on the region `obstacle`", self.r.markdown())
+
+    def test_a_malformed_force_row_names_the_file_and_line(self):
+        path = os.path.join(self.r.case, "postProcessing", "forces", "0", "force.dat")
+        with open(path, "a") as f:
+            f.write("7.0\t(1 2)\n")
+        rc, _, err = self.r.run("-record", self.r.record)
+        self.assertEqual(rc, 2)
+        self.assertIn("force.dat line 606", err)
+
     def test_dp_002_widens_the_bounds_and_another_dp_sets_none(self):
         rc, _, err = self.r.run("-record", self.r.record, "-dp", "0.02")
         self.assertEqual(rc, 0, err)
@@ -200,7 +248,7 @@ class KnownCase(unittest.TestCase):
         self.assertEqual(rc, 0, err)
         with open(os.path.join(out, "dp0.01-report.md")) as f:
             md = f.read()
-        for png in ("dp0.01-report-heights.png", "dp0.01-report-pressures.png"):
+        for png in ("dp0.01-report-heights.png", "dp0.01-report-pressures.png", "dp0.01-report-force.png"):
             self.assertIn("](%s)" % png, md)
             self.assertGreater(os.path.getsize(os.path.join(out, png)), 10000)
         self.assertFalse(os.path.exists(os.path.join(self.r.case, "validation")))
