@@ -168,8 +168,9 @@ public:
     /// particle, from the pair terms that made the fluid's forces (one pass over the boundary
     /// particles a step); off by default, and then it costs nothing.
     virtual void keepBoundaryForces(bool on) = 0;
-    /// The forces the last step kept, one entry per boundary particle, in any order (empty
-    /// before the first step that kept them): a copy to the host.
+    /// The forces the last step kept, one entry per boundary particle with fluid
+    /// neighbours (the others feel none), in any order (empty before the first step that
+    /// kept them): a copy to the host.
     virtual void downloadBoundaryForces(BoundaryForces& out) const = 0;
     /// The forces of the current state, as a written time holds it (its p, the densities of
     /// its positions), for downloadBoundaryForces: forces on written times (sampleGauges).

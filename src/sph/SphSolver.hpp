@@ -132,13 +132,14 @@ public:
     {
         const std::size_t n = boundaryForcesKept_;
         const bool d3 = settings_.dimension == 3;
+        const BoundaryForceArrays& f = boundaryForces_;
         std::vector<Real4> x(n), fp(n), fv(n);
         std::vector<long long> id(n);
-        const std::ptrdiff_t first = particles_.fluidCount();
-        thrust::copy(particles_.x.begin() + first, particles_.x.begin() + first + std::ptrdiff_t(n), x.begin());
-        thrust::copy(particles_.id.begin() + first, particles_.id.begin() + first + std::ptrdiff_t(n), id.begin());
-        thrust::copy(boundaryPressureForce_.begin(), boundaryPressureForce_.begin() + std::ptrdiff_t(n), fp.begin());
-        thrust::copy(boundaryViscousForce_.begin(), boundaryViscousForce_.begin() + std::ptrdiff_t(n), fv.begin());
+        const auto count = std::ptrdiff_t(n);
+        thrust::copy(f.position.begin(), f.position.begin() + count, x.begin());
+        thrust::copy(f.id.begin(), f.id.begin() + count, id.begin());
+        thrust::copy(f.pressure.begin(), f.pressure.begin() + count, fp.begin());
+        thrust::copy(f.viscous.begin(), f.viscous.begin() + count, fv.begin());
         auto vec = [d3](const Real4& a) { return Vec3{a.x, a.y, d3 ? a.z : 0.f}; };
         out.id.assign(id.begin(), id.end());
         out.position.resize(n);
@@ -296,23 +297,26 @@ private:
                                                                 constants_, predictDt, particles_.fluidCount()});
     }
 
-    /// The force of the fluid on every boundary particle from the arrays that made the
-    /// fluid's forces (ComputeBoundaryForce): after the pressure solve, before integration.
+    /// The force of the fluid on every boundary particle with fluid neighbours, from the
+    /// arrays that made the fluid's forces (ComputeBoundaryForce): after the pressure solve,
+    /// before integration.
     void boundaryForces()
     {
-        const std::size_t n = particles_.boundary;
-        if (boundaryPressureForce_.size() < n) {
-            boundaryPressureForce_.resize(n);
-            boundaryViscousForce_.resize(n);
+        BoundaryForceArrays& f = boundaryForces_;
+        if (f.pressure.size() < particles_.boundary) {
+            for (auto* a : {&f.pressure, &f.viscous, &f.position}) a->resize(particles_.boundary);
+            f.id.resize(particles_.boundary);
         }
         // The pressure whose force the fluid got: a PCISPH step that does not converge goes on
         // with the iteration that came closest, whose p is in p but not in pressureTerm.
         thrust::for_each(Backend::policy(), particles_.first(), particles_.last(), SetPressureTerm{particles_.view()});
-        const int first = particles_.fluidCount();
-        Backend::forEachParticle(first, first + int(n),
-                                 ComputeBoundaryForce{particles_.view(), neighbours_.view(), grid_, constants_, first,
-                                                      raw(boundaryPressureForce_), raw(boundaryViscousForce_)});
-        boundaryForcesKept_ = n;
+        const int n = neighbours_.activeBoundaryCount();
+        Backend::forEachParticle(0, n,
+                                 ComputeBoundaryForce{particles_.view(), neighbours_.view(), grid_, constants_,
+                                                      particles_.fluidCount(), neighbours_.activeBoundary(),
+                                                      raw(particles_.id), raw(f.pressure), raw(f.viscous),
+                                                      raw(f.position), raw(f.id)});
+        boundaryForcesKept_ = std::size_t(n);
     }
 
     /// v and x of the fluid over dt with all forces, the step's maxima; the particles that
@@ -380,9 +384,16 @@ private:
 
     MotionMaxima motion_, savedMotion_;
 
-    /// The force of the fluid on each boundary particle, N (keepBoundaryForces).
+    /// The force of the fluid on each boundary particle with fluid neighbours
+    /// (keepBoundaryForces): N, and the particle's position (m) and id, boundaryForcesKept_
+    /// of them.
+    struct BoundaryForceArrays
+    {
+        typename Backend::template Vector<Real4> pressure, viscous, position;
+        typename Backend::template Vector<long long> id;
+    };
     bool keepBoundaryForces_ = false;
-    typename Backend::template Vector<Real4> boundaryPressureForce_, boundaryViscousForce_;
+    BoundaryForceArrays boundaryForces_;
     std::size_t boundaryForcesKept_ = 0;
 };
 

@@ -70,7 +70,7 @@ struct SettledTank
             t += dt;
             if (t < endTime - 0.2) continue;
             solver->downloadBoundaryForces(f);
-            BOOST_REQUIRE(f.size() == solver->boundaryCount());
+            BOOST_REQUIRE(f.size() > 0u && f.size() < solver->boundaryCount()); // the wetted ones
             lastSideWall = sideWallOf(f);
             lastFloor = floorOf(f);
             sideWall = sideWall + lastSideWall;

@@ -13,8 +13,9 @@ namespace pcisph {
 /// what particle i adds to its fluid neighbours' accelerations, times their mass m. It reads
 /// the arrays that made the step's forces (x and v at the start of the step, pressureTerm),
 /// so called after the pressure solve and before the integration it is the reaction to the
-/// wall terms the fluid got. Called for i in [firstBoundary, count) (the boundary particles
-/// sort behind the fluid); writes entry i - firstBoundary.
+/// wall terms the fluid got. Called for k in [0, the active boundary count): particle i =
+/// activeBoundary[k], a boundary particle with fluid neighbours (the others feel nothing);
+/// writes entry k of the outputs, with the particle's position and id.
 struct ComputeBoundaryForce
 {
     ParticleView pv;
@@ -22,11 +23,16 @@ struct ComputeBoundaryForce
     CellGrid grid;
     SphConstants k;
     int firstBoundary;
-    Real4* pressureForce; ///< N, one per boundary particle
-    Real4* viscousForce;  ///< N, one per boundary particle
+    const int* activeBoundary;
+    const long long* ids;
+    Real4* pressureForce; ///< N
+    Real4* viscousForce;  ///< N
+    Real4* position;      ///< m
+    long long* id;
 
-    template <class Lanes> PCISPH_HD void operator()(int i, const Lanes& lanes) const
+    template <class Lanes> PCISPH_HD void operator()(int slot, const Lanes& lanes) const
     {
+        const int i = activeBoundary[slot];
         const Real4* __restrict__ x = pv.x;
         const Real4* __restrict__ v = pv.v; // w: 1 / rho
         const PressureTerm* __restrict__ pt = pv.pressureTerm;
@@ -55,8 +61,10 @@ struct ComputeBoundaryForce
         });
         const Real4 fp = lanes.sum(sumP), fv = lanes.sum(sumV);
         if (lanes.rank() != 0) return;
-        pressureForce[i - firstBoundary] = k.m * fp;
-        viscousForce[i - firstBoundary] = k.m * fv;
+        pressureForce[slot] = k.m * fp;
+        viscousForce[slot] = k.m * fv;
+        position[slot] = xi;
+        id[slot] = ids[i];
     }
 };
 
