@@ -9,6 +9,7 @@
 
 #include "LatticeCases.hpp"
 #include "sampling/FunctionObjectList.hpp"
+#include "sph/ParticleSolver.hpp"
 
 using namespace pcisph;
 using namespace pcisph::test;
@@ -77,6 +78,33 @@ BOOST_AUTO_TEST_CASE(every_function_object_becomes_a_png)
     BOOST_TEST(c.plot("-backend gnuplot -o " + (c.dir / "gp").string() + " postProcessing/front/0/front.dat") == 0,
                c.log());
     BOOST_TEST(isPng(c.dir / "gp" / "front_0_front.dat.png"), c.log());
+}
+
+BOOST_AUTO_TEST_CASE(forces_become_a_png_of_three_components)
+{
+    Case c;
+    SampleContext k = context(2, 0.05);
+    ParticleSet named;
+    named.push_back({}, {}, 0.f, 1000.f, ParticleType::boundary, 0);
+    named.region = {0};
+    named.regionNames = {"obstacle"};
+    k.regions = std::make_shared<const ParticleRegions>(ParticleRegions::of(named));
+    FunctionObjectList list(
+        Dictionary::parse("functions { loads { type forces; patches (obstacle); } }", "system/controlDict"), c.dir, "0",
+        k);
+    for (long step = 1; step <= 3; ++step) {
+        auto f = std::make_shared<BoundaryForces>();
+        f->id = {0};
+        f->position = {{0, 0, 0}};
+        f->pressure = {{-100.0 * double(step), 10, 0}};
+        f->viscous = {{1, 0, 0}};
+        list.setBoundaryForces(f);
+        list.execute(ParticleSet(), step, 0.1 * double(step), false);
+    }
+    BOOST_TEST(c.plot("postProcessing/loads") == 0, c.log());
+    for (const char* f : {"force.dat.png", "moment.dat.png"})
+        BOOST_TEST(isPng(c.dir / "postProcessing" / "loads" / "0" / f), f << "\n" << c.log());
+    BOOST_TEST(c.log().find("forces, 3 times, t = 0.1..0.3 s") != std::string::npos, c.log());
 }
 
 BOOST_AUTO_TEST_CASE(a_reference_file_is_overlaid)
