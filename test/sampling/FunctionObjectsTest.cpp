@@ -428,6 +428,31 @@ BOOST_AUTO_TEST_CASE(include_func_templates_give_working_function_objects)
     BOOST_TEST(!fs::exists(tc.dir / "postProcessing" / functions.names()[2] / "0" / "U"));
 }
 
+BOOST_AUTO_TEST_CASE(the_forces_template_gives_a_working_function_object)
+{
+    TempCase tc;
+    std::ofstream(tc.dir / "system" / "controlDict")
+        << "FoamFile { format ascii; class dictionary; object controlDict; }\n"
+           "application pcisphFoam;\n"
+           "functions\n{\n    #includeFunc forces(patches=(obstacle tank), CofR=(1 0 0))\n}\n";
+    DictionaryReadOptions options;
+    options.etcDirs = {fs::path(PCISPH_SOURCE_DIR) / "etc"};
+    options.caseDir = tc.dir;
+    FunctionObjectList functions(Dictionary::read(tc.dir / "system" / "controlDict", options), tc.dir, "0",
+                                 withRegions(context(2, 0.05)));
+    BOOST_REQUIRE(functions.size() == 1u);
+    auto f = std::make_shared<BoundaryForces>();
+    f->id = {0, 1, 2}; // water, tank, obstacle
+    f->position = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    f->pressure = {{100, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+    f->viscous = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    functions.setBoundaryForces(f);
+    functions.execute(ParticleSet(), 1, 0.01, false);
+    const auto force = PostProcessingFile::read(tc.dir / "postProcessing" / functions.names()[0] / "0" / "force.dat");
+    BOOST_TEST(force.rows.at(0).at(0) == 3.0); // the two patches, not the water
+    BOOST_TEST(force.comments.at(1).find("(1 0 0)") != std::string::npos);
+}
+
 BOOST_AUTO_TEST_CASE(the_tutorials_function_objects_are_valid)
 {
     const fs::path tutorials = fs::path(PCISPH_SOURCE_DIR) / "tutorials";
