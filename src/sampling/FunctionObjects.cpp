@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "sampling/ForcesFunctionObject.hpp"
 #include "sampling/FunctionObject.hpp"
 #include "sampling/FunctionObjectList.hpp"
 #include "sampling/TimeAverage.hpp"
@@ -305,7 +306,9 @@ std::unique_ptr<FunctionObject> FunctionObject::make(const std::string& name, co
     if (type == "interfaceHeight")
         return std::make_unique<InterfaceHeightObject>(name, dict, caseDir, startTimeName, context);
     if (type == "surgeFront") return std::make_unique<SurgeFrontObject>(name, dict, caseDir, startTimeName, context);
-    dict.error("type", "unknown function object type '" + type + "'; expected probes, interfaceHeight or surgeFront");
+    if (type == "forces") return std::make_unique<ForcesFunctionObject>(name, dict, caseDir, startTimeName, context);
+    dict.error("type",
+               "unknown function object type '" + type + "'; expected probes, interfaceHeight, surgeFront or forces");
 }
 
 // ---- the list ----------------------------------------------------------------------------
@@ -328,7 +331,7 @@ FunctionObjectList::FunctionObjectList(const Dictionary& controlDict, const fs::
         if (!functions.isDict(name))
             functions.error(name, "'" + name +
                                       "' is not a function object; expected 'name { type probes|"
-                                      "interfaceHeight|surgeFront; ... }'");
+                                      "interfaceHeight|surgeFront|forces; ... }'");
         auto object = FunctionObject::make(name, functions.subDict(name), caseDir, startTimeName, context);
         if (object->enabled()) objects_.push_back(std::move(object));
     }
@@ -402,7 +405,29 @@ void evaluate(const std::vector<Taken>& objects, const ParticleSampler& sampler,
 
 ParticleRequest FunctionObjectList::request(long timeIndex, double time, bool writeTime) const
 {
-    return ParticleRequest{regionOf(taken(objects_, timeIndex, time, writeTime))};
+    const std::vector<Taken> due = taken(objects_, timeIndex, time, writeTime);
+    ParticleRequest r{regionOf(due)};
+    r.particles = std::any_of(due.begin(), due.end(), [](const Taken& t) { return t.object->readsParticles(); });
+    r.boundaryForces = std::any_of(due.begin(), due.end(),
+                                   [](const Taken& t) { return t.object->readsBoundaryForces(); });
+    return r;
+}
+
+bool FunctionObjectList::readsBoundaryForces() const
+{
+    return std::any_of(objects_.begin(), objects_.end(), [](const auto& o) { return o->readsBoundaryForces(); });
+}
+
+void FunctionObjectList::setBoundaryForces(std::shared_ptr<const BoundaryForces> forces)
+{
+    boundaryForces_ = std::move(forces);
+}
+
+void FunctionObjectList::handOverBoundaryForces(const std::vector<Taken>& due)
+{
+    for (const Taken& t : due)
+        if (t.object->readsBoundaryForces()) t.object->setBoundaryForces(boundaryForces_);
+    boundaryForces_.reset();
 }
 
 std::vector<Taken> FunctionObjectList::takeDue(long timeIndex, double time, bool writeTime)
@@ -410,6 +435,7 @@ std::vector<Taken> FunctionObjectList::takeDue(long timeIndex, double time, bool
     std::vector<Taken> due = taken(objects_, timeIndex, time, writeTime);
     for (const Taken& t : due)
         if (t.row) t.object->control().executed(timeIndex, time);
+    handOverBoundaryForces(due);
     return due;
 }
 
@@ -468,6 +494,7 @@ void FunctionObjectList::executeAll(const ParticleSet& particles, double time)
     if (objects_.empty()) return;
     std::vector<Taken> all;
     for (const auto& o : objects_) all.push_back(Taken{o.get(), true});
+    handOverBoundaryForces(all);
     const ParticleSampler sampler(particles, context_, regionOf(all));
     evaluate(all, sampler, time);
 }

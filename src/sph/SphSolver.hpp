@@ -45,6 +45,7 @@
 #include "sph/particles/ParticleArrays.hpp"
 #include "sph/particles/ParticleStaging.hpp"
 #include "sph/particles/StateSnapshot.hpp"
+#include "sph/physics/BoundaryForce.hpp"
 #include "sph/physics/SphFunctors.hpp"
 #include "sph/pressure/PcisphPressure.hpp"
 #include "sph/pressure/WcsphPressure.hpp"
@@ -96,6 +97,7 @@ public:
         phases_.run(Phase::compression, [&] { startCompression_.start(raw(particles_.err), particles_.fluidCount()); });
         phases_.run(Phase::nonPressureForces, [&] { nonPressureForces(pressure_->predictionDt(dt)); });
         phases_.run(Phase::pressureIterations, [&] { pressure_->solve(dt, r); });
+        if (keepBoundaryForces_) boundaryForces();
         phases_.run(Phase::integration, [&] { integrate(dt, r); });
         r.startDensityError = startCompression_.value();
         r.neighbourListWidth = neighbours_.width();
@@ -122,6 +124,39 @@ public:
     {
         if (request.everyParticle()) return ParticleSolver::downloadLater(request);
         return staging_.transferWithin(request.regions, neighbours_.packer(), raw(particles_.x), particles_.count);
+    }
+
+    void keepBoundaryForces(bool on) override { keepBoundaryForces_ = on; }
+
+    void downloadBoundaryForces(BoundaryForces& out) const override
+    {
+        const std::size_t n = boundaryForcesKept_;
+        const bool d3 = settings_.dimension == 3;
+        const BoundaryForceArrays& f = boundaryForces_;
+        std::vector<Real4> x(n), fp(n), fv(n);
+        std::vector<long long> id(n);
+        const auto count = std::ptrdiff_t(n);
+        thrust::copy(f.position.begin(), f.position.begin() + count, x.begin());
+        thrust::copy(f.id.begin(), f.id.begin() + count, id.begin());
+        thrust::copy(f.pressure.begin(), f.pressure.begin() + count, fp.begin());
+        thrust::copy(f.viscous.begin(), f.viscous.begin() + count, fv.begin());
+        auto vec = [d3](const Real4& a) { return Vec3{a.x, a.y, d3 ? a.z : 0.f}; };
+        out.id.assign(id.begin(), id.end());
+        out.position.resize(n);
+        out.pressure.resize(n);
+        out.viscous.resize(n);
+        for (std::size_t b = 0; b < n; ++b) {
+            out.position[b] = vec(x[b]);
+            out.pressure[b] = vec(fp[b]);
+            out.viscous[b] = vec(fv[b]);
+        }
+    }
+
+    void evaluateBoundaryForces() override
+    {
+        neighbours_.reorder();
+        neighbours_.build(false, true);
+        boundaryForces();
     }
 
     void removedInLastStep(ParticleSet& leftDomain, ParticleSet& enteredWalls) const override
@@ -262,6 +297,30 @@ private:
                                                                 constants_, predictDt, particles_.fluidCount()});
     }
 
+    /// The force of the fluid on every boundary particle with fluid neighbours, from the
+    /// arrays that made the fluid's forces (ComputeBoundaryForce): after the pressure solve,
+    /// before integration.
+    void boundaryForces()
+    {
+        BoundaryForceArrays& f = boundaryForces_;
+        if (f.pressure.size() < particles_.boundary) {
+            for (auto* a : {&f.pressure, &f.viscous, &f.position}) a->resize(particles_.boundary);
+            f.id.resize(particles_.boundary);
+        }
+        // The pressure whose force the fluid got: a PCISPH step that does not converge goes on
+        // with the iteration that came closest, whose p is in p but not in pressureTerm.
+        const float wallDensity = settings_.wallPressure == WallPressure::extrapolated ? constants_.rho0 : 0.f;
+        thrust::for_each(Backend::policy(), particles_.first(), particles_.last(),
+                         SetPressureTerm{particles_.view(), wallDensity});
+        const int n = neighbours_.activeBoundaryCount();
+        Backend::forEachParticle(0, n,
+                                 ComputeBoundaryForce{particles_.view(), neighbours_.view(), grid_, constants_,
+                                                      particles_.fluidCount(), neighbours_.activeBoundary(),
+                                                      raw(particles_.id), raw(f.pressure), raw(f.viscous),
+                                                      raw(f.position), raw(f.id)});
+        boundaryForcesKept_ = std::size_t(n);
+    }
+
     /// v and x of the fluid over dt with all forces, the step's maxima; the particles that
     /// left the domain are removed.
     void integrate(double dt, StepReport& r)
@@ -326,6 +385,18 @@ private:
     typename Backend::AsyncMax startCompression_; ///< the largest compression at the start of a step
 
     MotionMaxima motion_, savedMotion_;
+
+    /// The force of the fluid on each boundary particle with fluid neighbours
+    /// (keepBoundaryForces): N, and the particle's position (m) and id, boundaryForcesKept_
+    /// of them.
+    struct BoundaryForceArrays
+    {
+        typename Backend::template Vector<Real4> pressure, viscous, position;
+        typename Backend::template Vector<long long> id;
+    };
+    bool keepBoundaryForces_ = false;
+    BoundaryForceArrays boundaryForces_;
+    std::size_t boundaryForcesKept_ = 0;
 };
 
 } // namespace pcisph

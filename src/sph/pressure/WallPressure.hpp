@@ -1,5 +1,5 @@
 // extrapolateWallPressure: the boundary particles' pressure of `boundary { pressure
-// extrapolated; }` (Adami et al. 2012; doc/physics.md, eq. 21a), for both pressure solvers,
+// extrapolated; }` (Adami et al. 2012; doc/physics.md, eq. 26), for both pressure solvers,
 // after the fluid's pressure of the iteration is known.
 #pragma once
 
