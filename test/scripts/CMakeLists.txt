@@ -6,3 +6,9 @@ set_tests_properties(scripts_CaseScripts PROPERTIES LABELS unit TIMEOUT 120)
 # The sources as .clang-format formats them; skipped (77) where clang-format-14 is missing.
 add_test(NAME scripts_Format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/FormatTest.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts_Format PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# bin/renderParticles on synthetic cases through whichever VTK Python is installed, with no
+# display; skipped (77) where there is none.
+add_test(NAME scripts_RenderParticles COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/RenderParticlesTest.py
+  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test/scratch/renderParticles)
+set_tests_properties(scripts_RenderParticles PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)

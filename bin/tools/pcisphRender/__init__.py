@@ -1,0 +1,1 @@
+"""The parts of renderParticles: renderDict, the render window, the scene, the animation."""
