@@ -1,5 +1,6 @@
 # Tutorials as integration tests: each is copied, shortened or coarsened with sphDictionary
-# where needed, run through its own Allrun, and its results checked.
+# where needed, run through its own Allrun, and its results checked (the pictures and the
+# animation of renderParticles too: checkPictures.py).
 set(run ${CMAKE_CURRENT_SOURCE_DIR}/runTutorial)
 set(work ${CMAKE_CURRENT_BINARY_DIR})
 set(env "PCISPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCISPH_BINARY_DIR=${PROJECT_BINARY_DIR};OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")
@@ -13,14 +14,14 @@ add_test(NAME tutorial_hydrostaticTank2D COMMAND bash -c
 # Table 1, allowing the experiment's 0.1 t_rel timing uncertainty. The front at
 # t_abs = 5.111 s is the tip of the jet off the obstacle, and counts only while the jet holds
 # together, which it does at this dp (doc/validation/damBreak2D-*).
-add_test(NAME tutorial_damBreak2D COMMAND
-  env PCISPH_VALIDATION_TOLERANCE=0.1 ${run} damBreak2D ${work}/damBreak2D)
+add_test(NAME tutorial_damBreak2D COMMAND bash -c
+  "env PCISPH_VALIDATION_TOLERANCE=0.1 ${run} damBreak2D ${work}/damBreak2D && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/checkPictures.py ${work}/damBreak2D")
 
 # SPHERIC Test 2 at the coarse default dp, the first 0.4 s after the gate's release: the
 # water's mass is conserved and the reservoir gauge H4 falls (checkDamBreak3D.py says why
 # 0.4 s).
 add_test(NAME tutorial_damBreak3D COMMAND bash -c
-  "${run} damBreak3D ${work}/damBreak3D system/controlDict:endTime=0.4 system/controlDict:writeInterval=0.1 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/checkDamBreak3D.py ${work}/damBreak3D 0.4")
+  "${run} damBreak3D ${work}/damBreak3D system/controlDict:endTime=0.4 system/controlDict:writeInterval=0.1 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/checkDamBreak3D.py ${work}/damBreak3D 0.4 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/checkPictures.py ${work}/damBreak3D")
 
 set_tests_properties(tutorial_hydrostaticTank2D tutorial_damBreak2D tutorial_damBreak3D PROPERTIES
   LABELS integration ENVIRONMENT "${env}" TIMEOUT 1200)

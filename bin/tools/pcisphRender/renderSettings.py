@@ -61,7 +61,8 @@ class Settings:
 
 def _fail(entry, expected):
     shown = " ".join(_flat(entry.value)) if entry.value else "nothing"
-    raise DictError(entry.file, entry.line, "'%s %s;': expected %s" % (entry.keyword, shown, expected))
+    hint = " (a ';' missing after '%s'?)" % _flat(entry.value[:1])[0] if len(entry.value) > 1 else ""
+    raise DictError(entry.file, entry.line, "'%s %s;': expected %s%s" % (entry.keyword, shown, expected, hint))
 
 
 def _flat(items):
