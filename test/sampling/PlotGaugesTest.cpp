@@ -69,7 +69,11 @@ BOOST_AUTO_TEST_CASE(every_function_object_becomes_a_png)
 {
     Case c;
     c.sample("0", {0.1, 0.2, 0.3});
+    // renderParticles' pictures and animation beside the function objects are not plotted.
+    fs::create_directories(c.dir / "postProcessing" / "images");
+    std::ofstream(c.dir / "postProcessing" / "images" / "animation.mp4", std::ios::binary) << "\x00\xe8\xff";
     BOOST_TEST(c.plot("") == 0, c.log());
+    BOOST_TEST(!fs::exists(c.dir / "postProcessing" / "images" / "animation.mp4.png"));
     for (const char* f : {"gauges/0/p", "gauges/0/U", "heights/0/height.dat", "front/0/front.dat"})
         BOOST_TEST(isPng(c.dir / "postProcessing" / (std::string(f) + ".png")), f << "\n" << c.log());
     BOOST_TEST(c.log().find("probes, 3 times, t = 0.1..0.3 s") != std::string::npos, c.log());

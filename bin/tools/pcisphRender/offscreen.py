@@ -136,6 +136,10 @@ def make_render_window(width, height):
     choice, window = None, None
     if wanted in ("", "egl") and hasattr(gl, "vtkEGLRenderWindow"):
         choice, window = "EGL", gl.vtkEGLRenderWindow()
+        if not window.SupportsOpenGL():  # built with EGL, but no EGL device here
+            if wanted == "egl":
+                raise OffscreenError("PCISPH_RENDER_WINDOW=egl: EGL gives no OpenGL context here")
+            choice, window = None, None
     elif wanted == "egl":
         raise OffscreenError("PCISPH_RENDER_WINDOW=egl: this VTK has no EGL render window")
     if window is None and wanted in ("", "display") and _display_works(os.environ.get("DISPLAY")):
