@@ -369,8 +369,9 @@ class Scene:
     def _translucent_walls(self):
         """The fluid's picture with the walls laid over it at wallOpacity: the fluid alone, then
         the walls alone against the fluid's depth (the walls in front of it or beside it) in
-        white on black, whose grey is the walls' shading where they cover. Blending every
-        disc instead would darken where discs overlap, more so the finer the dp."""
+        white on black, which marks where they cover; there the wall's colour is laid on once.
+        Blending every disc instead would darken where discs overlap, more so the finer the
+        dp."""
         fluid_actor, wall_actor = self.fluid[2], self.walls[2]
         walls_shown = wall_actor.GetVisibility()
         wall_actor.VisibilityOff()
@@ -397,7 +398,7 @@ class Scene:
         covered = shade > 0.2
         colour = numpy.asarray(self.wallColour, dtype=numpy.float32) * 255.0
         alpha = self.s.wallOpacity
-        blended = (1 - alpha) * picture[covered] + alpha * shade[covered][:, None] * colour
+        blended = (1 - alpha) * picture[covered] + alpha * colour
         picture[covered] = numpy.clip(blended, 0, 255).astype(numpy.uint8)
         return picture
 
