@@ -39,8 +39,13 @@ target_compile_definitions(pcisph_thrust_omp INTERFACE
   THRUST_DEVICE_SYSTEM=THRUST_DEVICE_SYSTEM_OMP THRUST_HOST_SYSTEM=THRUST_HOST_SYSTEM_CPP)
 target_link_libraries(pcisph_thrust_omp INTERFACE OpenMP::OpenMP_CXX)
 
+# VTK: Debian's libvtk9-dev, else the VTK inside ParaView (Debian's paraview-dev): beside
+# ParaView's python3-paraview, python3-vtk9 and so libvtk9-dev cannot be installed
+# (doc/installation.md). VTK_DIR picks another.
+file(GLOB pcisphParaViewVtkDirs /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-*/vtk)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeometry
-  FiltersCore FiltersGeneral FiltersModeling)
+  FiltersCore FiltersGeneral FiltersModeling PATHS ${pcisphParaViewVtkDirs})
+message(STATUS "VTK ${VTK_VERSION} from ${VTK_DIR}")
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options unit_test_framework)
 find_package(ZLIB REQUIRED) # the particle writer deflates its blocks on several threads
 find_package(Threads REQUIRED)

@@ -1,4 +1,5 @@
-# The case scripts: RunFunctions (runApplication, getApplication), CleanFunctions, listTimes.
+# The case scripts: RunFunctions (runApplication, getApplication), CleanFunctions, listTimes;
+# the set-up's setupFunctions; renderParticles.
 add_test(NAME scripts_CaseScripts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/CaseScriptsTest.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test/scratch/scripts)
 set_tests_properties(scripts_CaseScripts PROPERTIES LABELS unit TIMEOUT 120)
@@ -12,3 +13,9 @@ set_tests_properties(scripts_Format PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETU
 add_test(NAME scripts_RenderParticles COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/RenderParticlesTest.py
   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test/scratch/renderParticles)
 set_tests_properties(scripts_RenderParticles PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# pcisphInstallMissing beside ParaView (a fake dpkg and apt): alternatives by apt's simulated
+# plan, and a refusal that installs nothing when apt would remove a package.
+add_test(NAME scripts_SetupFunctions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/SetupFunctionsTest.sh
+  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test/scratch/setupFunctions)
+set_tests_properties(scripts_SetupFunctions PROPERTIES LABELS unit TIMEOUT 60)

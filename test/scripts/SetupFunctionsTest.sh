@@ -1,0 +1,75 @@
+#!/bin/bash
+# pcisphInstallMissing (bin/tools/setupFunctions) against a fake dpkg-query and apt-get on a
+# Debian 12 with ParaView's python3-paraview installed, as `apt install paraview` leaves it:
+# apt's plan for libvtk9-dev removes python3-paraview. The set-up picks paraview-dev and
+# python3-paraview instead, installs nothing twice, and refuses, installing nothing, when
+# every alternative would remove a package. Usage: SetupFunctionsTest.sh PROJECT_DIR SCRATCH
+top=${1:?project directory}
+scratch=${2:?scratch directory}
+rm -rf "$scratch" && mkdir -p "$scratch/bin" || exit 1
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# The fake machine: installed packages one a line; apt's simulated plans from conflicts.
+cat > "$scratch/installed" <<'LIST'
+cmake
+paraview
+python3-paraview
+LIST
+: > "$scratch/apt.log"
+cat > "$scratch/bin/dpkg-query" <<SH
+#!/bin/bash
+pkg=\${@: -1}
+grep -qx "\$pkg" "$scratch/installed" && { printf 'install ok installed'; exit 0; }
+exit 1
+SH
+cat > "$scratch/bin/apt-get" <<SH
+#!/bin/bash
+echo "apt-get \$*" >> "$scratch/apt.log"
+[ "\$1" = update ] || [ "\$1" = -qq ] && [ "\$*" = "update -qq" ] && exit 0
+simulate=; [ "\$1" = -s ] && simulate=1
+for pkg in "\$@"; do
+    case "\$pkg" in
+    -*|install) ;;
+    # python3-vtk9 (and libvtk9-dev, which depends on it) conflict with python3-paraview.
+    libvtk9-dev|python3-vtk9)
+        grep -qx python3-paraview "$scratch/installed" && echo "Remv python3-paraview [5.11.0+dfsg-1+b1]"
+        [ -n "\$simulate" ] || echo "\$pkg" >> "$scratch/installed" ;;
+    *) [ -n "\$simulate" ] && echo "Inst \$pkg (1.0 Debian:12)" || echo "\$pkg" >> "$scratch/installed" ;;
+    esac
+done
+exit 0
+SH
+printf '#!/bin/bash\nexec "$@"\n' > "$scratch/bin/sudo"
+chmod +x "$scratch/bin/"*
+export PATH="$scratch/bin:$PATH"
+. "$top/bin/tools/setupFunctions"
+
+# 1. Beside ParaView: ParaView's VTK and Python are chosen, nothing removed.
+out=$(pcisphInstallMissing cmake "libvtk9-dev|paraview-dev" "python3-vtk9|python3-paraview" xvfb 2>&1) \
+    || fail "beside ParaView: $out"
+echo "$out"
+grep -q "Installing missing Debian packages: paraview-dev xvfb$" <<< "$out" || fail "expected paraview-dev and xvfb: $out"
+grep -qx python3-paraview "$scratch/installed" || fail "python3-paraview was removed"
+grep -qx libvtk9-dev "$scratch/installed" && fail "libvtk9-dev was installed beside python3-paraview"
+grep -q -- "--no-remove" "$scratch/apt.log" || fail "the install does not pass --no-remove"
+
+# 2. Run again: nothing to install, apt not called.
+: > "$scratch/apt.log"
+pcisphInstallMissing cmake "libvtk9-dev|paraview-dev" xvfb || fail "second run failed"
+[ -s "$scratch/apt.log" ] && fail "second run called apt: $(cat "$scratch/apt.log")"
+
+# 3. No alternative left: refuse, name what apt would remove, install nothing.
+: > "$scratch/apt.log"
+cp "$scratch/installed" "$scratch/before"
+out=$(pcisphInstallMissing gnuplot-nox libvtk9-dev 2>&1) && fail "libvtk9-dev beside python3-paraview was accepted"
+echo "$out"
+grep -q "libvtk9-dev would remove python3-paraview" <<< "$out" || fail "the refusal does not name the removal: $out"
+grep -q "never removes a package" <<< "$out" || fail "the refusal does not say why: $out"
+cmp -s "$scratch/installed" "$scratch/before" || fail "a refused set-up installed something"
+grep -v -- " -s " "$scratch/apt.log" | grep -q "install" && fail "apt-get install ran: $(cat "$scratch/apt.log")"
+
+# 4. Without ParaView the first alternative, Debian's VTK, is the one installed.
+printf 'cmake\n' > "$scratch/installed"
+out=$(pcisphInstallMissing "libvtk9-dev|paraview-dev" 2>&1) || fail "plain Debian: $out"
+grep -q "Installing missing Debian packages: libvtk9-dev$" <<< "$out" || fail "expected libvtk9-dev: $out"
+echo "pcisphInstallMissing: ParaView's packages kept, alternatives chosen by apt's simulated plan, refusal installs nothing"
