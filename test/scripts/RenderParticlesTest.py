@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """bin/renderParticles on synthetic cases: where the water is on the picture (pixel counts in
-regions), two times give two pictures, one animation frame per time (MP4 and animated PNG),
+regions), two times give two pictures, leaving out hidden particles leaves the picture as it
+was, one animation frame per time (MP4 and animated PNG),
 no display: exit 0 and the Xvfb it started is gone (also after SIGTERM and SIGKILL), and a
 bad renderDict is a message naming the file and the line, with nothing written.
 Usage: RenderParticlesTest.py PROJECT_DIR SCRATCH_DIR"""
@@ -79,6 +80,59 @@ def write_particles(path, fluid_lo, fluid_hi, time_value, speed=0.0):
     w.SetInputData(grid)
     w.SetDataModeToAppended()
     w.EncodeAppendedDataOff()
+    assert w.Write() == 1
+
+
+def write_block_3d(path):
+    """40 x 40 x 20 fluid particles of dp 0.025 in an open box: a floor of two layers, sides of one."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIntArray, vtkPoints
+    from vtkmodules.vtkCommonDataModel import VTK_VERTEX, vtkCellArray, vtkUnstructuredGrid
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
+    dp = 0.025
+    g = numpy.arange(-2, 42) * dp + dp / 2
+    fx, fy, fz = [a.ravel() for a in numpy.meshgrid(g[2:42], g[2:42], g[2:22], indexing="ij")]
+    walls = []
+    x, y = numpy.meshgrid(g, g, indexing="ij")
+    for z in (-dp / 2, -1.5 * dp):  # a floor of two layers
+        walls.append(numpy.stack([x.ravel(), y.ravel(), numpy.full(x.size, z)], 1))
+    zs = numpy.arange(22) * dp + dp / 2
+    for side in (g[0], g[-1]):  # four sides of one layer
+        y, z = numpy.meshgrid(g, zs, indexing="ij")
+        walls.append(numpy.stack([numpy.full(y.size, side), y.ravel(), z.ravel()], 1))
+        x, z = numpy.meshgrid(g[2:42], zs, indexing="ij")
+        walls.append(numpy.stack([x.ravel(), numpy.full(x.size, side), z.ravel()], 1))
+    wall = numpy.concatenate(walls)
+    points = numpy.concatenate([numpy.stack([fx, fy, fz], 1), wall]).astype(numpy.float32)
+    n, nf = len(points), len(fx)
+    grid = vtkUnstructuredGrid()
+    p = vtkPoints()
+    p.SetData(numpy_to_vtk(points, deep=1))
+    grid.SetPoints(p)
+    cells = vtkCellArray()
+    for i in range(n):
+        cells.InsertNextCell(1)
+        cells.InsertCellPoint(i)
+    grid.SetCells(VTK_VERTEX, cells)
+    u = numpy.zeros((n, 3), dtype=numpy.float32)
+    u[:nf, 0] = fz * 4  # a gradient over the height: the picture has shades to compare
+    arrays = {"U": u, "p": numpy.zeros(n, numpy.float32), "rho": numpy.full(n, 1000, numpy.float32),
+              "type": numpy.concatenate([numpy.zeros(nf), numpy.ones(n - nf)]).astype(numpy.int32),
+              "id": numpy.arange(n, dtype=numpy.int64)}
+    for name, a in arrays.items():
+        v = numpy_to_vtk(a, deep=1)
+        v.SetName(name)
+        grid.GetPointData().AddArray(v)
+    for name, value, cls in (("TimeValue", 0.0, vtkDoubleArray), ("dp", dp, vtkDoubleArray),
+                             ("dimension", 3, vtkIntArray)):
+        a = cls()
+        a.SetName(name)
+        a.InsertNextValue(value)
+        grid.GetFieldData().AddArray(a)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    w = vtkXMLUnstructuredGridWriter()
+    w.SetFileName(path)
+    w.SetInputData(grid)
     assert w.Write() == 1
 
 
@@ -263,6 +317,30 @@ class RenderParticles(unittest.TestCase):
         # The water is inside the picture, the walls too (grey), and the corners are background.
         self.assertGreater(water(img.reshape(-1, 3)), 0.05)
         self.assertGreater(background(numpy.concatenate([img[:5, :5], img[:5, -5:]]).reshape(-1, 3)), 0.99)
+
+    def test_hidden_particles_left_out_change_nothing(self):
+        """A 3D block of 40 x 40 x 20 particles in a box seen in perspective (iso): drawing only
+        the nearest particles of each screen cell gives the picture of drawing them all."""
+        case = os.path.join(SCRATCH, "culling")
+        shutil.rmtree(case, ignore_errors=True)
+        write_block_3d(os.path.join(case, "0", "particles.vtu"))
+        os.makedirs(os.path.join(case, "system"))
+        with open(os.path.join(case, "system", "renderDict"), "w") as f:
+            f.write("FoamFile { object renderDict; }\nimageSize (480 360);\ncolourBar no;\ntimeLabel no;\n")
+        pictures = []
+        for cull in ("1", "0"):
+            r = run(case, env={"PCISPH_RENDER_CULL": cull})
+            drawn = int(re.search(r"(\d+) drawn", r.stdout).group(1))
+            pictures.append((picture(os.path.join(case, "postProcessing", "images", "0.png")), drawn))
+        (culled, n_culled), (every, n_every) = pictures
+        self.assertEqual(n_every, 40 * 40 * 20 + 2 * 44 * 44 + 2 * 44 * 22 + 2 * 40 * 22)
+        self.assertLess(n_culled, n_every / 2)
+        water_pixels = numpy.sum(water(every.reshape(-1, 3)) * every.shape[0] * every.shape[1])
+        differ = numpy.sum(numpy.any(numpy.abs(culled - every) > 24, axis=2))
+        print("culling: %d of %d particles drawn, %d of %d water pixels differ"
+              % (n_culled, n_every, differ, water_pixels))
+        self.assertGreater(water_pixels, 10000)
+        self.assertLess(differ, 0.01 * water_pixels)
 
     def test_bad_render_dict(self):
         cases = [

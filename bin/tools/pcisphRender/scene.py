@@ -3,9 +3,10 @@ coloured by a field, translucent walls, a colour bar and the time, framed on the
 
 Particles hidden behind others are left out before VTK draws: the picture is split into
 cells of half a particle's radius on screen and only the nearest two fluid particles of a
-cell are drawn (and, of the walls, the nearest in front of the fluid). A particle further
-back in a cell lies under those, so the picture is the same, and a 3D set of a million
-particles draws a fraction of them.
+cell are drawn (particles under 4 pixels across their radius: cells of a radius, the
+nearest one), and of the walls the nearest in front of the fluid. A particle further back
+in a cell lies under those, so the picture is the same, and a 3D set of a million
+particles draws a fraction of them. PCISPH_RENDER_CULL=0 draws every particle (to compare).
 """
 
 import math
@@ -299,23 +300,23 @@ class Scene:
         walls = numpy.flatnonzero(kind != 0) if self.s.walls != "hidden" else numpy.zeros(0, dtype=numpy.int64)
         if not self.s.fluid:
             fluid = fluid[:0]
-        if len(points) < 20000:
+        if len(points) < 20000 or os.environ.get("PCISPH_RENDER_CULL") == "0":
             return fluid, walls
         px, py, depth, w, width, height = self._project(points)
         radius = self._radius_pixels(height, w[(w > 0)])
-        cell = max(radius / 2, 0.5)
-        nx, ny = int(width / cell) + 3, int(height / cell) + 3
-        ix = numpy.floor(px / cell).astype(numpy.int64) + 1
-        iy = numpy.floor(py / cell).astype(numpy.int64) + 1
-        inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (depth > -1) & (depth < 1)
-        key = iy * nx + ix
+        inside = (depth > -1) & (depth < 1) & (px > -radius) & (px < width + radius) & (py > -radius) & \
+            (py < height + radius)
+        # Depth in [0, 1) added to a cell's number orders a cell's particles nearest first.
+        near = numpy.clip((depth + 1) * 0.5, 0, 0.999999).astype(numpy.float64)
 
-        def nearest(indices, count):
+        def nearest(indices, cell, count):
             indices = indices[inside[indices]]
             if len(indices) == 0:
                 return indices
-            order = numpy.lexsort((depth[indices], key[indices]))
-            k = key[indices][order]
+            nx = int(width / cell) + 3
+            key = (numpy.floor(py[indices] / cell) + 1) * nx + numpy.floor(px[indices] / cell) + 1
+            order = numpy.argsort(key + near[indices])
+            k = key[order]
             first = numpy.ones(len(k), dtype=bool)
             first[1:] = k[1:] != k[:-1]
             keep = first.copy()
@@ -323,17 +324,27 @@ class Scene:
                 keep[step:] |= first[:-step] & (k[step:] == k[:-step])
             return indices[order[keep]]
 
-        shown_fluid = nearest(fluid, 2)
+        # Particles of 4 pixels or more: cells of half a radius, two a cell, so that what a
+        # left-out particle showed is covered. Smaller: cells of a radius, one a cell (a
+        # silhouette moves by at most a pixel). Translucent walls only mark where a wall
+        # covers: one a cell of a radius, of those in front of the fluid.
+        fine = radius >= 4
+        cell, count = (max(radius / 2, 0.5), 2) if fine else (max(radius, 0.5), 1)
         if self.s.walls == "opaque":
-            both = nearest(numpy.concatenate([shown_fluid, walls]), 2)
+            both = nearest(numpy.concatenate([fluid, walls]), cell, count)
             return both[kind[both] == 0], both[kind[both] != 0]
+        shown_fluid = nearest(fluid, cell, count)
         if len(walls) == 0:
             return shown_fluid, walls
+        wall_cell = max(radius, 0.5)
+        nx, ny = int(width / wall_cell) + 3, int(height / wall_cell) + 3
+        cell_of = lambda i: ((numpy.floor(py[i] / wall_cell).astype(numpy.int64) + 1).clip(0, ny - 1) * nx +
+                             (numpy.floor(px[i] / wall_cell).astype(numpy.int64) + 1).clip(0, nx - 1))
         front = numpy.full(nx * ny, numpy.inf)
-        numpy.minimum.at(front, key[shown_fluid], depth[shown_fluid])
+        numpy.minimum.at(front, cell_of(shown_fluid), depth[shown_fluid])
         walls = walls[inside[walls]]
-        walls = walls[depth[walls] < front[key[walls]]]
-        return shown_fluid, nearest(walls, 1)
+        walls = walls[depth[walls] < front[cell_of(walls)]]
+        return shown_fluid, nearest(walls, wall_cell, 1)
 
     def _fill(self, splats, points, values, coloured):
         from vtkmodules.util.numpy_support import numpy_to_vtk
