@@ -21,7 +21,8 @@ class Particles:
         return {"p": self.p, "rho": self.rho, "type": self.type.astype(numpy.float32)}[name]
 
 
-def read(path):
+def read(path, fields=("U", "p", "rho")):
+    """The particles of `path`; of p and rho only those in `fields` (the others zeros)."""
     from vtkmodules.vtkCommonCore import vtkCommand
     from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
     from vtkmodules.util.numpy_support import vtk_to_numpy
@@ -31,6 +32,12 @@ def read(path):
     reader.AddObserver(vtkCommand.ErrorEvent, lambda obj, event: errors.append(event))
     reader.GetExecutive().AddObserver(vtkCommand.ErrorEvent, lambda obj, event: errors.append(event))
     reader.SetFileName(str(path))
+    reader.UpdateInformation()
+    # Only the arrays the picture needs are inflated (id never is); the others read as zeros.
+    selection = reader.GetPointDataArraySelection()
+    for name in ("p", "rho", "id"):
+        if name not in fields:
+            selection.DisableArray(name)
     reader.Update()
     grid = reader.GetOutput()
     if errors or grid is None or grid.GetPoints() is None:
@@ -39,6 +46,8 @@ def read(path):
     n = grid.GetNumberOfPoints()
 
     def array(name, components):
+        if name not in ("U", "type") and name not in fields:
+            return numpy.zeros(n, dtype=numpy.float32)
         a = pd.GetArray(name)
         if a is None or a.GetNumberOfComponents() != components or a.GetNumberOfTuples() != n:
             raise ParticleFileError("%s: no point array '%s' of %d component(s) and %d values"
