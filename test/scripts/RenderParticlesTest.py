@@ -342,6 +342,22 @@ class RenderParticles(unittest.TestCase):
         self.assertGreater(water_pixels, 10000)
         self.assertLess(differ, 0.01 * water_pixels)
 
+    def test_no_xvfb_no_vtk_file(self):
+        """No X server to be had, and a particle file VTK cannot read: a message, exit 1, no
+        pictures folder."""
+        case = make_case("noXvfb", [("0", 0.0, (0, 0), (1, 0.5), 0.0)])
+        r = run(case, env={"PATH": SCRATCH, "PCISPH_RENDER_WINDOW": "xvfb"}, check=False)
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("no display and no Xvfb", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(case, "postProcessing")))
+        with open(os.path.join(case, "0", "particles.vtu"), "r+b") as f:
+            f.truncate(300)
+        r = run(case, check=False)
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("0/particles.vtu: VTK's reader could not read it", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(case, "postProcessing")))
+        self.assertNotIn("Started Xvfb", r.stdout)
+
     def test_bad_render_dict(self):
         cases = [
             ("field       velocity;\n", 2, "'field velocity;': expected one of U, p, rho, type"),
