@@ -131,6 +131,7 @@ class Scene:
         self.wallColour = WALL_COLOUR if settings.field != "type" else self.colours.GetColor(1.0)
         self.overlayRows = OVERLAY_PIXELS if overlay else 0
         self.label = None
+        self.wallScales = None  # per wall particle, in radii, of the last visible()
         if overlay:
             self._overlay(bottom)
         self.grab = None
@@ -300,6 +301,7 @@ class Scene:
         walls = numpy.flatnonzero(kind != 0) if self.s.walls != "hidden" else numpy.zeros(0, dtype=numpy.int64)
         if not self.s.fluid:
             fluid = fluid[:0]
+        self.wallScales = None
         if len(points) < 20000 or os.environ.get("PCISPH_RENDER_CULL") == "0":
             return fluid, walls
         px, py, depth, w, width, height = self._project(points)
@@ -326,8 +328,7 @@ class Scene:
 
         # Particles of 4 pixels or more: cells of half a radius, two a cell, so that what a
         # left-out particle showed is covered. Smaller: cells of a radius, one a cell (a
-        # silhouette moves by at most a pixel). Translucent walls only mark where a wall
-        # covers: one a cell of a radius, of those in front of the fluid.
+        # silhouette moves by at most a pixel).
         fine = radius >= 4
         cell, count = (max(radius / 2, 0.5), 2) if fine else (max(radius, 0.5), 1)
         if self.s.walls == "opaque":
@@ -336,20 +337,63 @@ class Scene:
         shown_fluid = nearest(fluid, cell, count)
         if len(walls) == 0:
             return shown_fluid, walls
+        # Translucent walls only mark where a wall covers (in front of the fluid or beside it):
+        # one a cell of a radius. Inside a stretch of wall with no fluid near, one wall of each
+        # 3 x 3 cells stands for the nine, drawn 2.9 times as large: a disc that covers the
+        # nine wherever it lies in the middle one, and stays inside the stretch (its 5 x 5 a
+        # cell inside the 7 x 7 that has to be dry).
         wall_cell = max(radius, 0.5)
-        nx, ny = int(width / wall_cell) + 3, int(height / wall_cell) + 3
-        cell_of = lambda i: ((numpy.floor(py[i] / wall_cell).astype(numpy.int64) + 1).clip(0, ny - 1) * nx +
-                             (numpy.floor(px[i] / wall_cell).astype(numpy.int64) + 1).clip(0, nx - 1))
-        front = numpy.full(nx * ny, numpy.inf)
-        numpy.minimum.at(front, cell_of(shown_fluid), depth[shown_fluid])
+        nx, ny = int(width / wall_cell) + 7, int(height / wall_cell) + 7
+        cx = lambda i: (numpy.floor(px[i] / wall_cell).astype(numpy.int64) + 3).clip(0, nx - 1)
+        cy = lambda i: (numpy.floor(py[i] / wall_cell).astype(numpy.int64) + 3).clip(0, ny - 1)
+        front = numpy.full((ny, nx), numpy.inf)
+        fy, fx = cy(shown_fluid), cx(shown_fluid)
+        numpy.minimum.at(front, (fy, fx), depth[shown_fluid])
         walls = walls[inside[walls]]
-        walls = walls[depth[walls] < front[cell_of(walls)]]
-        return shown_fluid, nearest(walls, wall_cell, 1)
+        walls = walls[depth[walls] < front[cy(walls), cx(walls)]]
+        walls = nearest(walls, wall_cell, 1)
+        wy, wx = cy(walls), cx(walls)
+        has_wall = numpy.zeros((ny, nx), dtype=bool)
+        has_wall[wy, wx] = True
+        wet = numpy.zeros((ny, nx), dtype=bool)
+        wet[fy, fx] = True
+        # A cell is dry wall when its 3 x 3 has a wall and no fluid (a disc of a radius reaches
+        # into its neighbours, not always across them: hence a cell to spare at the border).
+        dry = self._grow(has_wall) & ~self._grow(wet)
+        table = numpy.zeros((ny + 1, nx + 1), dtype=numpy.int32)
+        table[1:, 1:] = dry.cumsum(0).cumsum(1)
+        window = numpy.zeros((ny, nx), dtype=numpy.int32)  # dry cells of the 7 x 7 about each
+        window[3:-3, 3:-3] = table[7:, 7:] - table[:-7, 7:] - table[7:, :-7] + table[:-7, :-7]
+        rows, cols = numpy.indices((ny, nx))
+        middle = (window == 49) & has_wall & (rows % 3 == 1) & (cols % 3 == 1)
+        stood_for = self._grow(middle)
+        keep = middle[wy, wx] | ~stood_for[wy, wx]
+        self.wallScales = numpy.where(middle[wy, wx], 2.9, 1.0)[keep].astype(numpy.float32)
+        return shown_fluid, walls[keep]
 
-    def _fill(self, splats, points, values, coloured):
+    @staticmethod
+    def _grow(cells):
+        """The cells with one of `cells` in their 3 x 3 (the grid's border rows stay empty)."""
+        out = numpy.zeros_like(cells)
+        for dy in (-1, 0, 1):
+            for dx in (-1, 0, 1):
+                out[1:-1, 1:-1] |= cells[1 + dy:cells.shape[0] - 1 + dy, 1 + dx:cells.shape[1] - 1 + dx]
+        return out
+
+    def _fill(self, splats, points, values, coloured, scales=None):
+        """The particles of an actor, coloured by `values` or not, of radius `scales` radii
+        each (None: one)."""
         from vtkmodules.util.numpy_support import numpy_to_vtk
         data, mapper, actor = splats
         data.GetPoints().SetData(numpy_to_vtk(numpy.ascontiguousarray(points, dtype=numpy.float32), deep=1))
+        data.GetPointData().RemoveArray("scale")
+        if scales is not None:
+            radii = numpy_to_vtk(numpy.ascontiguousarray(scales, dtype=numpy.float32), deep=1)
+            radii.SetName("scale")
+            data.GetPointData().AddArray(radii)
+            mapper.SetScaleArray("scale")
+        else:
+            mapper.SetScaleArray(None)
         if coloured:
             scalars = numpy_to_vtk(numpy.ascontiguousarray(values, dtype=numpy.float32), deep=1)
             scalars.SetName("colour")
@@ -423,7 +467,8 @@ class Scene:
         field = particles.field(self.s.field)
         translucent = self.s.walls == "translucent"
         self._fill(self.fluid, particles.points[fluid], field[fluid], True)
-        self._fill(self.walls, particles.points[walls], field[walls], self.s.field == "type" and not translucent)
+        self._fill(self.walls, particles.points[walls], field[walls], self.s.field == "type" and not translucent,
+                   self.wallScales if translucent else None)
         if self.label is not None:
             self.label.SetInput("t = %s s" % label)
         if translucent:
