@@ -19,3 +19,6 @@ set_tests_properties(scripts_RenderParticles PROPERTIES LABELS integration TIMEO
 add_test(NAME scripts_SetupFunctions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/SetupFunctionsTest.sh
   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test/scratch/setupFunctions)
 set_tests_properties(scripts_SetupFunctions PROPERTIES LABELS unit TIMEOUT 60)
+
+# allrunBesideParaView.sh is a check by hand (a whole build and a tutorial run beside an
+# unpacked ParaView, doc/installation.md), too long for CTest.
