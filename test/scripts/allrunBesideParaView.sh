@@ -4,7 +4,7 @@
 # python3-vtk9 and libvtk9-dev not, and apt's plan for libvtk9-dev removing python3-paraview),
 # and ParaView's own packages, unpacked with dpkg -x into PVROOT, stand for the installed ones
 # (VTK_DIR, PYTHONPATH, LD_LIBRARY_PATH). A copy of the tree runs ./Allrun with damBreak2D
-# cut to 3.4 s (its report needs 3.354 s, the last time of the paper's Table 1): the set-up
+# cut to 5.2 s (its report needs 5.111 s, the last time of the paper's Table 1): the set-up
 # must choose paraview-dev and build against ParaView's VTK, and the tutorial must run and
 # draw its pictures through ParaView's vtkmodules. Exit 77 without PVROOT. A check by hand,
 # not a CTest: a whole build and a run of minutes (doc/installation.md).
@@ -23,7 +23,7 @@ lib=${vtkDir%/cmake/*}
 fail() { echo "FAIL: $*" >&2; exit 1; }
 rm -rf "$scratch" && mkdir -p "$scratch/fake" "$scratch/src" || exit 1
 (cd "$top" && git ls-files -z | tar --null -T - -cf -) | (cd "$scratch/src" && tar xf -) || exit 1
-sed -i "s/^endTime .*/endTime         3.4;/" "$scratch/src/tutorials/damBreak2D/system/controlDict"
+sed -i "s/^endTime .*/endTime         5.2;/" "$scratch/src/tutorials/damBreak2D/system/controlDict"
 
 cat > "$scratch/fake/dpkg-query" <<SH
 #!/bin/bash
