@@ -17,6 +17,7 @@ option(PCISPH_ENABLE_CUDA "Build the CUDA backend when nvcc is found" ON)
 set(PCISPH_CUDA_ARCHITECTURES 90 CACHE STRING "CUDA architectures of the CUDA backend")
 set(PCISPH_CUDA_LOG_LANES 1 CACHE STRING
     "The CUDA backend's threads per particle in the neighbour passes: 2^this (0 to 5)")
+option(PCISPH_ENABLE_MPI "Build domain decomposition over MPI when MPI is found" ON)
 option(BUILD_TESTING "Build the tests" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -37,4 +38,4 @@ endif()
 
 message(STATUS "pcisphFoam ${PROJECT_VERSION}: CPU backend (OpenMP) on; "
                "CUDA backend ${PCISPH_HAVE_CUDA} (architectures ${PCISPH_CUDA_ARCHITECTURES}, "
-               "2^${PCISPH_CUDA_LOG_LANES} threads a particle)")
+               "2^${PCISPH_CUDA_LOG_LANES} threads a particle); MPI ${PCISPH_HAVE_MPI}")

@@ -1,4 +1,5 @@
-# Third-party dependencies: OpenMP, Thrust/CUB (CCCL), VTK 9, Boost; CUDA when nvcc is found.
+# Third-party dependencies: OpenMP, Thrust/CUB (CCCL), VTK 9, Boost; CUDA when nvcc is found;
+# MPI (Debian's OpenMPI) when found.
 
 # CUDA: used from /usr/local/cuda when present.
 set(PCISPH_HAVE_CUDA OFF)
@@ -44,3 +45,14 @@ find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeomet
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options unit_test_framework)
 find_package(ZLIB REQUIRED) # the particle writer deflates its blocks on several threads
 find_package(Threads REQUIRED)
+
+# MPI for domain decomposition (src/parallel): built when found, a serial build without it.
+set(PCISPH_HAVE_MPI OFF)
+if(PCISPH_ENABLE_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(PCISPH_HAVE_MPI ON)
+  else()
+    message(STATUS "MPI not found: building without domain decomposition (install libopenmpi-dev)")
+  endif()
+endif()

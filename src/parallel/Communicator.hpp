@@ -1,0 +1,71 @@
+// Communicator: what domain decomposition needs of the ranks of a parallel run, without
+// naming MPI (MpiCommunicator is the one that does). SerialCommunicator is the run of one
+// rank; the decomposition's code takes either, so that it is the same on 1 and on N ranks.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace pcisph {
+
+class Communicator
+{
+public:
+    virtual ~Communicator() = default;
+
+    virtual int rank() const = 0;
+    virtual int size() const = 0;
+    bool master() const { return rank() == 0; }
+
+    /// Element-wise sum, minimum and maximum over the ranks, in place: every rank gets the
+    /// result.
+    virtual void sum(std::vector<double>& values) = 0;
+    virtual void sum(std::vector<std::int64_t>& values) = 0;
+    virtual void max(std::vector<double>& values) = 0;
+    void min(std::vector<double>& values)
+    {
+        for (double& v : values) v = -v;
+        max(values);
+        for (double& v : values) v = -v;
+    }
+    double max(double value)
+    {
+        std::vector<double> v{value};
+        max(v);
+        return v[0];
+    }
+    double min(double value) { return -max(-value); }
+
+    /// One value from each rank, in rank order, on every rank.
+    virtual std::vector<std::int64_t> allGather(std::int64_t value) = 0;
+
+    /// Every rank sends send[r] to rank r (send has size() entries; its own one is handed
+    /// back as is) and gets back what each rank sent it, in rank order.
+    virtual std::vector<std::vector<char>> exchange(const std::vector<std::vector<char>>& send) = 0;
+
+    virtual void barrier() = 0;
+
+    /// Seconds spent inside the calls above (waiting on the other ranks included) since
+    /// the last resetWaitSeconds: the share of a step that exchanges cost.
+    double waitSeconds() const { return waitSeconds_; }
+    void resetWaitSeconds() { waitSeconds_ = 0; }
+
+protected:
+    double waitSeconds_ = 0;
+};
+
+/// The one rank of a serial run: every reduction is the value itself.
+class SerialCommunicator final : public Communicator
+{
+public:
+    int rank() const override { return 0; }
+    int size() const override { return 1; }
+    void sum(std::vector<double>&) override {}
+    void sum(std::vector<std::int64_t>&) override {}
+    void max(std::vector<double>&) override {}
+    std::vector<std::int64_t> allGather(std::int64_t value) override { return {value}; }
+    std::vector<std::vector<char>> exchange(const std::vector<std::vector<char>>& send) override { return send; }
+    void barrier() override {}
+};
+
+} // namespace pcisph

@@ -1,0 +1,157 @@
+// MpiCommunicator: Communicator on MPI_COMM_WORLD.
+#include "parallel/MpiCommunicator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstddef>
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <mpi.h>
+
+namespace pcisph {
+
+namespace {
+
+/// Adds the time of a call to the communicator's waiting time.
+class WaitClock
+{
+public:
+    explicit WaitClock(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+    ~WaitClock() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+    WaitClock(const WaitClock&) = delete;
+    WaitClock& operator=(const WaitClock&) = delete;
+
+private:
+    double& total_;
+    std::chrono::steady_clock::time_point start_;
+};
+
+void check(int code, const char* call)
+{
+    if (code == MPI_SUCCESS) return;
+    char text[MPI_MAX_ERROR_STRING];
+    int length = 0;
+    MPI_Error_string(code, text, &length);
+    throw std::runtime_error(std::string(call) + " failed: " + std::string(text, std::size_t(length)));
+}
+
+int intCount(std::size_t n)
+{
+    if (n > std::size_t(std::numeric_limits<int>::max()))
+        throw std::runtime_error("an MPI message over 2 GiB: decompose into more subdomains");
+    return int(n);
+}
+
+class MpiCommunicator final : public Communicator
+{
+public:
+    MpiCommunicator()
+    {
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+        MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    }
+
+    int rank() const override { return rank_; }
+    int size() const override { return size_; }
+
+    void sum(std::vector<double>& values) override
+    {
+        WaitClock clock(waitSeconds_);
+        check(MPI_Allreduce(MPI_IN_PLACE, values.data(), intCount(values.size()), MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD),
+              "MPI_Allreduce");
+    }
+
+    void sum(std::vector<std::int64_t>& values) override
+    {
+        WaitClock clock(waitSeconds_);
+        check(MPI_Allreduce(MPI_IN_PLACE, values.data(), intCount(values.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD),
+              "MPI_Allreduce");
+    }
+
+    void max(std::vector<double>& values) override
+    {
+        WaitClock clock(waitSeconds_);
+        check(MPI_Allreduce(MPI_IN_PLACE, values.data(), intCount(values.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
+              "MPI_Allreduce");
+    }
+
+    std::vector<std::int64_t> allGather(std::int64_t value) override
+    {
+        WaitClock clock(waitSeconds_);
+        std::vector<std::int64_t> all(static_cast<std::size_t>(size_));
+        check(MPI_Allgather(&value, 1, MPI_INT64_T, all.data(), 1, MPI_INT64_T, MPI_COMM_WORLD), "MPI_Allgather");
+        return all;
+    }
+
+    std::vector<std::vector<char>> exchange(const std::vector<std::vector<char>>& send) override
+    {
+        WaitClock clock(waitSeconds_);
+        const std::size_t n = std::size_t(size_);
+        if (send.size() != n) throw std::logic_error("MpiCommunicator::exchange: one buffer a rank");
+        std::vector<int> sendCounts(n), recvCounts(n), sendOffsets(n), recvOffsets(n);
+        std::size_t sendTotal = 0;
+        for (std::size_t r = 0; r < n; ++r) {
+            sendCounts[r] = intCount(send[r].size());
+            sendOffsets[r] = intCount(sendTotal);
+            sendTotal += send[r].size();
+        }
+        check(MPI_Alltoall(sendCounts.data(), 1, MPI_INT, recvCounts.data(), 1, MPI_INT, MPI_COMM_WORLD),
+              "MPI_Alltoall");
+        std::size_t recvTotal = 0;
+        for (std::size_t r = 0; r < n; ++r) {
+            recvOffsets[r] = intCount(recvTotal);
+            recvTotal += std::size_t(recvCounts[r]);
+        }
+        std::vector<char> packed(sendTotal), received(recvTotal);
+        for (std::size_t r = 0; r < n; ++r) std::copy(send[r].begin(), send[r].end(), packed.begin() + sendOffsets[r]);
+        check(MPI_Alltoallv(packed.data(), sendCounts.data(), sendOffsets.data(), MPI_BYTE, received.data(),
+                            recvCounts.data(), recvOffsets.data(), MPI_BYTE, MPI_COMM_WORLD),
+              "MPI_Alltoallv");
+        std::vector<std::vector<char>> out(n);
+        for (std::size_t r = 0; r < n; ++r)
+            out[r].assign(received.begin() + recvOffsets[r], received.begin() + recvOffsets[r] + recvCounts[r]);
+        return out;
+    }
+
+    void barrier() override
+    {
+        WaitClock clock(waitSeconds_);
+        check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
+    }
+
+private:
+    int rank_ = 0, size_ = 1;
+};
+
+} // namespace
+
+MpiSession::MpiSession(int* argc, char*** argv)
+{
+    int started = 0;
+    MPI_Initialized(&started);
+    if (!started) {
+        int provided = 0;
+        check(MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+    }
+    MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+    world_ = std::make_unique<MpiCommunicator>();
+}
+
+MpiSession::~MpiSession()
+{
+    world_.reset();
+    int finished = 0;
+    MPI_Finalized(&finished);
+    if (!finished) MPI_Finalize();
+}
+
+void MpiSession::abortAll(int code)
+{
+    MPI_Abort(MPI_COMM_WORLD, code);
+    std::abort();
+}
+
+} // namespace pcisph

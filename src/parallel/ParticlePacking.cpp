@@ -1,0 +1,45 @@
+// ParticlePacking: particle records for messages between ranks.
+#include "parallel/ParticlePacking.hpp"
+
+#include <cstring>
+#include <stdexcept>
+
+namespace pcisph {
+
+std::vector<char> packParticles(const ParticleSet& ps, const std::vector<std::size_t>& indices)
+{
+    std::vector<char> bytes(indices.size() * packedParticleBytes);
+    char* at = bytes.data();
+    auto put = [&at](const auto& value) {
+        std::memcpy(at, &value, sizeof(value));
+        at += sizeof(value);
+    };
+    for (std::size_t i : indices) {
+        for (const std::vector<float>* f : {&ps.x, &ps.y, &ps.z, &ps.ux, &ps.uy, &ps.uz, &ps.p, &ps.rho}) put((*f)[i]);
+        put(ps.type[i]);
+        put(ps.id[i]);
+    }
+    return bytes;
+}
+
+void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps)
+{
+    if (bytes.size() % packedParticleBytes != 0)
+        throw std::runtime_error("a particle message of " + std::to_string(bytes.size()) +
+                                 " bytes is not a whole number of particles");
+    const std::size_t n = bytes.size() / packedParticleBytes;
+    const std::size_t first = ps.size();
+    ps.resize(first + n);
+    const char* at = bytes.data();
+    auto get = [&at](auto& value) {
+        std::memcpy(&value, at, sizeof(value));
+        at += sizeof(value);
+    };
+    for (std::size_t i = first; i < first + n; ++i) {
+        for (std::vector<float>* f : {&ps.x, &ps.y, &ps.z, &ps.ux, &ps.uy, &ps.uz, &ps.p, &ps.rho}) get((*f)[i]);
+        get(ps.type[i]);
+        get(ps.id[i]);
+    }
+}
+
+} // namespace pcisph

@@ -1,0 +1,23 @@
+// ParticlePacking: particles of a ParticleSet as bytes for a message to another rank and
+// back: position, velocity, p, rho (floats), type (int32), id (int64), each particle's
+// record after the other.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "core/particles/ParticleSet.hpp"
+
+namespace pcisph {
+
+/// Bytes of one particle's record.
+constexpr std::size_t packedParticleBytes = 8 * sizeof(float) + sizeof(std::int32_t) + sizeof(std::int64_t);
+
+/// The records of the particles `indices` of `ps`, in that order.
+std::vector<char> packParticles(const ParticleSet& ps, const std::vector<std::size_t>& indices);
+
+/// Appends the particles of `bytes` (records of packParticles) to `ps`; a length that is
+/// not a whole number of records throws std::runtime_error.
+void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps);
+
+} // namespace pcisph

@@ -1,0 +1,20 @@
+# Domain decomposition: system/decomposeParDict (serial), and the subdomains, migration,
+# halos and balance on 1 to 4 ranks under mpiexec (--oversubscribe: CI has 2 cores).
+pcisph_add_test(NAME parallel_DecomposeSettings SOURCES DecomposeSettingsTest.cpp LIBS pcisphParallel
+  LABELS unit)
+
+if(PCISPH_HAVE_MPI)
+  add_executable(parallel_ParticleExchange ParticleExchangeTest.cpp)
+  target_link_libraries(parallel_ParticleExchange PRIVATE pcisphParallel Boost::unit_test_framework
+    pcisph_warnings)
+  target_compile_definitions(parallel_ParticleExchange PRIVATE BOOST_TEST_DYN_LINK)
+  set_target_properties(parallel_ParticleExchange PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test)
+  foreach(ranks 1 2 3 4)
+    add_test(NAME parallel_ParticleExchange_np${ranks}
+      COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${ranks}
+              $<TARGET_FILE:parallel_ParticleExchange>)
+    # mpiexec refuses root without the two variables (containers run as root).
+    set_tests_properties(parallel_ParticleExchange_np${ranks} PROPERTIES LABELS unit TIMEOUT 120
+      ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
+endif()
