@@ -3,12 +3,15 @@
 // of particles.vtu and runs the function objects of system/controlDict.
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <streambuf>
 #include <string>
 
 #include "core/args/ArgList.hpp"
+#include "core/error/InputError.hpp"
 #include "core/signals/StopSignals.hpp"
 #include "core/time/TimeControl.hpp"
 #include "run/HostMemory.hpp"
@@ -19,11 +22,15 @@
 #include "run/TimeWriter.hpp"
 #include "sampling/FunctionObjectList.hpp"
 #include "sph/ParticleSolver.hpp"
+#ifdef PCISPH_HAVE_MPI
+#include "ParallelCase.hpp"
+#include "parallel/MpiCommunicator.hpp"
+#endif
 
 namespace fs = std::filesystem;
 using namespace pcisph;
 
-static const char* const usage = R"(Usage: pcisphFoam [-case DIR] [-backend cpu|cuda] [-noFunctionObjects]
+static const char* const usage = R"(Usage: pcisphFoam [-case DIR] [-backend cpu|cuda] [-noFunctionObjects] [-parallel]
 
 Reads system/controlDict, system/sphSchemes, system/sphSolution, constant/transportProperties,
 constant/g and the particles of the start time (<startTime>/particles.vtu, made by
@@ -34,6 +41,7 @@ Examples:
   pcisphFoam                         # the case in the current folder, CUDA if present
   pcisphFoam -case tutorials/damBreak2D -backend cpu
   pcisphFoam -noFunctionObjects      # skip probes and gauges
+  mpirun -np 2 pcisphFoam -parallel  # on the subdomains of system/decomposeParDict
 
 Ctrl-C (SIGINT), SIGTERM or SIGHUP finishes the current step, writes it and stops (exit 0);
 a second signal stops at once. Setting 'stopAt writeNow;' in controlDict during the run does
@@ -56,14 +64,67 @@ Reliability:
   writeControl timeStep counts steps from the restart (as the time index restarts at 0).
 )";
 
+#ifdef PCISPH_HAVE_MPI
+namespace {
+
+/// Where the ranks other than 0 of a parallel run send their log: nowhere.
+class NullBuffer final : public std::streambuf
+{
+protected:
+    int overflow(int c) override { return c == traits_type::eof() ? 0 : c; }
+};
+
+bool asksForParallel(int argc, char** argv)
+{
+    for (int i = 1; i < argc; ++i)
+        if (std::strcmp(argv[i], "-parallel") == 0) return true;
+    return false;
+}
+
+} // namespace
+#endif
+
 int main(int argc, char** argv)
 {
     const auto started = std::chrono::steady_clock::now();
-    return runApplication("pcisphFoam", [&]() -> int {
+#ifdef PCISPH_HAVE_MPI
+    // MPI starts before anything else, and only for -parallel: a serial run needs no mpirun.
+    std::unique_ptr<MpiSession> mpi;
+    NullBuffer nowhere;
+    std::streambuf* const console = std::cout.rdbuf();
+    if (asksForParallel(argc, argv)) {
+        mpi = std::make_unique<MpiSession>(&argc, &argv);
+        if (!mpi->world().master()) std::cout.rdbuf(&nowhere);
+    }
+#endif
+    const int code = runApplication("pcisphFoam", [&]() -> int {
         ArgList args("pcisphFoam", "PCISPH free-surface particle solver", usage);
         args.addOption("backend", "cpu|cuda", "the backend (default: cuda when present, else cpu)");
         args.addBoolOption("noFunctionObjects", "do not run the function objects of controlDict");
+        args.addBoolOption("parallel", "run on the ranks of mpirun, on the subdomains of system/decomposeParDict");
         if (!args.parse(argc, argv)) return 0;
+        if (args.found("parallel")) {
+#ifdef PCISPH_HAVE_MPI
+            Communicator& comm = mpi->world();
+            try {
+                return runParallelCase(args, comm, started);
+            } catch (const ErrorOnAnotherRank&) {
+                return 1;
+            } catch (const InputError&) {
+                if (comm.master()) throw; // every rank read the same input: rank 0 reports it
+                return 1;
+            } catch (const std::exception& e) {
+                // An error on one rank that the others, waiting on it, cannot know of.
+                std::cerr << "\n--> pcisphFoam (rank " << comm.rank() << " of " << comm.size() << "): " << e.what()
+                          << "\n"
+                          << std::endl;
+                if (comm.size() > 1) MpiSession::abortAll(1);
+                return 1;
+            }
+#else
+            throw InputError("-parallel: this pcisphFoam was built without MPI (install libopenmpi-dev and build again)");
+#endif
+        }
         const fs::path& caseDir = args.caseDir();
         // A file size limit or a closed log pipe must fail a write, not kill the run.
         StopSignals::ignoreWriteFailureSignals();
@@ -97,4 +158,8 @@ int main(int argc, char** argv)
         run.finish();
         return 0;
     });
+#ifdef PCISPH_HAVE_MPI
+    std::cout.rdbuf(console);
+#endif
+    return code;
 }

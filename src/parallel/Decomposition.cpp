@@ -86,7 +86,7 @@ std::vector<double> quantileCuts(const std::vector<Vec3>& points, const std::vec
     return cuts;
 }
 
-int partOf(const std::vector<double>& cuts, std::size_t cell, int parts, double x)
+int cutPartOf(const std::vector<double>& cuts, std::size_t cell, int parts, double x)
 {
     const auto first = cuts.begin() + std::ptrdiff_t(cell * std::size_t(parts - 1));
     return int(std::upper_bound(first, first + (parts - 1), x) - first);
@@ -119,7 +119,7 @@ Decomposition Decomposition::build(const DecomposeSettings& settings, const std:
             for (int c = 0; c < cells; ++c) level.cuts.insert(level.cuts.end(), shared.begin(), shared.end());
         }
         for (std::size_t i = 0; i < points.size(); ++i)
-            cellOf[i] = cellOf[i] * parts + partOf(level.cuts, std::size_t(cellOf[i]), parts, points[i][axis]);
+            cellOf[i] = cellOf[i] * parts + cutPartOf(level.cuts, std::size_t(cellOf[i]), parts, points[i][axis]);
         cells *= parts;
         d.levels_.push_back(std::move(level));
     }
@@ -127,12 +127,39 @@ Decomposition Decomposition::build(const DecomposeSettings& settings, const std:
     return d;
 }
 
+int Decomposition::partOf(const Level& l, std::size_t cell, Vec3 x) const
+{
+    if (!snapped_) return cutPartOf(l.cuts, cell, l.parts, x[l.axis]);
+    const int c = grid_.coord(float(x[l.axis]), l.axis);
+    const auto first = l.cutCells.begin() + std::ptrdiff_t(cell * std::size_t(l.parts - 1));
+    return int(std::upper_bound(first, first + (l.parts - 1), c) - first);
+}
+
 int Decomposition::rankOf(Vec3 x) const
 {
     std::size_t cell = 0;
-    for (const Level& l : levels_)
-        cell = cell * std::size_t(l.parts) + std::size_t(partOf(l.cuts, cell, l.parts, x[l.axis]));
+    for (const Level& l : levels_) cell = cell * std::size_t(l.parts) + std::size_t(partOf(l, cell, x));
     return int(cell);
+}
+
+void Decomposition::snapToCells(const CellGrid& grid)
+{
+    grid_ = grid;
+    snapped_ = true;
+    for (Level& l : levels_) {
+        const int a = l.axis;
+        const double origin = grid.origin[a], cellSize = 1.0 / double(grid.invCell[a]);
+        l.cutCells.resize(l.cuts.size());
+        for (std::size_t k = 0; k < l.cuts.size(); ++k) {
+            const long face = std::lround((l.cuts[k] - origin) / cellSize);
+            l.cutCells[k] = int(std::clamp(face, 0L, long(grid.cells[a])));
+        }
+        for (std::size_t first = 0; first < l.cuts.size(); first += std::size_t(l.parts - 1))
+            std::sort(l.cutCells.begin() + std::ptrdiff_t(first),
+                      l.cutCells.begin() + std::ptrdiff_t(first + std::size_t(l.parts - 1)));
+        for (std::size_t k = 0; k < l.cuts.size(); ++k) l.cuts[k] = origin + l.cutCells[k] * cellSize;
+    }
+    makeBoxes();
 }
 
 void Decomposition::ranksNear(Vec3 x, double radius, int self, std::vector<int>& out) const

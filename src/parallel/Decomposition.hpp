@@ -16,6 +16,7 @@
 #include "core/Vec3.hpp"
 #include "parallel/Communicator.hpp"
 #include "parallel/DecomposeSettings.hpp"
+#include "sph/neighbours/CellGrid.hpp"
 
 namespace pcisph {
 
@@ -28,6 +29,12 @@ public:
     /// The subdomains of `settings` from `points` (this rank's share of the fluid's
     /// positions, m), found by all ranks of `comm` together.
     static Decomposition build(const DecomposeSettings& settings, const std::vector<Vec3>& points, Communicator& comm);
+
+    /// Moves every cut to the nearest face of the cells of `grid` and finds a point's rank
+    /// from the grid's cell coordinates from then on (CellGrid::coord, in floats as the
+    /// solver's): each cell lies in one subdomain, so the particles of a cell are all on
+    /// one rank and keep the order a serial run gives them.
+    void snapToCells(const CellGrid& grid);
 
     int size() const { return int(boxes_.size()); }
     /// The rank whose subdomain holds x.
@@ -44,12 +51,18 @@ private:
         int parts = 1;
         /// parts - 1 ascending cuts for each cell of the level before, m.
         std::vector<double> cuts;
+        /// The same as cell faces along axis (snapToCells): a cut at face k sends cells >= k up.
+        std::vector<int> cutCells;
     };
+
+    int partOf(const Level& level, std::size_t cell, Vec3 x) const;
 
     void makeBoxes();
 
     std::vector<Level> levels_;
     std::vector<Box> boxes_; ///< by rank
+    bool snapped_ = false;
+    CellGrid grid_;
 };
 
 } // namespace pcisph

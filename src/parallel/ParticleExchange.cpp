@@ -17,7 +17,8 @@ std::vector<Vec3> positionsOf(const ParticleSet& ps, bool fluidOnly)
     return out;
 }
 
-std::size_t migrate(ParticleSet& owned, const Decomposition& decomposition, Communicator& comm)
+std::size_t migrate(ParticleSet& owned, const Decomposition& decomposition, Communicator& comm,
+                    std::vector<std::int64_t>* key)
 {
     const int self = comm.rank();
     const std::size_t ranks = std::size_t(comm.size());
@@ -32,7 +33,7 @@ std::size_t migrate(ParticleSet& owned, const Decomposition& decomposition, Comm
     std::vector<std::vector<char>> send(ranks);
     std::size_t left = 0;
     for (std::size_t r = 0; r < ranks; ++r) {
-        send[r] = packParticles(owned, leaving[r]);
+        send[r] = packParticles(owned, leaving[r], key);
         left += leaving[r].size();
     }
     const std::vector<std::vector<char>> received = comm.exchange(send);
@@ -42,15 +43,18 @@ std::size_t migrate(ParticleSet& owned, const Decomposition& decomposition, Comm
     kept.dp = owned.dp;
     kept.h = owned.h;
     kept.dimension = owned.dimension;
-    unpackParticles(packParticles(owned, staying), kept);
+    std::vector<std::int64_t> keptKey;
+    std::vector<std::int64_t>* keyOut = key ? &keptKey : nullptr;
+    unpackParticles(packParticles(owned, staying, key), kept, keyOut);
     for (std::size_t r = 0; r < ranks; ++r)
-        if (int(r) != self) unpackParticles(received[r], kept);
+        if (int(r) != self) unpackParticles(received[r], kept, keyOut);
     owned = std::move(kept);
+    if (key) *key = std::move(keptKey);
     return left;
 }
 
 HaloPlan::HaloPlan(const ParticleSet& owned, const Decomposition& decomposition, double radius, Communicator& comm,
-                   ParticleSet& halo)
+                   ParticleSet& halo, const std::vector<std::int64_t>* ownedKey, std::vector<std::int64_t>* haloKey)
     : send_(std::size_t(comm.size()))
 {
     std::vector<int> near;
@@ -60,15 +64,16 @@ HaloPlan::HaloPlan(const ParticleSet& owned, const Decomposition& decomposition,
         for (int r : near) send_[std::size_t(r)].push_back(i);
     }
     std::vector<std::vector<char>> send(send_.size());
-    for (std::size_t r = 0; r < send_.size(); ++r) send[r] = packParticles(owned, send_[r]);
+    for (std::size_t r = 0; r < send_.size(); ++r) send[r] = packParticles(owned, send_[r], ownedKey);
     const std::vector<std::vector<char>> received = comm.exchange(send);
     halo = ParticleSet();
     halo.time = owned.time;
     halo.dp = owned.dp;
     halo.h = owned.h;
     halo.dimension = owned.dimension;
+    if (haloKey) haloKey->clear();
     for (std::size_t r = 0; r < received.size(); ++r)
-        if (int(r) != comm.rank()) unpackParticles(received[r], halo);
+        if (int(r) != comm.rank()) unpackParticles(received[r], halo, ownedKey ? haloKey : nullptr);
     haloCount_ = halo.size();
 }
 

@@ -16,8 +16,10 @@ namespace pcisph {
 
 /// Sends the particles of `owned` that belong to another rank (Decomposition::rankOf) to
 /// it, removes them from `owned` and appends the ones the other ranks send; the order of
-/// the particles that stay is kept. Returns the number that left this rank.
-std::size_t migrate(ParticleSet& owned, const Decomposition& decomposition, Communicator& comm);
+/// the particles that stay is kept. `key` (one a particle of owned, when given) travels
+/// with the particles. Returns the number that left this rank.
+std::size_t migrate(ParticleSet& owned, const Decomposition& decomposition, Communicator& comm,
+                    std::vector<std::int64_t>* key = nullptr);
 
 /// Positions of a set (z is 0 in 2D), m; the fluid's alone when fluidOnly.
 std::vector<Vec3> positionsOf(const ParticleSet& ps, bool fluidOnly);
@@ -29,9 +31,11 @@ public:
 
     /// Sends to every other rank copies of the particles of `owned` closer than `radius`
     /// (m, the kernel support) to its subdomain, and fills `halo` with those the others
-    /// send this rank (by source rank, each in the order of its owned set).
+    /// send this rank (by source rank, each in the order of its owned set); with ownedKey
+    /// (one a particle of owned) haloKey gets the halo's.
     HaloPlan(const ParticleSet& owned, const Decomposition& decomposition, double radius, Communicator& comm,
-             ParticleSet& halo);
+             ParticleSet& halo, const std::vector<std::int64_t>* ownedKey = nullptr,
+             std::vector<std::int64_t>* haloKey = nullptr);
 
     /// A field of the owned particles, `components` floats a particle in owned order, sent
     /// along the plan's routes: the halo's values, in the halo's order.

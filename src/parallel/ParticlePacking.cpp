@@ -6,9 +6,11 @@
 
 namespace pcisph {
 
-std::vector<char> packParticles(const ParticleSet& ps, const std::vector<std::size_t>& indices)
+std::vector<char> packParticles(const ParticleSet& ps, const std::vector<std::size_t>& indices,
+                                const std::vector<std::int64_t>* key)
 {
-    std::vector<char> bytes(indices.size() * packedParticleBytes);
+    const std::size_t record = packedParticleBytes + (key ? sizeof(std::int64_t) : 0);
+    std::vector<char> bytes(indices.size() * record);
     char* at = bytes.data();
     auto put = [&at](const auto& value) {
         std::memcpy(at, &value, sizeof(value));
@@ -18,18 +20,21 @@ std::vector<char> packParticles(const ParticleSet& ps, const std::vector<std::si
         for (const std::vector<float>* f : {&ps.x, &ps.y, &ps.z, &ps.ux, &ps.uy, &ps.uz, &ps.p, &ps.rho}) put((*f)[i]);
         put(ps.type[i]);
         put(ps.id[i]);
+        if (key) put((*key)[i]);
     }
     return bytes;
 }
 
-void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps)
+void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps, std::vector<std::int64_t>* key)
 {
-    if (bytes.size() % packedParticleBytes != 0)
+    const std::size_t record = packedParticleBytes + (key ? sizeof(std::int64_t) : 0);
+    if (bytes.size() % record != 0)
         throw std::runtime_error("a particle message of " + std::to_string(bytes.size()) +
                                  " bytes is not a whole number of particles");
-    const std::size_t n = bytes.size() / packedParticleBytes;
+    const std::size_t n = bytes.size() / record;
     const std::size_t first = ps.size();
     ps.resize(first + n);
+    if (key) key->resize(first + n);
     const char* at = bytes.data();
     auto get = [&at](auto& value) {
         std::memcpy(&value, at, sizeof(value));
@@ -39,6 +44,7 @@ void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps)
         for (std::vector<float>* f : {&ps.x, &ps.y, &ps.z, &ps.ux, &ps.uy, &ps.uz, &ps.p, &ps.rho}) get((*f)[i]);
         get(ps.type[i]);
         get(ps.id[i]);
+        if (key) get((*key)[i]);
     }
 }
 

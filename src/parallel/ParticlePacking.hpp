@@ -13,11 +13,14 @@ namespace pcisph {
 /// Bytes of one particle's record.
 constexpr std::size_t packedParticleBytes = 8 * sizeof(float) + sizeof(std::int32_t) + sizeof(std::int64_t);
 
-/// The records of the particles `indices` of `ps`, in that order.
-std::vector<char> packParticles(const ParticleSet& ps, const std::vector<std::size_t>& indices);
+/// The records of the particles `indices` of `ps`, in that order; with `key` (a value for
+/// each particle of ps), each record carries its key too.
+std::vector<char> packParticles(const ParticleSet& ps, const std::vector<std::size_t>& indices,
+                                const std::vector<std::int64_t>* key = nullptr);
 
-/// Appends the particles of `bytes` (records of packParticles) to `ps`; a length that is
-/// not a whole number of records throws std::runtime_error.
-void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps);
+/// Appends the particles of `bytes` (records of packParticles) to `ps`, and their keys to
+/// `key` when given (as when packed); a length that is not a whole number of records
+/// throws std::runtime_error.
+void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps, std::vector<std::int64_t>* key = nullptr);
 
 } // namespace pcisph

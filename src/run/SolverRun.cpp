@@ -32,8 +32,15 @@ TimeStepControl::Settings timeStepSettings(const TimeControl& runTime, const Sph
 SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver,
                      FunctionObjectList& functions, TimeWriter& writer, ParticleSet& particles,
                      std::chrono::steady_clock::time_point started, std::ostream& log)
+    : SolverRun(runTime, settings, solver, functions, &writer, nullptr, particles, started, log)
+{
+}
+
+SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver,
+                     FunctionObjectList& functions, TimeWriter* writer, std::function<bool(bool)> anyRank,
+                     ParticleSet& particles, std::chrono::steady_clock::time_point started, std::ostream& log)
     : runTime_(runTime), settings_(settings), solver_(solver), functions_(functions), writer_(writer),
-      particles_(particles), log_(log), dtControl_(timeStepSettings(runTime, settings)),
+      anyRank_(std::move(anyRank)), particles_(particles), log_(log), dtControl_(timeStepSettings(runTime, settings)),
       guardedStep_(solver, dtControl_, settings, log,
                    [this](ParticleSet& lastGood) {
                        if (runTime_.timeIndex() > writtenIndex_) writeState(lastGood, false);
@@ -67,7 +74,7 @@ bool SolverRun::loop()
     const long index = runTime_.timeIndex();
     const bool write = runTime_.writeTime();
     const bool due = functions_.due(index, runTime_.value(), write);
-    const bool stopNow = StopSignals::requested();
+    const bool stopNow = anyRank_ ? anyRank_(StopSignals::requested()) : StopSignals::requested();
     t0 = RunSummary::Clock::now();
     if (write || stopNow) solver_.download(particles_);
     summary_.writing(RunSummary::secondsSince(t0));
@@ -90,7 +97,12 @@ void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
 {
     const double time = runTime_.value();
     if (particlesCopied) {
-        functions_.execute(particles_, timeIndex, time, writeTime);
+        if (writer_) functions_.execute(particles_, timeIndex, time, writeTime);
+        return;
+    }
+    if (!writer_) { // another rank samples: the same copies, for the gather
+        const ParticleRequest request = functions_.request(timeIndex, time, writeTime);
+        solver_.download(request, sampled_);
         return;
     }
     // Sampled on a host thread while the next step runs.
@@ -107,7 +119,8 @@ void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
 
 std::string SolverRun::stoppedAfterFailedWrite(const std::string& timeName) const
 {
-    const auto& listed = writer_.series().entries();
+    if (!writer_) return "The run stopped at t = " + timeName + ".";
+    const auto& listed = writer_->series().entries();
     return "The run stopped at t = " + timeName + "; the times written before are complete (the newest: " +
            (listed.empty() ? runTime_.startTimeName() : listed.back().name) +
            "). Make room, then run again: startFrom latestTime goes on from there.";
@@ -117,12 +130,16 @@ void SolverRun::writeState(ParticleSet& state, bool inBackground)
 {
     const std::string name = runTime_.timeName();
     state.time = runTime_.value();
+    if (!writer_) { // rank 0 writes
+        writtenIndex_ = runTime_.timeIndex();
+        return;
+    }
     try {
         if (inBackground) {
-            writer_.writeInBackground(name, runTime_.value(), std::move(state), runTime_.purgeList());
+            writer_->writeInBackground(name, runTime_.value(), std::move(state), runTime_.purgeList());
         } else {
-            writer_.finishWrites();
-            writer_.write(name, runTime_.value(), state, runTime_.purgeList());
+            writer_->finishWrites();
+            writer_->write(name, runTime_.value(), state, runTime_.purgeList());
         }
     } catch (const WriteError& e) {
         throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(name));
@@ -142,7 +159,7 @@ void SolverRun::finish()
     summary_.sampling(RunSummary::secondsSince(t0));
     t0 = RunSummary::Clock::now();
     try {
-        writer_.finishWrites();
+        if (writer_) writer_->finishWrites();
     } catch (const WriteError& e) {
         throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(runTime_.timeName()));
     }

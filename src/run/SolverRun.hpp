@@ -6,6 +6,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <iosfwd>
 #include <string>
 
@@ -31,6 +32,12 @@ public:
     SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver, FunctionObjectList& functions,
               TimeWriter& writer, ParticleSet& particles, std::chrono::steady_clock::time_point started,
               std::ostream& log);
+    /// The same for one rank of a parallel run: `writer` is rank 0's (nullptr on the other
+    /// ranks, which take the same steps and downloads but neither write nor sample), and
+    /// `anyRank` turns this rank's "stop now" into every rank's (true if any rank's is).
+    SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver, FunctionObjectList& functions,
+              TimeWriter* writer, std::function<bool(bool)> anyRank, ParticleSet& particles,
+              std::chrono::steady_clock::time_point started, std::ostream& log);
     SolverRun(const SolverRun&) = delete;
     SolverRun& operator=(const SolverRun&) = delete;
 
@@ -60,7 +67,8 @@ private:
     const SphSettings& settings_;
     ParticleSolver& solver_;
     FunctionObjectList& functions_;
-    TimeWriter& writer_;
+    TimeWriter* writer_; ///< nullptr: another rank writes
+    std::function<bool(bool)> anyRank_;
     ParticleSet& particles_;
     std::ostream& log_;
     TimeStepControl dtControl_;

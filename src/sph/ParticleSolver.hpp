@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +18,8 @@
 #include "sph/SettingsWords.hpp"
 
 namespace pcisph {
+
+class HaloExchange;
 
 /// The physics settings of a case, read from system/sphSchemes, system/sphSolution,
 /// constant/transportProperties and constant/g (see readSphSettings).
@@ -188,6 +191,11 @@ public:
     virtual std::vector<std::pair<std::string, double>> phaseTimes() const = 0;
     virtual void resetPhaseTimes() = 0;
 
+    /// In a parallel run: the exchange that keeps the halo copies' values their owners' during
+    /// each step (sph/HaloExchange.hpp); nullptr for none. The solver does not own it.
+    /// This default, for solvers without halos, refuses one.
+    virtual void setHaloExchange(HaloExchange* halo);
+
     /// The PCISPH pressure coefficient delta of the prototype particle for the last dt,
     /// Pa per (kg/m3) (0 before the first PCISPH step).
     virtual double pcisphDelta() const = 0;
@@ -203,6 +211,11 @@ public:
 private:
     ParticleSet copy_;
 };
+
+inline void ParticleSolver::setHaloExchange(HaloExchange* halo)
+{
+    if (halo) throw std::logic_error("this solver does not run on a subdomain with halo copies");
+}
 
 inline std::unique_ptr<ParticleTransfer> ParticleSolver::downloadLater(const ParticleRequest& request)
 {

@@ -36,12 +36,14 @@
 #include <thrust/for_each.h>
 #include <thrust/transform_reduce.h>
 
+#include "sph/HaloExchange.hpp"
 #include "sph/ParticleSolver.hpp"
 #include "sph/PhaseTimer.hpp"
 #include "sph/SolverInspection.hpp"
 #include "sph/SolverSetup.hpp"
 #include "sph/neighbours/NeighbourSearch.hpp"
 #include "sph/particles/BadParticles.hpp"
+#include "sph/particles/HaloFields.hpp"
 #include "sph/particles/ParticleArrays.hpp"
 #include "sph/particles/ParticleStaging.hpp"
 #include "sph/particles/StateSnapshot.hpp"
@@ -62,7 +64,7 @@ public:
           constants_(makeConstants(settings_, particleMass_, soundSpeed_, prototype_)), snapshot_(particles_),
           neighbours_(particles_, snapshot_, grid_, constants_, initialListWidth(prototype_),
                       settings_.solver == SolverMethod::PCISPH, format()),
-          staging_(format()), phases_(particles_.count)
+          staging_(format()), phases_(particles_.count), haloFields_(particles_)
     {
         upload(initial);
         pressure_ = makePressureSolver();
@@ -93,9 +95,12 @@ public:
         neighbours_.clearRemoved();
         phases_.run(Phase::hashAndSort, [&] { neighbours_.reorder(false); }); // p, rho* are recomputed below
         phases_.run(Phase::neighbourListAndDensity, [&] { neighbourListAndDensity(r); });
+        if (halo_) refreshHalo(Phase::neighbourListAndDensity);
         phases_.run(Phase::compression, [&] { startCompression_.start(raw(particles_.err), particles_.fluidCount()); });
         phases_.run(Phase::nonPressureForces, [&] { nonPressureForces(pressure_->predictionDt(dt)); });
+        if (halo_) refreshHalo(Phase::nonPressureForces);
         phases_.run(Phase::pressureIterations, [&] { pressure_->solve(dt, r); });
+        if (halo_) refreshHalo(Phase::integration);
         phases_.run(Phase::integration, [&] { integrate(dt, r); });
         r.startDensityError = startCompression_.value();
         r.neighbourListWidth = neighbours_.width();
@@ -181,6 +186,12 @@ public:
     void resetPhaseTimes() override { phases_.reset(); }
     double pcisphDelta() const override { return pressure_->delta(); }
 
+    void setHaloExchange(HaloExchange* halo) override
+    {
+        halo_ = halo;
+        pressure_->setHaloExchange(halo);
+    }
+
     // ---- SolverInspection ----------------------------------------------------------------
     std::vector<std::pair<std::int64_t, std::vector<std::int64_t>>> neighbourLists() override
     {
@@ -237,6 +248,24 @@ private:
                                                              neighbours_, grid_, constants_);
         return std::make_unique<WcsphPressure<Backend>>(settings_, soundSpeed_, particles_, neighbours_, grid_,
                                                         constants_);
+    }
+
+    /// The halo copies' values before the phase that reads them: after the list and density
+    /// (where the particles were reordered) rho and v (v.w is 1 / rho), after the non-pressure
+    /// forces the prediction x*, before the integration the accelerations (so that the
+    /// copies move as their owners do and the step's maxima are the owners').
+    void refreshHalo(Phase before)
+    {
+        if (before == Phase::neighbourListAndDensity) {
+            haloFields_.reordered(*halo_);
+            haloFields_.refresh(*halo_, particles_.rho);
+            haloFields_.refresh(*halo_, particles_.v);
+        } else if (before == Phase::nonPressureForces) {
+            haloFields_.refresh(*halo_, particles_.xPred);
+        } else {
+            haloFields_.refresh(*halo_, particles_.aOther);
+            haloFields_.refresh(*halo_, particles_.aPressure);
+        }
     }
 
     /// The list and rho_i in one pass over the candidates. Fluid particles inside a wall
@@ -324,6 +353,8 @@ private:
     ParticleStaging<Backend> staging_;
     PhaseTimer<Backend> phases_;
     typename Backend::AsyncMax startCompression_; ///< the largest compression at the start of a step
+    HaloExchange* halo_ = nullptr;                ///< the other ranks, in a parallel run
+    HaloFields<Backend> haloFields_;
 
     MotionMaxima motion_, savedMotion_;
 };

@@ -17,6 +17,7 @@
 
 #include "sph/SolverSetup.hpp"
 #include "sph/neighbours/NeighbourSearch.hpp"
+#include "sph/particles/HaloFields.hpp"
 #include "sph/particles/ParticleArrays.hpp"
 #include "sph/physics/SphFunctors.hpp"
 #include "sph/pressure/PressureSolver.hpp"
@@ -33,7 +34,7 @@ public:
                    ParticleArrays<Backend>& particles, NeighbourSearch<Backend>& neighbours, const CellGrid& grid,
                    const SphConstants& constants)
         : settings_(settings), prototype_(prototype), particleMass_(mass), particles_(particles),
-          neighbours_(neighbours), grid_(grid), constants_(constants)
+          neighbours_(neighbours), grid_(grid), constants_(constants), haloFields_(particles)
     {
         const std::size_t n = std::size_t(particles.capacity);
         for (PressureIterate* it : {&checked_, &closest_}) {
@@ -77,11 +78,20 @@ public:
                                                 iter == 0 ? nullptr : raw(checked_.p), a.fluidCount(),
                                                 neighbours_.activeBoundary()},
                 maxDensityError_);
+            // A parallel run: the halo copies' p for the force pass, their x* for the next
+            // prediction, and the error of every rank's own particles.
+            double haloErr = 0;
+            if (halo_) {
+                haloFields_.refresh(*halo_, a.p);
+                haloFields_.refresh(*halo_, a.pressureTerm);
+                haloErr = haloFields_.ownedMax(*halo_, raw(a.err), a.fluidCount());
+            }
             a.aPressure.swap(checked_.aPressure);
             Backend::forEachParticle(
                 0, a.fluidCount(),
                 ComputePressureAcceleration{a.view(), neighbours_.view(), grid_, constants_, float(dt)});
-            maxErr = maxDensityError_.value();
+            if (halo_) haloFields_.refresh(*halo_, a.xPred);
+            maxErr = halo_ ? float(haloErr) : maxDensityError_.value();
             ++iter;
             more = (maxErr > eta || iter < settings_.minIterations) && iter < settings_.maxIterations;
             if (more && iter >= 2 && maxErr < closestErr) {
@@ -148,6 +158,7 @@ private:
     PressureIterate checked_; ///< the update before the latest
     PressureIterate closest_; ///< the update whose prediction came closest
     typename Backend::AsyncMax maxDensityError_;
+    HaloFields<Backend> haloFields_;
 };
 
 } // namespace pcisph

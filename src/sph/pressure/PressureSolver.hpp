@@ -4,6 +4,7 @@
 // WcsphPressure (Tait's equation of state) implement it; the solver picks one at set-up.
 #pragma once
 
+#include "sph/HaloExchange.hpp"
 #include "sph/ParticleSolver.hpp"
 
 namespace pcisph {
@@ -24,6 +25,13 @@ public:
 
     /// PCISPH's delta for the last dt, Pa per (kg/m3); 0 for other methods.
     virtual double delta() const { return 0; }
+
+    /// The other ranks of a parallel run (nullptr for none): a solver that supports it
+    /// refreshes the halo copies' values within its solve.
+    virtual void setHaloExchange(HaloExchange* halo) { halo_ = halo; }
+
+protected:
+    HaloExchange* halo_ = nullptr;
 };
 
 } // namespace pcisph

@@ -1,0 +1,168 @@
+// ParallelCase: the set-up and loop of one rank of a parallel run.
+#include "ParallelCase.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/error/InputError.hpp"
+#include "core/signals/StopSignals.hpp"
+#include "core/time/TimeControl.hpp"
+#include "parallel/DecomposeSettings.hpp"
+#include "parallel/ParallelSolver.hpp"
+#include "run/HostMemory.hpp"
+#include "run/RestartSetup.hpp"
+#include "run/RunLog.hpp"
+#include "run/SolverRun.hpp"
+#include "run/StartParticles.hpp"
+#include "run/TimeWriter.hpp"
+#include "sampling/FunctionObjectList.hpp"
+#include "sph/SolverSetup.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pcisph {
+
+namespace {
+
+/// Rank 0 reads the start particles; the others learn their dimension, spacing and count
+/// (and whether the read failed, then they end quietly).
+ParticleSet readOnMaster(const TimeControl& runTime, Communicator& comm, std::size_t& count)
+{
+    ParticleSet ps;
+    std::vector<double> shape{0, 0, 0, 0}; // failed, dimension, dp, count
+    if (comm.master()) {
+        try {
+            ps = readStartParticles(runTime);
+            shape = {0, double(ps.dimension), ps.dp, double(ps.size())};
+        } catch (...) {
+            shape[0] = 1;
+            comm.sum(shape);
+            throw;
+        }
+    }
+    comm.sum(shape);
+    if (shape[0] != 0) throw ErrorOnAnotherRank();
+    ps.dimension = int(shape[1]);
+    ps.dp = shape[2];
+    count = std::size_t(shape[3]);
+    return ps;
+}
+
+/// The domain every rank's cells cover: the serial run's default (the bounding box of all
+/// start particles grown by domainMargin support radii) when the case gives none.
+void fixDomain(SphSettings& settings, const ParticleSet& ps, Communicator& comm)
+{
+    if (settings.domainGiven) return;
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<double> bounds{-inf, -inf, -inf, -inf, -inf, -inf}; // -lo, hi
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        for (int a = 0; a < 3; ++a) {
+            const double v = a == 0 ? ps.x[i] : (a == 1 ? ps.y[i] : ps.z[i]);
+            bounds[std::size_t(a)] = std::max(bounds[std::size_t(a)], -v);
+            bounds[std::size_t(3 + a)] = std::max(bounds[std::size_t(3 + a)], v);
+        }
+    comm.max(bounds);
+    const double support = 2 * settings.h();
+    for (int a = 0; a < 3; ++a) {
+        if (a < settings.dimension) {
+            settings.domainMin[a] = -bounds[std::size_t(a)] - settings.domainMargin * support;
+            settings.domainMax[a] = bounds[std::size_t(3 + a)] + settings.domainMargin * support;
+        } else {
+            settings.domainMin[a] = -1;
+            settings.domainMax[a] = 1;
+        }
+    }
+    settings.domainGiven = true;
+}
+
+/// The speed of sound of the whole start set (the serial default, 10 sqrt(2 g H) of its
+/// water), fixed for every rank's solver: each is set up from its own particles.
+void fixSoundSpeed(SphSettings& settings, const ParticleSet& ps, Communicator& comm)
+{
+    if (settings.soundSpeed > 0) return;
+    double c0 = 0;
+    if (comm.master()) {
+        const Vec3 acc = settings.g + settings.bodyForce;
+        c0 = 10 * std::sqrt(2 * norm(acc) * fluidHeight(ps, acc));
+    }
+    c0 = comm.max(c0);
+    if (c0 > 0) settings.soundSpeed = c0;
+    else soundSpeedOf(settings, ParticleSet()); // the serial run's error where one is needed
+}
+
+void checkParallelSettings(const SphSettings& settings, const fs::path& caseDir)
+{
+    const std::string solution = (caseDir / "system" / "sphSolution").string();
+    if (settings.solver != SolverMethod::PCISPH)
+        throw InputError(solution, 0, "-parallel runs solver PCISPH only",
+                         "set solver PCISPH, or run without -parallel");
+    for (int a = 0; a < 3; ++a)
+        if (settings.periodic[std::size_t(a)])
+            throw InputError(solution, 0, "-parallel does not run periodic cases", "run without -parallel");
+}
+
+} // namespace
+
+int runParallelCase(const ArgList& args, Communicator& comm, std::chrono::steady_clock::time_point started)
+{
+    const fs::path& caseDir = args.caseDir();
+    StopSignals::ignoreWriteFailureSignals();
+    keepFreedHostMemory();
+
+    TimeControl runTime(caseDir);
+    std::string noCuda;
+    const Backend backend = selectBackend(args.getOrDefault("backend", ""), &noCuda);
+    std::size_t particlesRead = 0;
+    ParticleSet particles = readOnMaster(runTime, comm, particlesRead);
+    SphSettings settings = readSphSettings(caseDir, particles.dimension, particles.dp);
+    particles.h = settings.h();
+    checkParallelSettings(settings, caseDir);
+    const DecomposeSettings decompose = readDecomposeSettings(caseDir, particles.dimension);
+    checkRankCount(decompose, comm.size());
+    const std::string restart = keepFirstTimeSetup(settings, caseDir, runTime.startTimeName());
+    fixDomain(settings, particles, comm);
+    fixSoundSpeed(settings, particles, comm);
+    args.printBanner(std::cout);
+
+    ParallelSolver solver(backend, settings, decompose, comm, std::move(particles),
+                          comm.master() ? &std::cout : nullptr);
+#ifndef PCISPH_HAVE_CUDA
+    noCuda.clear();
+#endif
+    logSetup(std::cout, solver, settings, runTime, particlesRead, args.found("backend") ? "" : noCuda, restart);
+    std::cout << "Parallel : " << comm.size() << " ranks, method "
+              << (decompose.method == DecompositionMethod::simple ? "simple" : "hierarchical") << " (" << decompose.n[0]
+              << ' ' << decompose.n[1] << ' ' << decompose.n[2] << ")"
+              << (decompose.balance ? ", balance at " + std::to_string(int(100 * decompose.maxImbalance + 0.5)) +
+                                          "% every " + std::to_string(decompose.balanceInterval) + " steps"
+                                    : std::string())
+              << "; particles a rank";
+    for (std::int64_t n : solver.particlesPerRank()) std::cout << ' ' << n;
+    std::cout << '\n';
+
+    FunctionObjectList functions = args.found("noFunctionObjects")
+                                       ? FunctionObjectList()
+                                       : FunctionObjectList(runTime.controlDict(), caseDir, runTime.startTimeName(),
+                                                            SampleContext::from(settings, solver.particleMass()));
+    std::unique_ptr<TimeWriter> writer;
+    if (comm.master()) {
+        writer = std::make_unique<TimeWriter>(caseDir, runTime.startTimeName(), runTime.startTime());
+        for (const std::string& line : writer->tidied()) std::cout << "Tidied   : " << line << '\n';
+    }
+    std::cout << '\n';
+
+    ParticleSet state;
+    SolverRun run(
+        runTime, settings, solver, functions, writer.get(),
+        [&comm](bool stop) { return comm.max(stop ? 1.0 : 0.0) > 0; }, state, started, std::cout);
+    while (run.loop()) {}
+    run.finish();
+    return 0;
+}
+
+} // namespace pcisph

@@ -1,0 +1,122 @@
+// ParallelSolver: the ParticleSolver of one rank of a parallel run (pcisphFoam -parallel).
+// The rank owns the particles of its subdomain (Decomposition); each step it
+//   1. hands the particles that left its subdomain in the last step to their new ranks
+//      (migrate), after building the subdomains again when the balance is due;
+//   2. receives halo copies of the other ranks' particles within the kernel support of its
+//      subdomain (HaloPlan), appended behind its own with negative ids (haloIdOf);
+//   3. takes the serial solver's step on both, the copies read-only: the solver refreshes
+//      their values from the owners where a pass reads them (HaloRefresh: densities, x*,
+//      p each PCISPH iteration, the accelerations) and every rank iterates on the largest
+//      density error of all ranks;
+//   4. keeps its own particles and drops the copies.
+// The step's report, the stable time step and the particle counts are those of all ranks.
+// The downloads gather the particles on rank 0 (the others get none), for the writes and
+// the function objects there. A step's solver is set up afresh from the owned particles
+// (positions, velocities; p starts at 0 every step and the densities are recomputed).
+//
+// The same sums as a serial run's, in the same order: the subdomains' bounds are faces of
+// the solver's cells (Decomposition::snapToCells), so all the particles of a cell are on
+// one rank, and every particle carries a key that orders it as the serial solver's arrays
+// do (its place in the start file; after each step its cell and its place among the
+// rank's particles, as the solver's stable sort by cell leaves them). The step's solver
+// gets its particles in key order, so its sort by cell puts every cell's particles, halo
+// copies included, in the serial order: each neighbour sum adds the same terms in the same
+// order, and the run gives the serial run's particles bit for bit.
+#pragma once
+
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "core/particles/ParticleSet.hpp"
+#include "parallel/Communicator.hpp"
+#include "parallel/DecomposeSettings.hpp"
+#include "parallel/Decomposition.hpp"
+#include "parallel/HaloRefresh.hpp"
+#include "parallel/LoadBalance.hpp"
+#include "parallel/ParticleExchange.hpp"
+#include "sph/ParticleSolver.hpp"
+#include "sph/neighbours/CellGrid.hpp"
+
+namespace pcisph {
+
+class ParallelSolver final : public ParticleSolver
+{
+public:
+    /// `start`: the particles this rank read (rank 0 all of them, the others none), scattered
+    /// here. settings must give the domain (the same cells on every rank). `log`: rank 0's
+    /// log (nullptr on the others) for the balance and rank lines.
+    ParallelSolver(Backend backend, const SphSettings& settings, const DecomposeSettings& decompose, Communicator& comm,
+                   ParticleSet start, std::ostream* log);
+    ~ParallelSolver() override;
+
+    StepReport step(double dt) override;
+    void download(ParticleSet& out) const override;
+    void download(const ParticleRequest& request, ParticleSet& out) const override;
+    void removedInLastStep(ParticleSet& leftDomain, ParticleSet& enteredWalls) const override;
+    double particleMass() const override { return local_->particleMass(); }
+    std::size_t fluidCount() const override { return totalFluid_; }
+    std::size_t boundaryCount() const override { return totalBoundary_; }
+    std::string backendDescription() const override;
+    double stableDeltaT(double maxCo) const override;
+    void saveState() override;
+    void restoreState() override;
+    std::vector<BadParticle> badParticles(std::size_t maxCount) const override;
+    void setPhaseTiming(bool on) override;
+    std::vector<std::pair<std::string, double>> phaseTimes() const override;
+    void resetPhaseTimes() override;
+    double pcisphDelta() const override { return local_->pcisphDelta(); }
+
+    /// The particles (fluid and boundary) of each rank, and the largest share of the last
+    /// step a rank spent in exchanges (waiting on the others included).
+    const std::vector<std::int64_t>& particlesPerRank() const { return perRank_; }
+    double exchangeShare() const { return exchangeShare_; }
+    /// The share over the steps since the last resetExchangeShare, per rank (rank order).
+    std::vector<double> exchangeSharePerRank() const;
+    void resetExchangeShare();
+    int ranks() const { return comm_.size(); }
+
+private:
+    /// The step's solver on the owned particles and their halo.
+    void setUp();
+    /// The owned particles back from the step's solver, with their keys for the next step
+    /// (cellOf: each fluid particle's cell in this step, by id).
+    void collectOwned(const std::unordered_map<std::int64_t, std::int64_t>& cellOf);
+    /// The subdomains from where the fluid is now, and the particles to their ranks.
+    void decomposeAndMigrate();
+    void countParticles();
+    /// The particles of `ps` on rank 0 (appended in rank order), none on the others.
+    void gatherOnMaster(const ParticleSet& ps, ParticleSet& out) const;
+    /// The rank line of the log: particles per rank, exchange share.
+    void logRanks() const;
+
+    Backend backend_;
+    SphSettings settings_;
+    DecomposeSettings decompose_;
+    Communicator& comm_;
+    std::ostream* log_;
+    Decomposition decomposition_;
+    LoadBalance balance_;
+
+    ParticleSet owned_, saved_;                ///< this rank's particles at the start of the step, and the saved state
+    std::vector<std::int64_t> key_, savedKey_; ///< the serial order of each owned particle
+    CellGrid grid_;                            ///< the solver's cells
+    ParticleSet halo_;
+    HaloPlan plan_;
+    std::unique_ptr<HaloRefresh> refresh_;
+    std::unique_ptr<ParticleSolver> local_;
+    bool setUpDone_ = false; ///< local_ holds owned_ as it is now
+    long steps_ = 0;
+    bool phaseTiming_ = false;
+    std::vector<std::pair<std::string, double>> phaseTotals_;
+
+    std::size_t totalFluid_ = 0, totalBoundary_ = 0;
+    std::vector<std::int64_t> perRank_;
+    double exchangeShare_ = 0;
+    double waitTotal_ = 0, stepTotal_ = 0; ///< s, since resetExchangeShare
+};
+
+} // namespace pcisph
