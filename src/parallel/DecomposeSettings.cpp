@@ -59,14 +59,16 @@ DecomposeSettings readDecomposeSettings(const fs::path& caseDir, int dimension)
         throw InputError(file.string(), 0, "missing: a -parallel run needs system/decomposeParDict",
                          "numberOfSubdomains N; method simple; simpleCoeffs { n (nx ny nz); }");
     const Dictionary dict = Dictionary::read(file);
-    dict.checkKeywords(
-        {"numberOfSubdomains", "method", "coeffs", "simpleCoeffs", "hierarchicalCoeffs", "balance", "distributed"});
-
     DecomposeSettings s;
     s.file = dict.fileName();
     s.numberOfSubdomains = dict.getInRange<int>("numberOfSubdomains", 1, 1 << 20);
     s.numberOfSubdomainsLine = dict.lineOf("numberOfSubdomains");
     const std::string method = dict.getWord("method", {"simple", "hierarchical"});
+    // OpenFOAM's files keep the coefficients of other methods (scotchCoeffs, ...): allowed.
+    std::vector<std::string> known{"numberOfSubdomains", "method", "coeffs", "balance", "distributed"};
+    for (const std::string& k : dict.keywords())
+        if (k.size() > 6 && k.compare(k.size() - 6, 6, "Coeffs") == 0) known.push_back(k);
+    dict.checkKeywords(known);
     s.method = method == "simple" ? DecompositionMethod::simple : DecompositionMethod::hierarchical;
     if (dict.found("distributed") && dict.get<bool>("distributed"))
         dict.error("distributed", "distributed yes is not supported: the case is on one file system");
