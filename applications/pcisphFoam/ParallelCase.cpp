@@ -152,6 +152,8 @@ int runParallelCase(const ArgList& args, Communicator& comm, std::chrono::steady
     std::unique_ptr<TimeWriter> writer;
     if (comm.master()) {
         writer = std::make_unique<TimeWriter>(caseDir, runTime.startTimeName(), runTime.startTime());
+        // One piece a rank: the particles each rank owned, as the download gathered them.
+        writer->writePieces([&solver] { return solver.gatheredPerRank(); });
         for (const std::string& line : writer->tidied()) std::cout << "Tidied   : " << line << '\n';
     }
     std::cout << '\n';

@@ -48,8 +48,9 @@ public:
     /// Reads <caseDir>/particles.vtu.series; an absent file gives an empty series.
     static ParticleSeries read(const std::filesystem::path& caseDir);
 
-    /// Adds or replaces the entry of a time (kept sorted by time).
-    void add(const std::string& timeName, double time);
+    /// Adds or replaces the entry of a time (kept sorted by time); its file is
+    /// <timeName>/<fileName> (particles.vtu, or a parallel run's particles.pvtu).
+    void add(const std::string& timeName, double time, const std::string& fileName = "particles.vtu");
     /// Drops the entries after `time` (a restart from an earlier time).
     void dropAfter(double time);
     /// Drops the entry of a time directory that was removed (purgeWrite).

@@ -269,11 +269,14 @@ ParticleSeries ParticleSeries::read(const fs::path& caseDir)
     return series;
 }
 
-void ParticleSeries::add(const std::string& timeName, double time)
+void ParticleSeries::add(const std::string& timeName, double time, const std::string& fileName)
 {
-    const std::string name = timeName + "/particles.vtu";
+    const std::string name = timeName + "/" + fileName;
+    const std::string folder = timeName + "/";
     entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
-                                  [&](const Entry& e) { return e.name == name || sameTime(e.time, time); }),
+                                  [&](const Entry& e) {
+                                      return e.name.compare(0, folder.size(), folder) == 0 || sameTime(e.time, time);
+                                  }),
                    entries_.end());
     auto at = std::upper_bound(entries_.begin(), entries_.end(), time,
                                [](double t, const Entry& e) { return t < e.time; });
@@ -289,8 +292,9 @@ void ParticleSeries::dropAfter(double time)
 
 void ParticleSeries::remove(const std::string& timeName)
 {
-    const std::string name = timeName + "/particles.vtu";
-    entries_.erase(std::remove_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.name == name; }),
+    const std::string folder = timeName + "/";
+    entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
+                                  [&](const Entry& e) { return e.name.compare(0, folder.size(), folder) == 0; }),
                    entries_.end());
 }
 

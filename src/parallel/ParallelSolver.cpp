@@ -208,8 +208,13 @@ void ParallelSolver::gatherOnMaster(const ParticleSet& ps, ParticleSet& out) con
     send[0] = packParticles(ps, all);
     const std::vector<std::vector<char>> received = comm_.exchange(send);
     out = emptyLike(ps);
-    if (comm_.master())
-        for (const auto& bytes : received) unpackParticles(bytes, out);
+    gathered_.assign(received.size(), 0);
+    if (!comm_.master()) return;
+    for (std::size_t r = 0; r < received.size(); ++r) {
+        const std::size_t before = out.size();
+        unpackParticles(received[r], out);
+        gathered_[r] = out.size() - before;
+    }
 }
 
 void ParallelSolver::download(ParticleSet& out) const

@@ -78,6 +78,9 @@ public:
     std::vector<double> exchangeSharePerRank() const;
     void resetExchangeShare();
     int ranks() const { return comm_.size(); }
+    /// On rank 0: how many of the particles the last download gathered came from each rank
+    /// (the pieces of a write), in rank order.
+    const std::vector<std::size_t>& gatheredPerRank() const { return gathered_; }
 
 private:
     /// The step's solver on the owned particles and their halo.
@@ -115,6 +118,7 @@ private:
 
     std::size_t totalFluid_ = 0, totalBoundary_ = 0;
     std::vector<std::int64_t> perRank_;
+    mutable std::vector<std::size_t> gathered_;
     double exchangeShare_ = 0;
     double waitTotal_ = 0, stepTotal_ = 0; ///< s, since resetExchangeShare
 };

@@ -7,6 +7,7 @@
 
 #include "core/time/TimeControl.hpp"
 #include "io/ParticleFile.hpp"
+#include "io/ParticlePieces.hpp"
 #include "sph/SolverSetup.hpp"
 
 namespace fs = std::filesystem;
@@ -23,7 +24,7 @@ std::string keepFirstTimeSetup(SphSettings& settings, const fs::path& caseDir, c
     const auto times = listParticleTimes(caseDir);
     if (times.empty() || times.front().name == startTimeName) return "";
     const std::string firstName = times.front().name;
-    const ParticleSet first = readParticles(caseDir / firstName / "particles.vtu");
+    const ParticleSet first = readParticleFile(particleFileIn(caseDir / firstName));
     if (first.dimension != settings.dimension || std::abs(first.dp - settings.dp) > 1e-6 * settings.dp)
         return "the first time " + firstName +
                " has another spacing or dimension: the domain and the "

@@ -96,13 +96,13 @@ bool SolverRun::loop()
 void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
 {
     const double time = runTime_.value();
-    if (particlesCopied) {
-        if (writer_) functions_.execute(particles_, timeIndex, time, writeTime);
+    if (!writer_) { // another rank samples: the same copies, for the gather, and the same schedule
+        if (!particlesCopied) solver_.download(functions_.request(timeIndex, time, writeTime), sampled_);
+        functions_.skip(timeIndex, time, writeTime);
         return;
     }
-    if (!writer_) { // another rank samples: the same copies, for the gather
-        const ParticleRequest request = functions_.request(timeIndex, time, writeTime);
-        solver_.download(request, sampled_);
+    if (particlesCopied) {
+        functions_.execute(particles_, timeIndex, time, writeTime);
         return;
     }
     // Sampled on a host thread while the next step runs.

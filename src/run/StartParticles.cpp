@@ -8,6 +8,7 @@
 #include "core/dictionary/Dictionary.hpp"
 #include "core/error/InputError.hpp"
 #include "io/ParticleFile.hpp"
+#include "io/ParticlePieces.hpp"
 #include "run/ParticleDiagnostics.hpp"
 
 namespace fs = std::filesystem;
@@ -16,9 +17,10 @@ namespace pcisph {
 
 ParticleSet readStartParticles(const TimeControl& runTime)
 {
-    const fs::path file = runTime.caseDir() / runTime.startTimeName() / "particles.vtu";
-    ParticleSet particles = readParticles(file);
-    const std::string name = (fs::path(runTime.startTimeName()) / "particles.vtu").string();
+    // particles.vtu, or a parallel run's particles.pvtu and its pieces, on any number of ranks.
+    const fs::path file = particleFileIn(runTime.caseDir() / runTime.startTimeName());
+    ParticleSet particles = readParticleFile(file);
+    const std::string name = (fs::path(runTime.startTimeName()) / file.filename()).string();
     if (particles.dimension != 2 && particles.dimension != 3)
         throw InputError(name, 0, "field data 'dimension' is " + std::to_string(particles.dimension),
                          "expected 2 or 3");

@@ -13,6 +13,7 @@
 #include "core/error/InputError.hpp"
 #include "core/error/RunErrors.hpp"
 #include "core/time/TimeControl.hpp"
+#include "io/ParticlePieces.hpp"
 
 namespace fs = std::filesystem;
 
@@ -60,19 +61,21 @@ TimeWriter::TimeWriter(const fs::path& caseDir, const std::string& startTimeName
         std::cerr << "--> warning: " << e.what() << "; rebuilding particles.vtu.series from the time "
                   << "directories\n";
         series_ = ParticleSeries();
-        for (const TimeDirectory& t : listParticleTimes(caseDir_)) series_.add(t.name, t.value);
+        for (const TimeDirectory& t : listParticleTimes(caseDir_))
+            series_.add(t.name, t.value, particleFileIn(caseDir_ / t.name).filename().string());
     }
     // Only entries whose file is there (a time removed by hand, or by listTimes -rm).
     ParticleSeries kept;
     for (const auto& e : series_.entries()) {
         const fs::path name(e.name);
-        if (name.filename() == "particles.vtu" && fs::is_regular_file(caseDir_ / name, ec))
-            kept.add(name.parent_path().string(), e.time);
+        if ((name.filename() == serialParticleFile || name.filename() == parallelParticleFile) &&
+            fs::is_regular_file(caseDir_ / name, ec))
+            kept.add(name.parent_path().string(), e.time, name.filename().string());
         else tidied_.push_back("dropped " + e.name + " from particles.vtu.series: no such particle file");
     }
     series_ = kept;
     series_.dropAfter(startTime); // a restart forgets the times it will compute again
-    series_.add(startTimeName, startTime);
+    series_.add(startTimeName, startTime, particleFileIn(caseDir_ / startTimeName).filename().string());
     series_.write(caseDir_);
 }
 
@@ -90,10 +93,16 @@ OrderedBackgroundQueue::Job TimeWriter::writeJob(const std::string& timeName, do
         const std::string name = old.filename().string();
         if (name != timeName && old.parent_path() == caseDir_) job.holds.push_back(name);
     }
-    job.work = [this, timeName, particles = std::move(particles)] { writeFile(timeName, *particles); };
+    std::vector<std::size_t> pieces;
+    if (pieceCounts_) pieces = pieceCounts_();
+    const std::string fileName = pieceCounts_ ? parallelParticleFile : serialParticleFile;
+    job.work = [this, timeName, particles = std::move(particles), pieces = std::move(pieces)] {
+        if (pieceCounts_) writePieceFiles(timeName, *particles, pieces);
+        else writeFile(timeName, *particles);
+    };
     // Published in the order of the calls: the series lists complete files in time order,
     // and a purge comes after every earlier write is over.
-    job.inOrder = [this, timeName, time, purge] { publish(timeName, time, purge); };
+    job.inOrder = [this, timeName, time, purge, fileName] { publish(timeName, time, purge, fileName); };
     return job;
 }
 
@@ -127,6 +136,11 @@ void TimeWriter::writeFile(const std::string& timeName, const ParticleSet& parti
         // by a rename inside the folder, so the folder always holds a complete file.
         writeParticles(file, particles);
         if (const int err = syncToDisk(file, false)) throw WriteError(file, err);
+        // A parallel run's file of this time would hide the new one from the readers.
+        if (fs::exists(dir / parallelParticleFile, ec)) {
+            fs::remove(dir / parallelParticleFile, ec);
+            for (std::size_t r = 0; fs::remove(dir / pieceFileName(r), ec); ++r) {}
+        }
     } else if (fs::exists(status)) {
         throw WriteError(file, 0, dir.string() + " exists and is not a folder");
     } else {
@@ -150,11 +164,52 @@ void TimeWriter::writeFile(const std::string& timeName, const ParticleSet& parti
     syncToDisk(caseDir_, true);
 }
 
-void TimeWriter::publish(const std::string& timeName, double time, const std::vector<fs::path>& purge)
+void TimeWriter::writePieceFiles(const std::string& timeName, const ParticleSet& particles,
+                                 const std::vector<std::size_t>& pieceCounts)
+{
+    const fs::path dir = caseDir_ / timeName;
+    const fs::path file = dir / parallelParticleFile;
+    std::error_code ec;
+    const fs::file_status status = fs::status(dir, ec);
+    if (fs::exists(status) && !fs::is_directory(status))
+        throw WriteError(file, 0, dir.string() + " exists and is not a folder");
+    // Written whole in a hidden folder, then renamed into place; a time written before is
+    // renamed away first (a kill between the two renames leaves the time absent, never
+    // half of it; the hidden folder is tidied at the next start).
+    const fs::path stage = caseDir_ / stagingName(timeName);
+    const fs::path old = caseDir_ / (purgingPrefix + timeName);
+    fs::remove_all(stage, ec);
+    try {
+        fs::create_directories(stage, ec);
+        if (ec) throw WriteError(file, ec.value(), "cannot create " + stage.string());
+        writeParticlePieces(stage, particles, pieceCounts, dir);
+        int err = 0;
+        for (std::size_t r = 0; r < pieceCounts.size() && !err; ++r) err = syncToDisk(stage / pieceFileName(r), false);
+        if (!err) err = syncToDisk(stage / parallelParticleFile, false);
+        if (!err) err = syncToDisk(stage, true);
+        if (err) throw WriteError(file, err);
+        if (fs::is_directory(status)) {
+            fs::remove_all(old, ec);
+            fs::rename(dir, old, ec);
+            if (ec) throw WriteError(file, ec.value(), "cannot rename " + dir.string() + " to " + old.string());
+        }
+        fs::rename(stage, dir, ec);
+        if (ec) throw WriteError(file, ec.value(), "cannot rename " + stage.string() + " to " + dir.string());
+    } catch (...) {
+        std::error_code rc;
+        fs::remove_all(stage, rc);
+        throw;
+    }
+    syncToDisk(caseDir_, true);
+    fs::remove_all(old, ec);
+}
+
+void TimeWriter::publish(const std::string& timeName, double time, const std::vector<fs::path>& purge,
+                         const std::string& fileName)
 {
     std::error_code ec;
     // The series lists the new time, and no longer the purged ones, before they go.
-    series_.add(timeName, time);
+    series_.add(timeName, time, fileName);
     std::vector<fs::path> doomed;
     for (const fs::path& old : purge) {
         const std::string name = old.filename().string();

@@ -3,7 +3,9 @@
 // complete time directories and a series that lists only complete files.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -83,6 +85,14 @@ public:
     /// The hidden folder a new time directory is written in before its rename.
     static std::string stagingName(const std::string& timeName);
 
+    /// A parallel run's writes: `pieceCounts`, asked at each write() or writeInBackground()
+    /// call, splits the particles into consecutive pieces, one a rank, written as
+    /// <time>/particles_<rank>.vtu and <time>/particles.pvtu (io/ParticlePieces.hpp); the
+    /// series lists the .pvtu. A time directory is complete with all of them or absent: it
+    /// is written whole in the staging folder and renamed into place (an existing one is
+    /// renamed away first, and removed after).
+    void writePieces(std::function<std::vector<std::size_t>()> pieceCounts) { pieceCounts_ = std::move(pieceCounts); }
+
 private:
     /// The job of one write: its file (concurrent with other writes), then in its turn the
     /// series and the purge. `particles` lives until the job is over.
@@ -91,13 +101,18 @@ private:
                                          const std::vector<std::filesystem::path>& purge);
     /// The file of a write: <timeName>/particles.vtu complete on disk (concurrent).
     void writeFile(const std::string& timeName, const ParticleSet& particles);
+    /// The same for a parallel run's pieces.
+    void writePieceFiles(const std::string& timeName, const ParticleSet& particles,
+                         const std::vector<std::size_t>& pieceCounts);
     /// The series and the purge of a write (one at a time, in order).
-    void publish(const std::string& timeName, double time, const std::vector<std::filesystem::path>& purge);
+    void publish(const std::string& timeName, double time, const std::vector<std::filesystem::path>& purge,
+                 const std::string& fileName);
 
     std::filesystem::path caseDir_;
     ParticleSeries series_; ///< touched only by the write whose turn it is
     std::vector<std::string> tidied_;
-    OrderedBackgroundQueue queue_; ///< last: its jobs use the members above
+    std::function<std::vector<std::size_t>()> pieceCounts_; ///< empty: one particles.vtu
+    OrderedBackgroundQueue queue_;                          ///< last: its jobs use the members above
 };
 
 } // namespace pcisph

@@ -69,6 +69,9 @@ public:
     void executeInBackground(std::unique_ptr<ParticleTransfer> transfer, long timeIndex, double time, bool writeTime);
     /// Waits for the evaluation in the background, if any; throws its error.
     void finish();
+    /// The objects due at a step are told that they ran, without running: a rank of a
+    /// parallel run other than the one that samples keeps the same schedule.
+    void skip(long timeIndex, double time, bool writeTime) { takeDue(timeIndex, time, writeTime); }
     /// Evaluates every function object whatever its writeControl (sampleGauges on written
     /// times, as OpenFOAM's postProcess does).
     void executeAll(const ParticleSet& particles, double time);

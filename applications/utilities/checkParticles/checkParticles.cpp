@@ -12,6 +12,7 @@
 #include "geometry/BlockParticles.hpp"
 #include "geometry/ParticleCheck.hpp"
 #include "io/ParticleFile.hpp"
+#include "io/ParticlePieces.hpp"
 
 namespace fs = std::filesystem;
 using namespace pcisph;
@@ -37,7 +38,7 @@ std::vector<std::string> timeDirectories(const fs::path& caseDir)
 {
     std::vector<std::pair<double, std::string>> times;
     for (const auto& e : fs::directory_iterator(caseDir)) {
-        if (!e.is_directory() || !fs::exists(e.path() / "particles.vtu")) continue;
+        if (!e.is_directory() || !holdsParticleFile(e.path())) continue;
         const std::string name = e.path().filename().string();
         char* end = nullptr;
         const double t = std::strtod(name.c_str(), &end);
@@ -77,9 +78,9 @@ int main(int argc, char** argv)
 
         int failures = 0;
         for (const auto& t : times) {
-            const fs::path file = caseDir / t / "particles.vtu";
+            const fs::path file = particleFileIn(caseDir / t); // a parallel run's .pvtu too
             std::cout << "Time = " << t << "\nReading " << file.string() << "\n";
-            const ParticleSet ps = readParticles(file);
+            const ParticleSet ps = readParticleFile(file);
             CheckOptions o = options;
             if (!haveG) o.g = ps.dimension == 2 ? Vec3{0, -9.81, 0} : Vec3{0, 0, -9.81};
             if (!haveG) std::cout << "constant/g not found: g = " << o.g << " for the estimate\n";

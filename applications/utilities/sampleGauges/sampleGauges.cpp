@@ -11,6 +11,7 @@
 #include "core/error/InputError.hpp"
 #include "core/time/TimeControl.hpp"
 #include "io/ParticleFile.hpp"
+#include "io/ParticlePieces.hpp"
 #include "sampling/FunctionObjectList.hpp"
 #include "sph/ParticleSolver.hpp"
 #include "sph/SolverSetup.hpp"
@@ -94,7 +95,8 @@ int main(int argc, char** argv)
             throw InputError("no time directory with particles.vtu selected in case " + caseDir.string() +
                              (available.empty() ? " (there are none: run blockParticles and pcisphFoam)" : ""));
 
-        const ParticleSet first = readParticles(caseDir / times.front() / "particles.vtu");
+        // particles.vtu, or a parallel run's particles.pvtu and its pieces.
+        const ParticleSet first = readParticleFile(particleFileIn(caseDir / times.front()));
         const SphSettings settings = readSphSettings(caseDir, first.dimension, first.dp);
         const SmoothingKernel kernel(settings.kernel, settings.dimension, float(settings.h()));
         const double mass = calibratedMass(settings, latticePrototype(kernel, settings.dimension, settings.dp));
@@ -113,7 +115,7 @@ int main(int argc, char** argv)
         // ---- one row per function object and time
         for (const std::string& name : times) {
             const ParticleSet particles = name == times.front() ? first
-                                                                : readParticles(caseDir / name / "particles.vtu");
+                                                                : readParticleFile(particleFileIn(caseDir / name));
             // The directory's name is the time (TimeControl names them drift-free from the step count).
             double t = 0;
             std::istringstream(name) >> t;

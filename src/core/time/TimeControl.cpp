@@ -169,7 +169,9 @@ std::vector<TimeDirectory> listTimeDirectories(const fs::path& caseDir)
 bool holdsParticles(const fs::path& caseDir, const TimeDirectory& time)
 {
     std::error_code ec;
-    return fs::is_regular_file(caseDir / time.name / "particles.vtu", ec);
+    // particles.pvtu: a parallel run's time (src/io/ParticlePieces.hpp).
+    return fs::is_regular_file(caseDir / time.name / "particles.vtu", ec) ||
+           fs::is_regular_file(caseDir / time.name / "particles.pvtu", ec);
 }
 
 std::vector<TimeDirectory> listParticleTimes(const fs::path& caseDir)

@@ -19,7 +19,7 @@ struct TimeDirectory
 };
 /// Every numeric directory of the case (a missing case folder is an InputError).
 std::vector<TimeDirectory> listTimeDirectories(const std::filesystem::path& caseDir);
-/// Whether <caseDir>/<time>/particles.vtu exists.
+/// Whether <caseDir>/<time>/particles.vtu (or a parallel run's particles.pvtu) exists.
 bool holdsParticles(const std::filesystem::path& caseDir, const TimeDirectory& time);
 /// The time directories that hold a particles.vtu, oldest first.
 std::vector<TimeDirectory> listParticleTimes(const std::filesystem::path& caseDir);

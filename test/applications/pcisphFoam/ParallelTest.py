@@ -11,7 +11,9 @@ on cell faces, particles in the serial order; src/parallel/ParallelSolver.hpp), 
 difference round-off could make is none; the tests ask for equality, and the hydrostatic
 one states it as the issue's 1e-5 relative on p as well.
 """
+import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -62,10 +64,54 @@ def copy_case(case, name):
     return other
 
 
-def by_id(path):
-    p = particles.read(path)
+def read_time(case, t):
+    """The particles of a time of either layout: particles.vtu, or particles.pvtu and the
+    pieces it names (each read with meshio, which checks it; the .pvtu with VTK's own
+    parallel reader, ParaView's, which must find every particle)."""
+    pvtu = os.path.join(case, t, "particles.pvtu")
+    if not os.path.exists(pvtu):
+        return particles.read(os.path.join(case, t, "particles.vtu"))
+    with open(pvtu) as f:
+        sources = re.findall(r'<Piece Source="([^"]+)"', f.read())
+    pieces = [particles.read(os.path.join(case, t, s)) for s in sources]
+    out = {k: np.concatenate([p[k] for p in pieces]) for k in pieces[0]}
+    import vtk  # Debian's python3-vtk9, as ParaView reads it
+    reader = vtk.vtkXMLPUnstructuredGridReader()
+    reader.SetFileName(pvtu)
+    reader.Update()
+    if reader.GetOutput().GetNumberOfPoints() != len(out["id"]):
+        fail(f"{pvtu}: VTK's reader finds {reader.GetOutput().GetNumberOfPoints()} particles, the pieces {len(out['id'])}")
+    return out
+
+
+def by_id(case, t):
+    p = read_time(case, t)
     order = np.argsort(p["id"])
     return {k: v[order] for k, v in p.items()}
+
+
+def check_parallel_case(case, ranks_of=None):
+    """Every time directory after 0 holds particles.pvtu and all its pieces, complete and
+    readable, and nothing else; the series lists exactly those files, oldest first."""
+    times = particles.time_dirs(case)
+    with open(os.path.join(case, "particles.vtu.series")) as f:
+        listed = [e["name"] for e in json.load(f)["files"]]
+    for t in times[1:]:
+        files = sorted(os.listdir(os.path.join(case, t)))
+        if "particles.pvtu" not in files:
+            fail(f"{case}/{t}: no particles.pvtu: {files}")
+        with open(os.path.join(case, t, "particles.pvtu")) as f:
+            sources = re.findall(r'<Piece Source="([^"]+)"', f.read())
+        if ranks_of and t in ranks_of and len(sources) != ranks_of[t]:
+            fail(f"{case}/{t}: {len(sources)} pieces, expected {ranks_of[t]}")
+        if sorted(sources + ["particles.pvtu"]) != files:
+            fail(f"{case}/{t}: the pieces {sources} are not the folder's files {files}")
+        read_time(case, t)
+    expected = [f"{times[0]}/particles.vtu"] + [f"{t}/particles.pvtu" for t in times[1:]]
+    if listed != expected:
+        fail(f"{case}: the series lists {listed}, the time directories are {expected}")
+    hidden = [d for d in os.listdir(case) if d.startswith(".")]
+    return times, hidden
 
 
 def hydrostatic():
@@ -85,8 +131,8 @@ def hydrostatic():
         if "Ranks    : particles" not in out.stdout:
             fail("the log lacks the per-rank line", out)
         for t in ("0.05", "0.1"):
-            a = by_id(os.path.join(serial, t, "particles.vtu"))
-            b = by_id(os.path.join(case, t, "particles.vtu"))
+            a = by_id(serial, t)
+            b = by_id(case, t)
             if not np.array_equal(a["id"], b["id"]):
                 fail(f"{ranks} ranks, t = {t}: other particle ids than the serial run's")
             fluid = a["type"] == 0
@@ -102,7 +148,119 @@ def hydrostatic():
             with open(os.path.join(case, "postProcessing", "pressureProbes", "0", probe)) as f:
                 if f.read() != expected:
                     fail(f"{ranks} ranks: postProcessing/pressureProbes/0/{probe} differs from the serial run's")
+        check_parallel_case(case, {"0.05": ranks, "0.1": ranks})
         print(f"ok: {ranks} ranks: p, x and U equal to the serial run's at 0.05 and 0.1 s; probes the same")
+
+
+def dam_break(name, dp=None, **control):
+    """The 2D dam break of the tutorials, shortened (dp coarser when given)."""
+    case = os.path.join(WORK, name)
+    shutil.rmtree(case, ignore_errors=True)
+    os.makedirs(case)
+    tutorial = os.path.join(SOURCE, "tutorials", "damBreak2D")
+    for d in ("system", "constant"):
+        shutil.copytree(os.path.join(tutorial, d), os.path.join(case, d))
+    set_entries(os.path.join(case, "system", "controlDict"), {k: str(v) for k, v in control.items()})
+    if dp:
+        set_entries(os.path.join(case, "system", "blockParticlesDict"), {"dp": str(dp)})
+    out = subprocess.run([os.path.join(BIN, "blockParticles"), "-case", case], env=ENV, stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True)
+    if out.returncode != 0:
+        fail("blockParticles failed: " + out.stdout)
+    return case
+
+
+def conservation():
+    base = dam_break("conserve", dp=0.4, endTime="0.3", writeInterval="0.05")
+    start = read_time(base, "0")
+    all_ids = np.sort(start["id"])
+    for ranks, n in ((1, (1, 1, 1)), (2, (2, 1, 1)), (3, (3, 1, 1)), (4, (2, 2, 1))):
+        case = copy_case(base, f"conserve{ranks}")
+        # Balance checked every 5 steps at 2%: the collapse moves the bounds several times.
+        decompose(case, ranks, method="hierarchical", n=n, balance="balance { maxImbalance 0.02; interval 5; }")
+        out = run_parallel(case, ranks, "-noFunctionObjects")
+        if out.returncode != 0:
+            fail(f"{ranks} ranks: the run failed", out)
+        rebalances = out.stdout.count("Balance  :")
+        if ranks > 1 and rebalances == 0:
+            fail(f"{ranks} ranks: no rebalance happened", out)
+        if "removed" in out.stdout:
+            fail(f"{ranks} ranks: particles were removed, which this case must not do", out)
+        times, hidden = check_parallel_case(case)
+        if hidden:
+            fail(f"{ranks} ranks: hidden leftovers {hidden}")
+        for t in times[1:]:
+            ids = np.sort(read_time(case, t)["id"])
+            if len(np.unique(ids)) != len(ids):
+                fail(f"{ranks} ranks, t = {t}: {len(ids) - len(np.unique(ids))} ids on two ranks")
+            if not np.array_equal(ids, all_ids):
+                fail(f"{ranks} ranks, t = {t}: {len(np.setdiff1d(all_ids, ids))} particles lost")
+        print(f"ok: {ranks} ranks: {len(times) - 1} writes, every id once, {rebalances} rebalances")
+
+
+def dam_break_front():
+    serial = dam_break("front", endTime="0.3", writeInterval="0.1")
+    out = run_serial(serial)
+    if out.returncode != 0:
+        fail("the serial run failed", out)
+    case = copy_case(serial, "front2")
+    for t in particles.time_dirs(case)[1:]:
+        shutil.rmtree(os.path.join(case, t))
+    shutil.rmtree(os.path.join(case, "postProcessing"))
+    decompose(case, 2, method="hierarchical", balance="balance { maxImbalance 0.1; interval 10; }")
+    out = run_parallel(case, 2)
+    if out.returncode != 0:
+        fail("the run on 2 ranks failed", out)
+    # The front and the column height (surgeFront), written every 0.01 s on rank 0 from the
+    # gathered particles: the same numbers as the serial run's, since the particles are.
+    for root, _, files in os.walk(os.path.join(serial, "postProcessing")):
+        for f in files:
+            mine = os.path.join(case, os.path.relpath(os.path.join(root, f), serial))
+            with open(os.path.join(root, f)) as a, open(mine) as b:
+                if a.read() != b.read():
+                    fail(f"{os.path.relpath(mine, case)} differs from the serial run's")
+    for t in ("0.1", "0.2", "0.3"):
+        a, b = by_id(serial, t), by_id(case, t)
+        if not (np.array_equal(a["id"], b["id"]) and np.array_equal(a["x"], b["x"]) and np.array_equal(a["p"], b["p"])):
+            fail(f"t = {t}: the particles differ from the serial run's (largest |dx| "
+                 f"{np.abs(a['x'] - b['x']).max() if len(a['x']) == len(b['x']) else 'n/a'})")
+    print("ok: 2 ranks: front, column height and every particle as the serial run's at 0.1, 0.2, 0.3 s")
+
+
+def restart():
+    case = dam_break("restart", dp=0.4, endTime="0.4", writeInterval="0.02")
+    decompose(case, 2)
+    proc = subprocess.Popen(parallel_command(case, 2, "-noFunctionObjects"), env=MPI_ENV, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    # SIGKILL the whole job (mpiexec and its ranks) once a few times are written.
+    deadline = time.time() + 240
+    while time.time() < deadline and proc.poll() is None:
+        if len(particles.time_dirs(case)) >= 4:
+            break
+        time.sleep(0.05)
+    if proc.poll() is not None:
+        fail(f"the 2-rank run ended before it could be killed: {proc.stdout.read()[-2000:]}")
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    killed_at = particles.time_dirs(case)
+    check_parallel_case(case)
+    decompose(case, 3)
+    out = run_parallel(case, 3, "-noFunctionObjects")
+    if out.returncode != 0:
+        fail("the restart on 3 ranks failed", out)
+    times, hidden = check_parallel_case(case)
+    if hidden:
+        fail(f"hidden leftovers after the restart: {hidden}")
+    if abs(float(times[-1]) - 0.4) > 1e-9:
+        fail(f"the restart stopped at {times[-1]}, not endTime 0.4")
+    pieces = {t: len(re.findall("Piece Source", open(os.path.join(case, t, "particles.pvtu")).read()))
+              for t in times[1:]}
+    if pieces[times[-1]] != 3 or pieces[killed_at[1]] != 2:
+        fail(f"pieces a time {pieces}: expected 2 before the kill ({killed_at[-1]}), 3 after the restart")
+    ids = np.sort(read_time(case, times[-1])["id"])
+    if not np.array_equal(ids, np.sort(read_time(case, "0")["id"])):
+        fail("particles lost or duplicated across the restart")
+    print(f"ok: killed at {killed_at[-1]} on 2 ranks, restarted on 3, every time complete to {times[-1]}")
 
 
 def bad_input():
@@ -136,7 +294,8 @@ def bad_input():
 
 
 def main(argv):
-    tests = {"hydrostatic": hydrostatic, "badInput": bad_input}
+    tests = {"hydrostatic": hydrostatic, "conservation": conservation, "damBreak": dam_break_front,
+             "restart": restart, "badInput": bad_input}
     if len(argv) != 2 or argv[1] not in tests:
         sys.exit(f"usage: {argv[0]} {'|'.join(tests)}")
     os.makedirs(WORK, exist_ok=True)
