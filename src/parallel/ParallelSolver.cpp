@@ -66,6 +66,30 @@ void ParallelSolver::decomposeAndMigrate()
     migrate(owned_, decomposition_, comm_, &key_);
 }
 
+void ParallelSolver::rebalance()
+{
+    Decomposition next = Decomposition::build(decompose_, positionsOf(owned_, true), comm_);
+    next.snapToCells(grid_);
+    // The fluid per rank with the new bounds: taken only when they are more even (the cell
+    // faces may allow no better split).
+    std::vector<std::int64_t> counts(std::size_t(comm_.size()), 0);
+    const bool d3 = owned_.dimension == 3;
+    for (std::size_t i = 0; i < owned_.size(); ++i)
+        if (owned_.isFluid(i))
+            ++counts[std::size_t(next.rankOf(Vec3{owned_.x[i], owned_.y[i], d3 ? owned_.z[i] : 0.f}))];
+    comm_.sum(counts);
+    const double after = imbalanceOf(counts);
+    if (!(after < balance_.imbalance())) return;
+    decomposition_ = std::move(next);
+    const std::size_t moved = comm_.max(double(migrate(owned_, decomposition_, comm_, &key_)));
+    if (log_) {
+        *log_ << balance_.logLine() << "; now";
+        for (std::int64_t c : counts) *log_ << ' ' << c;
+        *log_ << " (" << int(std::lround(100 * after)) << "% above the mean), up to " << moved
+              << " particles moved from a rank\n";
+    }
+}
+
 void ParallelSolver::setUp()
 {
     local_.reset();
@@ -98,10 +122,7 @@ StepReport ParallelSolver::step(double dt)
     comm_.resetWaitSeconds();
     if (!setUpDone_) {
         migrate(owned_, decomposition_, comm_, &key_);
-        if (balance_.due(steps_, std::int64_t(owned_.count(ParticleType::fluid)), comm_)) {
-            decomposeAndMigrate();
-            if (log_) *log_ << balance_.logLine() << '\n';
-        }
+        if (balance_.due(steps_, std::int64_t(owned_.count(ParticleType::fluid)), comm_)) rebalance();
         setUp();
     }
     // The cell each fluid particle sorts into in this step, as the solver finds it.

@@ -90,6 +90,8 @@ private:
     void collectOwned(const std::unordered_map<std::int64_t, std::int64_t>& cellOf);
     /// The subdomains from where the fluid is now, and the particles to their ranks.
     void decomposeAndMigrate();
+    /// The balance is due: new bounds, taken when they share the fluid more evenly.
+    void rebalance();
     void countParticles();
     /// The particles of `ps` on rank 0 (appended in rank order), none on the others.
     void gatherOnMaster(const ParticleSet& ps, ParticleSet& out) const;

@@ -171,7 +171,7 @@ def dam_break(name, dp=None, **control):
 
 
 def conservation():
-    base = dam_break("conserve", dp=0.4, endTime="0.3", writeInterval="0.05")
+    base = dam_break("conserve", dp=0.4, endTime="1", writeInterval="0.1")
     start = read_time(base, "0")
     all_ids = np.sort(start["id"])
     for ranks, n in ((1, (1, 1, 1)), (2, (2, 1, 1)), (3, (3, 1, 1)), (4, (2, 2, 1))):
