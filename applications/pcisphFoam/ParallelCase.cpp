@@ -13,6 +13,7 @@
 #include "core/signals/StopSignals.hpp"
 #include "core/time/TimeControl.hpp"
 #include "parallel/DecomposeSettings.hpp"
+#include "parallel/ParallelSetup.hpp"
 #include "parallel/ParallelSolver.hpp"
 #include "run/HostMemory.hpp"
 #include "run/RestartSetup.hpp"
@@ -21,7 +22,6 @@
 #include "run/StartParticles.hpp"
 #include "run/TimeWriter.hpp"
 #include "sampling/FunctionObjectList.hpp"
-#include "sph/SolverSetup.hpp"
 
 namespace fs = std::filesystem;
 
@@ -53,59 +53,6 @@ ParticleSet readOnMaster(const TimeControl& runTime, Communicator& comm, std::si
     return ps;
 }
 
-/// The domain every rank's cells cover: the serial run's default (the bounding box of all
-/// start particles grown by domainMargin support radii) when the case gives none.
-void fixDomain(SphSettings& settings, const ParticleSet& ps, Communicator& comm)
-{
-    if (settings.domainGiven) return;
-    const double inf = std::numeric_limits<double>::infinity();
-    std::vector<double> bounds{-inf, -inf, -inf, -inf, -inf, -inf}; // -lo, hi
-    for (std::size_t i = 0; i < ps.size(); ++i)
-        for (int a = 0; a < 3; ++a) {
-            const double v = a == 0 ? ps.x[i] : (a == 1 ? ps.y[i] : ps.z[i]);
-            bounds[std::size_t(a)] = std::max(bounds[std::size_t(a)], -v);
-            bounds[std::size_t(3 + a)] = std::max(bounds[std::size_t(3 + a)], v);
-        }
-    comm.max(bounds);
-    const double support = 2 * settings.h();
-    for (int a = 0; a < 3; ++a) {
-        if (a < settings.dimension) {
-            settings.domainMin[a] = -bounds[std::size_t(a)] - settings.domainMargin * support;
-            settings.domainMax[a] = bounds[std::size_t(3 + a)] + settings.domainMargin * support;
-        } else {
-            settings.domainMin[a] = -1;
-            settings.domainMax[a] = 1;
-        }
-    }
-    settings.domainGiven = true;
-}
-
-/// The speed of sound of the whole start set (the serial default, 10 sqrt(2 g H) of its
-/// water), fixed for every rank's solver: each is set up from its own particles.
-void fixSoundSpeed(SphSettings& settings, const ParticleSet& ps, Communicator& comm)
-{
-    if (settings.soundSpeed > 0) return;
-    double c0 = 0;
-    if (comm.master()) {
-        const Vec3 acc = settings.g + settings.bodyForce;
-        c0 = 10 * std::sqrt(2 * norm(acc) * fluidHeight(ps, acc));
-    }
-    c0 = comm.max(c0);
-    if (c0 > 0) settings.soundSpeed = c0;
-    else soundSpeedOf(settings, ParticleSet()); // the serial run's error where one is needed
-}
-
-void checkParallelSettings(const SphSettings& settings, const fs::path& caseDir)
-{
-    const std::string solution = (caseDir / "system" / "sphSolution").string();
-    if (settings.solver != SolverMethod::PCISPH)
-        throw InputError(solution, 0, "-parallel runs solver PCISPH only",
-                         "set solver PCISPH, or run without -parallel");
-    for (int a = 0; a < 3; ++a)
-        if (settings.periodic[std::size_t(a)])
-            throw InputError(solution, 0, "-parallel does not run periodic cases", "run without -parallel");
-}
-
 } // namespace
 
 int runParallelCase(const ArgList& args, Communicator& comm, std::chrono::steady_clock::time_point started)
@@ -125,8 +72,7 @@ int runParallelCase(const ArgList& args, Communicator& comm, std::chrono::steady
     const DecomposeSettings decompose = readDecomposeSettings(caseDir, particles.dimension);
     checkRankCount(decompose, comm.size());
     const std::string restart = keepFirstTimeSetup(settings, caseDir, runTime.startTimeName());
-    fixDomain(settings, particles, comm);
-    fixSoundSpeed(settings, particles, comm);
+    fixSharedSettings(settings, particles, comm);
     args.printBanner(std::cout);
 
     ParallelSolver solver(backend, settings, decompose, comm, std::move(particles),

@@ -12,6 +12,7 @@
 #include <map>
 #include <numeric>
 #include <sstream>
+#include <streambuf>
 
 #include "core/args/ArgList.hpp"
 #include "core/error/InputError.hpp"
@@ -21,22 +22,32 @@
 #include "sph/ParticleSolver.hpp"
 #include "sph/StepPhase.hpp"
 #include "sph/TimeStepControl.hpp"
+#ifdef PCISPH_HAVE_MPI
+#include "parallel/DecomposeSettings.hpp"
+#include "parallel/MpiCommunicator.hpp"
+#include "parallel/ParallelSetup.hpp"
+#include "parallel/ParallelSolver.hpp"
+#endif
 
 namespace fs = std::filesystem;
 using namespace pcisph;
 
 static const char* const usage = R"(Usage:
   sphBenchmark [-case DIR | -preset damBreak2D|damBreak3D -dp X] -steps N -warmup M
-               -backend cpu|cuda [-threads T] [-dt DT | -adaptive] [-json FILE]
+               -backend cpu|cuda [-threads T] [-dt DT | -adaptive] [-json FILE] [-parallel]
 
 -case DIR runs the case's start-time particles with its dictionaries; -preset builds one of
 the tutorials (tutorials/<name>, found through $PCISPH_PROJECT_DIR) in memory at spacing X.
 The time step is -dt, else controlDict's deltaT; -adaptive uses the adaptive step of
 pcisphFoam (maxCo, force criterion, iteration feedback) instead.
+-parallel, under mpirun, runs pcisphFoam -parallel's solver on the subdomains of the case's
+system/decomposeParDict and adds each rank's ms a step, share of the step spent in exchanges
+and particles to the report.
 
 Examples:
   sphBenchmark -preset damBreak3D -dp 0.01 -steps 200 -warmup 20 -backend cuda -adaptive -json b.json
   sphBenchmark -preset damBreak2D -dp 0.25 -steps 50 -backend cpu -threads 1
+  mpirun -np 2 sphBenchmark -preset damBreak2D -dp 0.25 -steps 50 -backend cpu -threads 1 -parallel
 )";
 
 namespace {
@@ -91,10 +102,41 @@ struct Json
     std::string text() const { return "{" + os.str() + "\n}\n"; }
 };
 
+template <class T> std::string jsonList(const std::vector<T>& v)
+{
+    std::ostringstream os;
+    os << std::setprecision(10) << '[';
+    for (std::size_t i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
+    os << ']';
+    return os.str();
+}
+
+#ifdef PCISPH_HAVE_MPI
+/// Where the ranks other than 0 send their table: nowhere.
+class NullBuffer final : public std::streambuf
+{
+protected:
+    int overflow(int c) override { return c == traits_type::eof() ? 0 : c; }
+};
+#endif
+
 } // namespace
 
 int main(int argc, char** argv)
 {
+#ifdef PCISPH_HAVE_MPI
+    std::unique_ptr<MpiSession> mpi;
+    NullBuffer nowhere;
+    std::streambuf* const console = std::cout.rdbuf();
+    for (int i = 1; i < argc; ++i)
+        if (std::string(argv[i]) == "-parallel") mpi = std::make_unique<MpiSession>(&argc, &argv);
+    if (mpi && !mpi->world().master()) std::cout.rdbuf(&nowhere);
+    struct RestoreConsole
+    {
+        std::streambuf* buffer;
+        ~RestoreConsole() { std::cout.rdbuf(buffer); }
+    } restore{console};
+#endif
     return runApplication("sphBenchmark", [&]() -> int {
         ArgList args("sphBenchmark", "times the SPH solver and reports per-step figures", usage);
         args.addOption("preset", "NAME", "damBreak2D or damBreak3D, built in memory");
@@ -106,7 +148,13 @@ int main(int argc, char** argv)
         args.addOption("dt", "DT", "fixed time step, s (default: controlDict deltaT)");
         args.addBoolOption("adaptive", "adaptive time step as pcisphFoam takes it");
         args.addOption("json", "FILE", "write the report as JSON");
+        args.addBoolOption("parallel", "under mpirun: on the subdomains of system/decomposeParDict");
         if (!args.parse(argc, argv)) return 0;
+#ifdef PCISPH_HAVE_MPI
+        Communicator* comm = mpi ? &mpi->world() : nullptr;
+#else
+        if (args.found("parallel")) throw InputError("-parallel: this sphBenchmark was built without MPI");
+#endif
         if (args.found("threads")) {
             const long threads = args.getLong("threads");
             if (threads < 1) throw InputError("-threads " + args.get("threads") + ": expected 1 or more");
@@ -130,7 +178,7 @@ int main(int argc, char** argv)
             particles = readParticles(caseDir / runTime.startTimeName() / "particles.vtu");
             caseName = caseDir.string();
         }
-        const SphSettings settings = readSphSettings(caseDir, particles.dimension, particles.dp);
+        SphSettings settings = readSphSettings(caseDir, particles.dimension, particles.dp);
         const Dictionary controlDict = Dictionary::read(caseDir / "system" / "controlDict");
         TimeStepControl::Settings dtSettings;
         dtSettings.adjustTimeStep = args.found("adaptive");
@@ -147,7 +195,22 @@ int main(int argc, char** argv)
         const long steps = args.getLong("steps"), warmup = args.getLong("warmup");
         if (steps < 1 || warmup < 0) throw InputError("-steps must be >= 1 and -warmup >= 0");
 
-        auto solver = makeParticleSolver(backend, settings, particles);
+        std::unique_ptr<ParticleSolver> solver;
+#ifdef PCISPH_HAVE_MPI
+        ParallelSolver* parallel = nullptr;
+        if (comm) {
+            // Rank 0's particles, scattered; every rank read the dictionaries.
+            checkParallelSettings(settings, caseDir);
+            const DecomposeSettings decompose = readDecomposeSettings(caseDir, particles.dimension);
+            checkRankCount(decompose, comm->size());
+            if (!comm->master()) particles.resize(0);
+            fixSharedSettings(settings, particles, *comm);
+            auto p = std::make_unique<ParallelSolver>(backend, settings, decompose, *comm, particles, nullptr);
+            parallel = p.get();
+            solver = std::move(p);
+        }
+#endif
+        if (!solver) solver = makeParticleSolver(backend, settings, particles);
         std::cout << "sphBenchmark: " << caseName << ", " << solver->fluidCount() << " fluid + "
                   << solver->boundaryCount() << " boundary particles on " << solver->backendDescription() << '\n';
 
@@ -163,6 +226,9 @@ int main(int argc, char** argv)
         for (long i = 0; i < warmup; ++i) stepOnce(r);
         solver->setPhaseTiming(true);
         solver->resetPhaseTimes();
+#ifdef PCISPH_HAVE_MPI
+        if (parallel) parallel->resetExchangeShare();
+#endif
         std::vector<double> msPerStep;
         std::vector<int> iterations;
         double simulated = 0, maxError = 0;
@@ -177,6 +243,18 @@ int main(int argc, char** argv)
             notConverged += !r.converged;
         }
         solver->setPhaseTiming(false);
+        // A parallel run: each rank's median ms a step, share in exchanges and particles.
+        std::vector<double> rankMs, rankShare;
+        std::vector<std::int64_t> rankParticles;
+#ifdef PCISPH_HAVE_MPI
+        if (parallel) {
+            rankMs.assign(std::size_t(comm->size()), 0.0);
+            rankMs[std::size_t(comm->rank())] = median(msPerStep);
+            comm->sum(rankMs);
+            rankShare = parallel->exchangeSharePerRank();
+            rankParticles = parallel->particlesPerRank();
+        }
+#endif
 
         // ---- figures
         const double totalMs = std::accumulate(msPerStep.begin(), msPerStep.end(), 0.0);
@@ -202,8 +280,15 @@ int main(int argc, char** argv)
                   << totalMs * 1e-3 / simulated << "\n  phases (ms per step):";
         for (const auto& [name, ms] : phases) std::cout << "\n    " << std::setw(28) << std::left << name << ms / steps;
         std::cout << std::right << "\n";
+        for (std::size_t k = 0; k < rankMs.size(); ++k)
+            std::cout << "  rank " << k << "               " << rankParticles[k] << " particles, " << rankMs[k]
+                      << " ms a step, " << 100 * rankShare[k] << "% of it in exchanges\n";
 
-        if (args.found("json")) {
+        bool writesJson = args.found("json");
+#ifdef PCISPH_HAVE_MPI
+        writesJson = writesJson && (!comm || comm->master());
+#endif
+        if (writesJson) {
             Json j;
             j.str("case", caseName);
             j.str("backend", backend == Backend::cuda ? "cuda" : "cpu");
@@ -229,6 +314,13 @@ int main(int argc, char** argv)
                 ph << (i ? ", " : "") << '"' << phases[i].first << "\": " << phases[i].second / steps;
             ph << "}";
             j.raw("phases", ph.str());
+            if (!rankMs.empty()) {
+                j.num("ranks", double(rankMs.size()));
+                j.raw("msPerStepPerRank", jsonList(rankMs));
+                j.raw("exchangeSharePerRank", jsonList(rankShare));
+                j.num("exchangeShare", *std::max_element(rankShare.begin(), rankShare.end()));
+                j.raw("particlesPerRank", jsonList(rankParticles));
+            }
             const fs::path out = args.get("json");
             const fs::path tmp = out.string() + ".tmp";
             {
