@@ -9,6 +9,7 @@
 #include <memory>
 #include <streambuf>
 #include <string>
+#include <thread>
 
 #include "core/args/ArgList.hpp"
 #include "core/error/InputError.hpp"
@@ -114,9 +115,13 @@ int main(int argc, char** argv)
                 if (comm.master()) throw; // every rank read the same input: rank 0 reports it
                 return 1;
             } catch (const std::exception& e) {
-                // An error on one rank that the others, waiting on it, cannot know of.
-                std::cerr << "\n--> pcisphFoam (rank " << comm.rank() << " of " << comm.size() << "): " << e.what()
-                          << "\n"
+                // An error the other ranks, waiting on this one, may not know of: every rank
+                // ends. Where all ranks stop alike (a step that cannot go on), rank 0's
+                // message is the one: the others wait for rank 0's end to end them first.
+                if (!comm.master()) std::this_thread::sleep_for(std::chrono::seconds(2));
+                std::cout << std::flush;
+                std::cerr << "\n--> pcisphFoam" << (comm.master() ? "" : " (rank " + std::to_string(comm.rank()) + ")")
+                          << ": " << e.what() << "\n"
                           << std::endl;
                 if (comm.size() > 1) MpiSession::abortAll(1);
                 return 1;
