@@ -149,7 +149,28 @@ def hydrostatic():
                 if f.read() != expected:
                     fail(f"{ranks} ranks: postProcessing/pressureProbes/0/{probe} differs from the serial run's")
         check_parallel_case(case, {"0.05": ranks, "0.1": ranks})
-        print(f"ok: {ranks} ranks: p, x and U equal to the serial run's at 0.05 and 0.1 s; probes the same")
+        # The utilities read the parallel times as the serial ones.
+        lists = [subprocess.run([os.path.join(SOURCE, "bin", "listTimes"), "-case", c], env=ENV, stdout=subprocess.PIPE,
+                                text=True).stdout for c in (serial, case)]
+        if lists[0] != lists[1] or not lists[1].strip():
+            fail(f"{ranks} ranks: listTimes gives {lists[1]!r}, for the serial run {lists[0]!r}")
+        rows = []
+        for c in (serial, case):
+            shutil.rmtree(os.path.join(c, "postProcessing", "pressureProbes", "0.05"), ignore_errors=True)
+            out = subprocess.run([os.path.join(BIN, "sampleGauges"), "-case", c, "-time", "0.05:"], env=ENV,
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            if out.returncode != 0:
+                fail(f"sampleGauges failed on {c}", out)
+            with open(os.path.join(c, "postProcessing", "pressureProbes", "0.05", "p")) as f:
+                rows.append(f.read())
+        if rows[0] != rows[1]:
+            fail(f"{ranks} ranks: sampleGauges on the parallel times gives other rows than on the serial ones")
+        out = subprocess.run([os.path.join(BIN, "checkParticles"), "-case", case], env=ENV, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+        if out.returncode != 0 or "particles.pvtu" not in out.stdout:
+            fail(f"{ranks} ranks: checkParticles does not read the parallel times", out)
+        print(f"ok: {ranks} ranks: p, x and U equal to the serial run's at 0.05 and 0.1 s; probes the same; "
+              "listTimes, sampleGauges and checkParticles read the parallel times")
 
 
 def dam_break(name, dp=None, **control):
