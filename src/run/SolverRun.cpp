@@ -56,7 +56,7 @@ SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, Particle
 bool SolverRun::loop()
 {
     if (stopped_ || !runTime_.running()) return false;
-    if (runTime_.readIfModified())
+    if (readControlDictIfModified())
         log_ << "Re-read system/controlDict (stopAt " << runTime_.stopAt() << ", endTime " << runTime_.endTime()
              << ")\n";
 
@@ -72,7 +72,8 @@ bool SolverRun::loop()
     // write (the function objects then sample those), else the ones the function objects
     // ask for.
     const long index = runTime_.timeIndex();
-    const bool write = runTime_.writeTime();
+    // clockTime and cpuTime write times differ between ranks: any rank's is every rank's.
+    const bool write = anyRank_ ? anyRank_(runTime_.writeTime()) : runTime_.writeTime();
     const bool due = functions_.due(index, runTime_.value(), write);
     const bool stopNow = anyRank_ ? anyRank_(StopSignals::requested()) : StopSignals::requested();
     t0 = RunSummary::Clock::now();
@@ -85,12 +86,21 @@ bool SolverRun::loop()
     if (write || stopNow) writeState(particles_, !stopNow);
     summary_.writing(RunSummary::secondsSince(t0));
     if (stopNow) {
-        log_ << StopSignals::signalName() << ": wrote " << runTime_.timeName()
-             << "/particles.vtu and stopped; startFrom latestTime goes on from there\n";
+        log_ << StopSignals::signalName() << ": wrote " << runTime_.timeName() << '/'
+             << (writer_ ? writer_->fileName() : std::string("particles.vtu"))
+             << " and stopped; startFrom latestTime goes on from there\n";
         stopped_ = true;
         return false;
     }
     return true;
+}
+
+bool SolverRun::readControlDictIfModified()
+{
+    if (!anyRank_) return runTime_.readIfModified();
+    const bool modified = anyRank_(writer_ ? runTime_.readIfModified() : false);
+    if (modified && !writer_) runTime_.readIfModified(true);
+    return modified;
 }
 
 void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
@@ -145,7 +155,7 @@ void SolverRun::writeState(ParticleSet& state, bool inBackground)
         throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(name));
     }
     writtenIndex_ = runTime_.timeIndex();
-    log_ << "Writing " << name << "/particles.vtu\n" << std::flush;
+    log_ << "Writing " << name << '/' << writer_->fileName() << '\n' << std::flush;
 }
 
 void SolverRun::finish()

@@ -60,6 +60,9 @@ private:
     /// The function objects due now, on `particles` when they were copied for the write,
     /// else on the particles they ask for, in the background.
     void sample(bool particlesCopied, long timeIndex, bool writeTime);
+    /// runTime_.readIfModified(); in a parallel run rank 0 looks, and the other ranks read
+    /// the file when it found it modified, so that all take the same steps.
+    bool readControlDictIfModified();
     /// What a failed write tells the user: where the run stopped and which times are safe.
     std::string stoppedAfterFailedWrite(const std::string& timeName) const;
 

@@ -92,6 +92,8 @@ public:
     /// is written whole in the staging folder and renamed into place (an existing one is
     /// renamed away first, and removed after).
     void writePieces(std::function<std::vector<std::size_t>()> pieceCounts) { pieceCounts_ = std::move(pieceCounts); }
+    /// The file a write lists: particles.vtu, or particles.pvtu with pieces.
+    std::string fileName() const { return pieceCounts_ ? "particles.pvtu" : "particles.vtu"; }
 
 private:
     /// The job of one write: its file (concurrent with other writes), then in its turn the

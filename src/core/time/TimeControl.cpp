@@ -444,7 +444,7 @@ bool TimeControl::running() const
 
 bool TimeControl::writeTime() const { return state_->writeTime; }
 
-bool TimeControl::readIfModified()
+bool TimeControl::readIfModified(bool force)
 {
     State& st = *state_;
     if (!st.s.runTimeModifiable) return false;
@@ -453,7 +453,7 @@ bool TimeControl::readIfModified()
     const auto mtime = fs::last_write_time(file, ec);
     if (ec) return false; // being replaced by an editor right now: next step
     const auto size = fs::file_size(file, ec);
-    if (ec || (mtime == st.mtime && size == st.size)) return false;
+    if (ec || (!force && mtime == st.mtime && size == st.size)) return false;
     st.mtime = mtime; // a broken edit is reported once, not at every step
     st.size = size;
 

@@ -99,7 +99,9 @@ public:
     /// Re-reads controlDict when runTimeModifiable is on and the file changed (endTime,
     /// writeInterval, stopAt...). A broken edit is reported and the old settings kept.
     /// Returns true if something changed.
-    bool readIfModified();
+    /// force: read it whatever its time stamp (the other ranks of a parallel run, when rank 0
+    /// found it modified).
+    bool readIfModified(bool force = false);
     /// As stopAt writeNow: the current step is written and the run stops.
     void requestWriteNow();
     /// As stopAt noWriteNow.

@@ -4,6 +4,7 @@
     ParallelTest.py conservation  1 to 4 ranks, balance on: ids unique and complete at every write
     ParallelTest.py damBreak      2 ranks, the first 0.3 s of the 2D dam break: front and gauges
     ParallelTest.py restart       2 ranks SIGKILLed, restarted on 3: every time complete, endTime
+    ParallelTest.py stop          stopAt writeNow edited in during a run on 3 ranks
     ParallelTest.py badInput      a bad decomposeParDict, a rank count that is not numberOfSubdomains
 
 The bounds: a parallel step adds the same terms in the same order as the serial step (cuts
@@ -284,6 +285,30 @@ def restart():
     print(f"ok: killed at {killed_at[-1]} on 2 ranks, restarted on 3, every time complete to {times[-1]}")
 
 
+def stop():
+    """stopAt writeNow edited into controlDict during a 3-rank run: every rank re-reads it at
+    the same step (rank 0 looks, the others follow), writes and stops with exit 0."""
+    case = make_case(WORK, "stop", functions=False, endTime="50", writeInterval="0.05")
+    decompose(case, 3)
+    proc = subprocess.Popen(parallel_command(case, 3), env=MPI_ENV, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(particles.time_dirs(case)) < 3:
+        time.sleep(0.05)
+    set_entries(os.path.join(case, "system", "controlDict"), {"stopAt": "writeNow"})
+    try:
+        out, err = proc.communicate(timeout=120)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        fail("the ranks did not stop after stopAt writeNow (a rank that did not re-read it?)")
+    if proc.returncode != 0 or "stopAt writeNow: stopped at" not in out:
+        fail(f"exit {proc.returncode}: {err[-2000:]}")
+    times, hidden = check_parallel_case(case)
+    if float(times[-1]) >= 50 or hidden:
+        fail(f"times {times[-3:]}, hidden {hidden}")
+    print(f"ok: stopAt writeNow stopped the 3 ranks at {times[-1]}, written")
+
+
 def bad_input():
     case = make_case(WORK, "bad", endTime="0.01")
 
@@ -316,7 +341,7 @@ def bad_input():
 
 def main(argv):
     tests = {"hydrostatic": hydrostatic, "conservation": conservation, "damBreak": dam_break_front,
-             "restart": restart, "badInput": bad_input}
+             "restart": restart, "stop": stop, "badInput": bad_input}
     if len(argv) != 2 or argv[1] not in tests:
         sys.exit(f"usage: {argv[0]} {'|'.join(tests)}")
     os.makedirs(WORK, exist_ok=True)
