@@ -90,14 +90,44 @@ void ParallelSolver::rebalance()
     }
 }
 
+std::vector<std::pair<int, std::int64_t>> ParallelSolver::routesOf(const HaloPlan& plan) const
+{
+    std::vector<std::pair<int, std::int64_t>> routes;
+    for (std::size_t r = 0; r < plan.sends().size(); ++r)
+        for (std::size_t i : plan.sends()[r]) routes.emplace_back(int(r), owned_.id[i]);
+    std::sort(routes.begin(), routes.end());
+    return routes;
+}
+
+bool ParallelSolver::routesUnchanged()
+{
+    bool same = true;
+    std::vector<std::pair<int, std::int64_t>> routes;
+    routes.reserve(routes_.size());
+    std::vector<int> near;
+    const bool d3 = owned_.dimension == 3;
+    for (std::size_t i = 0; i < owned_.size() && same; ++i) {
+        const Vec3 x{owned_.x[i], owned_.y[i], d3 ? owned_.z[i] : 0.f};
+        same = decomposition_.rankOf(x) == comm_.rank();
+        decomposition_.ranksNear(x, haloRadius_, comm_.rank(), near);
+        for (int r : near) routes.emplace_back(r, owned_.id[i]);
+    }
+    if (same) {
+        std::sort(routes.begin(), routes.end());
+        same = routes == routes_;
+    }
+    return comm_.max(same ? 0.0 : 1.0) == 0;
+}
+
 void ParallelSolver::setUp()
 {
     local_.reset();
     refresh_.reset();
     // The support 2h, with a margin for the rounding of the distances the list compares.
-    const double support = 2 * settings_.h() * (1 + 1e-4);
+    haloRadius_ = 2 * settings_.h() * (1 + 1e-4);
     std::vector<std::int64_t> haloKey;
-    plan_ = HaloPlan(owned_, decomposition_, support, comm_, halo_, &key_, &haloKey);
+    plan_ = HaloPlan(owned_, decomposition_, haloRadius_, comm_, halo_, &key_, &haloKey);
+    routes_ = routesOf(plan_);
     ParticleSet both = owned_;
     ParticleSet copies = halo_;
     for (std::int64_t& id : copies.id) id = haloIdOf(id);
@@ -121,9 +151,12 @@ StepReport ParallelSolver::step(double dt)
     const auto t0 = std::chrono::steady_clock::now();
     comm_.resetWaitSeconds();
     if (!setUpDone_) {
-        migrate(owned_, decomposition_, comm_, &key_);
-        if (balance_.due(steps_, std::int64_t(owned_.count(ParticleType::fluid)), comm_)) rebalance();
-        setUp();
+        const bool balanceDue = balance_.due(steps_, std::int64_t(owned_.count(ParticleType::fluid)), comm_);
+        if (balanceDue || !routesUnchanged()) {
+            migrate(owned_, decomposition_, comm_, &key_);
+            if (balanceDue) rebalance();
+            setUp();
+        }
     }
     // The cell each fluid particle sorts into in this step, as the solver finds it.
     std::unordered_map<std::int64_t, std::int64_t> cellOf;

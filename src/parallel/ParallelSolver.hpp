@@ -92,6 +92,12 @@ private:
     void decomposeAndMigrate();
     /// The balance is due: new bounds, taken when they share the fluid more evenly.
     void rebalance();
+    /// Whether, on every rank, no particle left the subdomain and the halo copies to send
+    /// are the ones the step's solver has: then it goes on with the next step as it is (its
+    /// copies moved as their owners did, bit for bit).
+    bool routesUnchanged();
+    /// (rank, id) of every copy the current plan sends, sorted.
+    std::vector<std::pair<int, std::int64_t>> routesOf(const HaloPlan& plan) const;
     void countParticles();
     /// The particles of `ps` on rank 0 (appended in rank order), none on the others.
     void gatherOnMaster(const ParticleSet& ps, ParticleSet& out) const;
@@ -113,7 +119,9 @@ private:
     HaloPlan plan_;
     std::unique_ptr<HaloRefresh> refresh_;
     std::unique_ptr<ParticleSolver> local_;
-    bool setUpDone_ = false; ///< local_ holds owned_ as it is now
+    std::vector<std::pair<int, std::int64_t>> routes_; ///< the plan's copies, routesOf
+    double haloRadius_ = 0;                            ///< m
+    bool setUpDone_ = false;                           ///< local_ holds owned_ as it is now
     long steps_ = 0;
     bool phaseTiming_ = false;
     std::vector<std::pair<std::string, double>> phaseTotals_;

@@ -42,6 +42,8 @@ public:
     std::vector<float> refresh(const std::vector<float>& owned, int components, Communicator& comm) const;
 
     std::size_t haloCount() const { return haloCount_; }
+    /// The owned particles (indices at the plan's making) sent to each rank.
+    const std::vector<std::vector<std::size_t>>& sends() const { return send_; }
     /// Copies sent to other ranks (a particle near two subdomains counts twice).
     std::size_t sentCount() const;
 
