@@ -8,10 +8,11 @@
 //      their values from the owners where a pass reads them (HaloRefresh: densities, x*,
 //      p each PCISPH iteration, the accelerations) and every rank iterates on the largest
 //      density error of all ranks;
-//   4. keeps its own particles and drops the copies.
+//   4. keeps its own particles (and the copies, for the next step when nothing changed rank).
 // The step's report, the stable time step and the particle counts are those of all ranks.
 // The downloads gather the particles on rank 0 (the others get none), for the writes and
-// the function objects there. A step's solver is set up afresh from the owned particles
+// the function objects there. When no particle changed rank and the halos are the same, the
+// step's solver goes on as it is; otherwise it is set up afresh from the owned particles
 // (positions, velocities; p starts at 0 every step and the densities are recomputed).
 //
 // The same sums as a serial run's, in the same order: the subdomains' bounds are faces of
