@@ -1,7 +1,8 @@
 """pcisphFoam -parallel on the CPU backend under mpiexec --oversubscribe (a 2-core machine):
 
     ParallelTest.py hydrostatic   the tank on 2 and 3 ranks: p (and x, U) as the serial run's
-    ParallelTest.py conservation  1 to 4 ranks, balance on: ids unique and complete at every write
+    ParallelTest.py conservation  1 to 4 ranks, balance on: ids unique and complete at every write,
+                                  the particles at the end the serial run's
     ParallelTest.py damBreak      2 ranks, the first 0.3 s of the 2D dam break: front and gauges
     ParallelTest.py restart       2 ranks SIGKILLed, restarted on 3: every time complete, endTime
     ParallelTest.py stop          stopAt writeNow edited in during a run on 3 ranks
@@ -196,6 +197,10 @@ def conservation():
     base = dam_break("conserve", dp=0.4, endTime="1", writeInterval="0.1")
     start = read_time(base, "0")
     all_ids = np.sort(start["id"])
+    serial = copy_case(base, "conserveSerial")
+    out = run_serial(serial)
+    if out.returncode != 0:
+        fail("the serial run failed", out)
     for ranks, n in ((1, (1, 1, 1)), (2, (2, 1, 1)), (3, (3, 1, 1)), (4, (2, 2, 1))):
         case = copy_case(base, f"conserve{ranks}")
         # Balance checked every 5 steps at 2%: the collapse moves the bounds several times.
@@ -217,7 +222,12 @@ def conservation():
                 fail(f"{ranks} ranks, t = {t}: {len(ids) - len(np.unique(ids))} ids on two ranks")
             if not np.array_equal(ids, all_ids):
                 fail(f"{ranks} ranks, t = {t}: {len(np.setdiff1d(all_ids, ids))} particles lost")
-        print(f"ok: {ranks} ranks: {len(times) - 1} writes, every id once, {rebalances} rebalances")
+        # Migration and rebalancing change which rank adds a sum, never its terms or their order.
+        a, b = by_id(serial, times[-1]), by_id(case, times[-1])
+        if not (np.array_equal(a["x"], b["x"]) and np.array_equal(a["p"], b["p"])):
+            fail(f"{ranks} ranks, t = {times[-1]}: the particles differ from the serial run's")
+        print(f"ok: {ranks} ranks: {len(times) - 1} writes, every id once, {rebalances} rebalances; "
+              f"the particles at {times[-1]} s those of the serial run")
 
 
 def dam_break_front():
