@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <ostream>
+#include <stdexcept>
 
 #include "parallel/ParticlePacking.hpp"
 #include "sph/HaloExchange.hpp"
@@ -53,6 +54,10 @@ ParallelSolver::ParallelSolver(Backend backend, const SphSettings& settings, con
     key_.resize(owned_.size());
     for (std::size_t i = 0; i < key_.size(); ++i) key_[i] = std::int64_t(i); // the file's order
     decomposeAndMigrate();
+    std::vector<std::int64_t> fluid{std::int64_t(owned_.count(ParticleType::fluid))};
+    comm_.sum(fluid);
+    totalFluid_ = std::size_t(fluid[0]);
+    keepFluidOnEveryRank();
     setUp();
     countParticles();
 }
@@ -64,6 +69,19 @@ void ParallelSolver::decomposeAndMigrate()
     decomposition_ = Decomposition::build(decompose_, positionsOf(owned_, true), comm_);
     decomposition_.snapToCells(grid_);
     migrate(owned_, decomposition_, comm_, &key_);
+}
+
+void ParallelSolver::keepFluidOnEveryRank()
+{
+    const auto fluidOnRank = [this] { return comm_.min(double(owned_.count(ParticleType::fluid))); };
+    if (fluidOnRank() > 0) return;
+    // A subdomain the fluid has left: the bounds are found again from where it is.
+    decomposeAndMigrate();
+    if (log_) *log_ << "Balance  : a subdomain held no fluid: subdomain bounds moved\n";
+    if (fluidOnRank() > 0) return;
+    throw std::runtime_error("a subdomain holds no fluid even with bounds at the fluid's quantiles (" +
+                             std::to_string(totalFluid_) + " fluid particles on " + std::to_string(comm_.size()) +
+                             " ranks, cut on the faces of cells of 2h): decompose into fewer subdomains");
 }
 
 void ParallelSolver::rebalance()
@@ -155,6 +173,7 @@ StepReport ParallelSolver::step(double dt)
         if (balanceDue || !routesUnchanged()) {
             migrate(owned_, decomposition_, comm_, &key_);
             if (balanceDue) rebalance();
+            keepFluidOnEveryRank();
             setUp();
         }
     }

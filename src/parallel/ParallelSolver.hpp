@@ -93,6 +93,9 @@ private:
     void decomposeAndMigrate();
     /// The balance is due: new bounds, taken when they share the fluid more evenly.
     void rebalance();
+    /// A rank's solver needs fluid: when a subdomain has none, the bounds are found again;
+    /// when that leaves one empty too, every rank throws the same error.
+    void keepFluidOnEveryRank();
     /// Whether, on every rank, no particle left the subdomain and the halo copies to send
     /// are the ones the step's solver has: then it goes on with the next step as it is (its
     /// copies moved as their owners did, bit for bit).
