@@ -33,8 +33,15 @@ TimeStepControl::Settings timeStepSettings(const TimeControl& runTime, const Sph
 SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver,
                      FunctionObjectList& functions, TimeWriter& writer, ParticleSet& particles,
                      std::chrono::steady_clock::time_point started, std::ostream& log)
+    : SolverRun(runTime, settings, solver, functions, &writer, nullptr, particles, started, log)
+{
+}
+
+SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver,
+                     FunctionObjectList& functions, TimeWriter* writer, std::function<bool(bool)> anyRank,
+                     ParticleSet& particles, std::chrono::steady_clock::time_point started, std::ostream& log)
     : runTime_(runTime), settings_(settings), solver_(solver), functions_(functions), writer_(writer),
-      particles_(particles), log_(log), dtControl_(timeStepSettings(runTime, settings)),
+      anyRank_(std::move(anyRank)), particles_(particles), log_(log), dtControl_(timeStepSettings(runTime, settings)),
       guardedStep_(solver, dtControl_, settings, log,
                    [this](ParticleSet& lastGood) {
                        if (runTime_.timeIndex() > writtenIndex_) writeState(lastGood, false);
@@ -51,7 +58,7 @@ SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, Particle
 bool SolverRun::loop()
 {
     if (stopped_ || !runTime_.running()) return false;
-    if (runTime_.readIfModified())
+    if (readControlDictIfModified())
         log_ << "Re-read system/controlDict (stopAt " << runTime_.stopAt() << ", endTime " << runTime_.endTime()
              << ")\n";
 
@@ -67,9 +74,10 @@ bool SolverRun::loop()
     // write (the function objects then sample those), else the ones the function objects
     // ask for.
     const long index = runTime_.timeIndex();
-    const bool write = runTime_.writeTime();
+    // clockTime and cpuTime write times differ between ranks: any rank's is every rank's.
+    const bool write = anyRank_ ? anyRank_(runTime_.writeTime()) : runTime_.writeTime();
     const bool due = functions_.due(index, runTime_.value(), write);
-    const bool stopNow = StopSignals::requested();
+    const bool stopNow = anyRank_ ? anyRank_(StopSignals::requested()) : StopSignals::requested();
     t0 = RunSummary::Clock::now();
     if (write || stopNow) solver_.download(particles_);
     summary_.writing(RunSummary::secondsSince(t0));
@@ -80,23 +88,39 @@ bool SolverRun::loop()
     if (write || stopNow) writeState(particles_, !stopNow);
     summary_.writing(RunSummary::secondsSince(t0));
     if (stopNow) {
-        log_ << StopSignals::signalName() << ": wrote " << runTime_.timeName()
-             << "/particles.vtu and stopped; startFrom latestTime goes on from there\n";
+        log_ << StopSignals::signalName() << ": wrote " << runTime_.timeName() << '/'
+             << (writer_ ? writer_->fileName() : std::string("particles.vtu"))
+             << " and stopped; startFrom latestTime goes on from there\n";
         stopped_ = true;
         return false;
     }
     return true;
 }
 
+bool SolverRun::readControlDictIfModified()
+{
+    if (!anyRank_) return runTime_.readIfModified();
+    const bool modified = anyRank_(writer_ ? runTime_.readIfModified() : false);
+    if (modified && !writer_) runTime_.readIfModified(true);
+    return modified;
+}
+
 void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
 {
     const double time = runTime_.value();
     const ParticleRequest request = functions_.request(timeIndex, time, writeTime);
+    // The forces first: in a parallel run a collective gather, which every rank joins.
+    std::shared_ptr<BoundaryForces> forces;
     if (request.boundaryForces) {
-        auto forces = std::make_shared<BoundaryForces>();
+        forces = std::make_shared<BoundaryForces>();
         solver_.downloadBoundaryForces(*forces);
-        functions_.setBoundaryForces(std::move(forces));
     }
+    if (!writer_) { // another rank samples: the same copies, for the gather, and the same schedule
+        if (!particlesCopied && request.particles) solver_.download(request, sampled_);
+        functions_.skip(timeIndex, time, writeTime);
+        return;
+    }
+    if (forces) functions_.setBoundaryForces(std::move(forces));
     if (particlesCopied) {
         functions_.execute(particles_, timeIndex, time, writeTime);
         return;
@@ -117,7 +141,8 @@ void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
 
 std::string SolverRun::stoppedAfterFailedWrite(const std::string& timeName) const
 {
-    const auto& listed = writer_.series().entries();
+    if (!writer_) return "The run stopped at t = " + timeName + ".";
+    const auto& listed = writer_->series().entries();
     return "The run stopped at t = " + timeName + "; the times written before are complete (the newest: " +
            (listed.empty() ? runTime_.startTimeName() : listed.back().name) +
            "). Make room, then run again: startFrom latestTime goes on from there.";
@@ -127,19 +152,23 @@ void SolverRun::writeState(ParticleSet& state, bool inBackground)
 {
     const std::string name = runTime_.timeName();
     state.time = runTime_.value();
+    if (!writer_) { // rank 0 writes
+        writtenIndex_ = runTime_.timeIndex();
+        return;
+    }
     regions_.apply(state); // the solver's sets carry no regions
     try {
         if (inBackground) {
-            writer_.writeInBackground(name, runTime_.value(), std::move(state), runTime_.purgeList());
+            writer_->writeInBackground(name, runTime_.value(), std::move(state), runTime_.purgeList());
         } else {
-            writer_.finishWrites();
-            writer_.write(name, runTime_.value(), state, runTime_.purgeList());
+            writer_->finishWrites();
+            writer_->write(name, runTime_.value(), state, runTime_.purgeList());
         }
     } catch (const WriteError& e) {
         throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(name));
     }
     writtenIndex_ = runTime_.timeIndex();
-    log_ << "Writing " << name << "/particles.vtu\n" << std::flush;
+    log_ << "Writing " << name << '/' << writer_->fileName() << '\n' << std::flush;
 }
 
 void SolverRun::finish()
@@ -153,7 +182,7 @@ void SolverRun::finish()
     summary_.sampling(RunSummary::secondsSince(t0));
     t0 = RunSummary::Clock::now();
     try {
-        writer_.finishWrites();
+        if (writer_) writer_->finishWrites();
     } catch (const WriteError& e) {
         throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(runTime_.timeName()));
     }

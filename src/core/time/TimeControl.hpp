@@ -19,7 +19,7 @@ struct TimeDirectory
 };
 /// Every numeric directory of the case (a missing case folder is an InputError).
 std::vector<TimeDirectory> listTimeDirectories(const std::filesystem::path& caseDir);
-/// Whether <caseDir>/<time>/particles.vtu exists.
+/// Whether <caseDir>/<time>/particles.vtu (or a parallel run's particles.pvtu) exists.
 bool holdsParticles(const std::filesystem::path& caseDir, const TimeDirectory& time);
 /// The time directories that hold a particles.vtu, oldest first.
 std::vector<TimeDirectory> listParticleTimes(const std::filesystem::path& caseDir);
@@ -99,7 +99,9 @@ public:
     /// Re-reads controlDict when runTimeModifiable is on and the file changed (endTime,
     /// writeInterval, stopAt...). A broken edit is reported and the old settings kept.
     /// Returns true if something changed.
-    bool readIfModified();
+    /// force: read it whatever its time stamp (the other ranks of a parallel run, when rank 0
+    /// found it modified).
+    bool readIfModified(bool force = false);
     /// As stopAt writeNow: the current step is written and the run stops.
     void requestWriteNow();
     /// As stopAt noWriteNow.

@@ -7,6 +7,7 @@
 #include <thrust/reduce.h>
 
 #include "sph/neighbours/NeighbourSearch.hpp"
+#include "sph/particles/HaloFields.hpp"
 #include "sph/particles/ParticleArrays.hpp"
 #include "sph/physics/SphFunctors.hpp"
 #include "sph/pressure/PressureSolver.hpp"
@@ -22,7 +23,7 @@ public:
                   NeighbourSearch<Backend>& neighbours, const CellGrid& grid, const SphConstants& constants)
         : rho0_(float(settings.rho0)), B_(float(settings.rho0 * c0 * c0 / settings.gamma)),
           gamma_(float(settings.gamma)), extrapolatedWalls_(settings.wallPressure == WallPressure::extrapolated),
-          particles_(particles), neighbours_(neighbours), grid_(grid), constants_(constants)
+          particles_(particles), neighbours_(neighbours), grid_(grid), constants_(constants), haloFields_(particles)
     {
     }
 
@@ -33,7 +34,14 @@ public:
         ParticleArrays<Backend>& a = particles_;
         auto pol = Backend::policy();
         thrust::for_each(pol, a.first(), a.last(), TaitPressure{a.view(), rho0_, B_, gamma_});
-        if (extrapolatedWalls_) extrapolateWallPressure(particles_, neighbours_, grid_, constants_);
+        if (extrapolatedWalls_) {
+            extrapolateWallPressure(particles_, neighbours_, grid_, constants_);
+            // A parallel run: the halo's wall copies see part of their fluid; their owners' values.
+            if (halo_) {
+                haloFields_.refresh(*halo_, a.p);
+                haloFields_.refresh(*halo_, a.pressureTerm);
+            }
+        }
         r.maxDensityError = thrust::reduce(pol, a.err.begin(), a.err.begin() + a.fluidCount(), 0.f,
                                            thrust::maximum<float>());
         r.converged = true;
@@ -51,6 +59,7 @@ private:
     NeighbourSearch<Backend>& neighbours_;
     const CellGrid& grid_;
     const SphConstants& constants_;
+    HaloFields<Backend> haloFields_;
 };
 
 } // namespace pcisph
