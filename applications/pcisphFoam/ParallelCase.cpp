@@ -64,6 +64,8 @@ int runParallelCase(const ArgList& args, Communicator& comm, std::chrono::steady
     TimeControl runTime(caseDir);
     std::string noCuda;
     const Backend backend = selectBackend(args.getOrDefault("backend", ""), &noCuda);
+    const int device = backend == Backend::cuda ? useGpuOfLocalRank(comm.localRank()) : -1;
+    const std::vector<std::int64_t> devices = comm.allGather(device);
     std::size_t particlesRead = 0;
     ParticleSet particles = readOnMaster(runTime, comm, particlesRead);
     SphSettings settings = readSphSettings(caseDir, particles.dimension, particles.dp);
@@ -89,6 +91,10 @@ int runParallelCase(const ArgList& args, Communicator& comm, std::chrono::steady
                                     : std::string())
               << "; particles a rank";
     for (std::int64_t n : solver.particlesPerRank()) std::cout << ' ' << n;
+    if (device >= 0) {
+        std::cout << "; CUDA device of each rank (by its rank on its host)";
+        for (std::int64_t d : devices) std::cout << ' ' << d;
+    }
     std::cout << '\n';
 
     FunctionObjectList functions = args.found("noFunctionObjects")

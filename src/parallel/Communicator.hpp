@@ -16,6 +16,8 @@ public:
     virtual int rank() const = 0;
     virtual int size() const = 0;
     bool master() const { return rank() == 0; }
+    /// The rank among the ranks on this host (which GPU it takes).
+    virtual int localRank() const { return rank(); }
 
     /// Element-wise sum, minimum and maximum over the ranks, in place: every rank gets the
     /// result.

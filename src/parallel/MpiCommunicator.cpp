@@ -52,10 +52,16 @@ public:
     {
         MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
         MPI_Comm_size(MPI_COMM_WORLD, &size_);
+        // The ranks on this host (one shared-memory node): their order gives each its GPU.
+        MPI_Comm node;
+        MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node);
+        MPI_Comm_rank(node, &localRank_);
+        MPI_Comm_free(&node);
     }
 
     int rank() const override { return rank_; }
     int size() const override { return size_; }
+    int localRank() const override { return localRank_; }
 
     void sum(std::vector<double>& values) override
     {
@@ -124,6 +130,7 @@ public:
 
 private:
     int rank_ = 0, size_ = 1;
+    int localRank_ = 0; ///< among the ranks of this host
 };
 
 } // namespace

@@ -22,4 +22,8 @@ std::unique_ptr<ParticleSolver> makeCudaParticleSolver(const SphSettings&, const
 /// translation unit.
 bool cudaDeviceAvailable(std::string* whyNot);
 
+/// Makes device `index` modulo the device count this process's CUDA device; returns the
+/// device taken. Defined in the CUDA translation unit.
+int useCudaDevice(int index);
+
 } // namespace pcisph

@@ -271,6 +271,11 @@ Backend selectBackend(const std::string& name, std::string* whyNot = nullptr);
 /// the program starts).
 void setCpuThreads(int threads);
 
+/// The CUDA device of one rank of a parallel run: device localRank modulo the devices of
+/// the host (so that the ranks on a host with N GPUs take one each, and share them when
+/// they are more). Returns the device; call before the rank's first solver.
+int useGpuOfLocalRank(int localRank);
+
 /// Makes a solver on the given backend for the initial particle set.
 /// Throws InputError for settings that do not fit the particles, std::runtime_error for
 /// backend failures (no device, out of memory with the number of particles that fit).

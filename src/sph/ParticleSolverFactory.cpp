@@ -32,6 +32,16 @@ Backend selectBackend(const std::string& name, std::string* whyNot)
     throw InputError("-backend '" + name + "': expected cpu or cuda");
 }
 
+int useGpuOfLocalRank(int localRank)
+{
+#ifdef PCISPH_HAVE_CUDA
+    return useCudaDevice(localRank);
+#else
+    (void)localRank;
+    throw std::runtime_error("-backend cuda: this binary was built without the CUDA backend");
+#endif
+}
+
 void setCpuThreads(int threads)
 {
     if (threads < 1) throw std::invalid_argument("the CPU backend needs at least one thread");

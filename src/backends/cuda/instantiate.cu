@@ -29,6 +29,15 @@ bool cudaDeviceAvailable(std::string* whyNot)
     return true;
 }
 
+int useCudaDevice(int index)
+{
+    int count = 0;
+    cudaCheck(cudaGetDeviceCount(&count), "cudaGetDeviceCount");
+    const int device = count > 0 ? index % count : 0;
+    cudaCheck(cudaSetDevice(device), "cudaSetDevice");
+    return device;
+}
+
 std::unique_ptr<ParticleSolver> makeCudaParticleSolver(const SphSettings& settings, const ParticleSet& initial)
 {
     std::string why;
