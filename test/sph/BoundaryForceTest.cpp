@@ -172,8 +172,13 @@ BOOST_AUTO_TEST_CASE(forceOnTheWallsIsMinusTheWallTermsOnTheFluid)
     s.wallSlip = WallSlip::freeSlip;
     checkActionAndReaction(s, 60);
     s.wallSlip = WallSlip::noSlip;
+    s.wallPressure = WallPressure::extrapolated;
+    checkActionAndReaction(s, 60);
+    s.wallPressure = WallPressure::density;
     s.viscosity = ViscosityModel::artificial;
     s.solver = SolverMethod::WCSPH;
+    checkActionAndReaction(s, 120);
+    s.wallPressure = WallPressure::extrapolated;
     checkActionAndReaction(s, 120);
 }
 
