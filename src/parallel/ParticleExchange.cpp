@@ -94,7 +94,7 @@ std::vector<float> HaloPlan::refresh(const std::vector<float>& owned, int compon
     std::vector<float> halo(haloCount_ * c);
     std::size_t bytes = 0;
     for (std::size_t r = 0; r < received.size(); ++r) {
-        if (int(r) == comm.rank()) continue;
+        if (int(r) == comm.rank() || received[r].empty()) continue; // memcpy takes no null pointer
         if (bytes + received[r].size() > halo.size() * sizeof(float))
             throw std::runtime_error("a halo refresh larger than the halo");
         std::memcpy(reinterpret_cast<char*>(halo.data()) + bytes, received[r].data(), received[r].size());
