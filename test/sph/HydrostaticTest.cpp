@@ -184,10 +184,10 @@ const std::vector<Settled>& settledByWall()
     return r;
 }
 
-// After a 1 s start-up from the lattice at rest (which it leaves at up to about 0.2 m/s),
-// the largest fluid speed over the next 2 s, below 1% of sqrt(g H). Both extrapolated
-// options miss it, by a surface particle in the start-up's slower-decaying slosh (0.0144 and
-// 0.035 m/s against 0.0140): the expected failures.
+// After a 1 s start-up from the lattice at rest, the largest fluid speed over the next 2 s,
+// below 1% of sqrt(g H). Both extrapolated options miss it: a surface particle of the
+// start-up's slosh, which decays more slowly with them (the test's messages give the
+// speeds): the expected failures.
 BOOST_AUTO_TEST_CASE(aStillTankStaysStillForTwoSecondsWithEveryWallOption, *boost::unit_test::expected_failures(2))
 {
     for (std::size_t k = 0; k < wallOptions.size(); ++k) {
@@ -206,10 +206,10 @@ BOOST_AUTO_TEST_CASE(aStillTankStaysStillForTwoSecondsWithEveryWallOption, *boos
 
 // The floor's first wall layer lies on y = 0, (ny + 0.5) dp below the free surface: its
 // particles' pressure, the p_j of eq. 11 that holds the water up, against rho0 g d there.
-// The paper's static boundary with either slip option holds them about 16% above it at this
-// dp (their pressure is the density constraint's, not the water's); the extrapolated
-// pressure meets 2% with noSlip walls (+0.8%) and misses it with freeSlip ones (-2.2%, the
-// slosh that has not settled): the three expected failures.
+// The paper's static boundary with either slip option holds them above it (their pressure
+// is the density constraint's, not the water's); the extrapolated pressure meets 2% with
+// noSlip walls and misses it with freeSlip ones, whose slosh has not settled: the three
+// expected failures (the test's messages give the pressures).
 BOOST_AUTO_TEST_CASE(theFloorsWallPressureIsHydrostaticWithEveryWallOption, *boost::unit_test::expected_failures(3))
 {
     const double floorHydrostatic = 1000 * g * (ny + 0.5) * dp;
