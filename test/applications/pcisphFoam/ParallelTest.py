@@ -1,4 +1,5 @@
-"""pcisphFoam -parallel on the CPU backend under mpiexec --oversubscribe (a 2-core machine):
+"""pcisphFoam -parallel under mpiexec --oversubscribe (a 2-core machine), on the CPU backend, or
+on the one of $PCISPH_TEST_BACKEND (cuda: every rank shares the host's GPU):
 
     ParallelTest.py hydrostatic   the tank on 2 and 3 ranks: p (and x, U) as the serial run's
     ParallelTest.py conservation  1 to 4 ranks, balance on: ids unique and complete at every write,
@@ -32,6 +33,7 @@ from ReliabilityCase import BIN, ENV, SOURCE, fail, make_case, set_entries  # no
 WORK = os.path.join(os.environ.get("PCISPH_BINARY_DIR", os.path.join(SOURCE, "build")), "test", "scratch",
                     "pcisphFoamParallel")
 MPIEXEC = os.environ.get("PCISPH_MPIEXEC", "mpiexec")
+BACKEND = os.environ.get("PCISPH_TEST_BACKEND", "cpu")
 MPI_ENV = dict(ENV, OMP_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1")
 
@@ -46,7 +48,7 @@ def decompose(case, ranks, method="simple", n=None, balance=""):
 
 def parallel_command(case, ranks, *args):
     return [MPIEXEC, "--oversubscribe", "-np", str(ranks), os.path.join(BIN, "pcisphFoam"), "-case", case,
-            "-backend", "cpu", "-parallel", *args]
+            "-backend", BACKEND, "-parallel", *args]
 
 
 def run_parallel(case, ranks, *args, timeout=600):
@@ -55,7 +57,7 @@ def run_parallel(case, ranks, *args, timeout=600):
 
 
 def run_serial(case, timeout=600):
-    return subprocess.run([os.path.join(BIN, "pcisphFoam"), "-case", case, "-backend", "cpu"], env=ENV,
+    return subprocess.run([os.path.join(BIN, "pcisphFoam"), "-case", case, "-backend", BACKEND], env=ENV,
                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
 
 
