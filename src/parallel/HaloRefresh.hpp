@@ -22,7 +22,10 @@ public:
     HaloRefresh(const HaloPlan& plan, const ParticleSet& owned, const ParticleSet& halo, Communicator& comm);
 
     void reordered(const std::vector<std::int64_t>& id) override;
-    void refresh(std::vector<float>& values, int components) override;
+    const std::vector<int>& sendSlots() const override { return sendSlots_; }
+    const std::vector<int>& receiveSlots() const override { return receiveSlots_; }
+    std::uint64_t layoutVersion() const override { return layoutVersion_; }
+    std::vector<float> exchange(const std::vector<float>& sendValues, int components) override;
     double globalMax(double value) override { return comm_.max(value); }
 
 private:
@@ -30,8 +33,10 @@ private:
     Communicator& comm_;
     std::unordered_map<std::int64_t, std::size_t> ownedIndex_; ///< id -> place in the owned set
     std::unordered_map<std::int64_t, std::size_t> haloIndex_;  ///< id -> place in the halo set
-    /// The solver's place of each owned and halo particle (-1: removed by the solver).
-    std::vector<long> ownedAt_, haloAt_;
+    /// The solver's place of each value the plan sends (by destination rank, as
+    /// HaloPlan::sends()) and of each halo copy (-1: removed by the solver).
+    std::vector<int> sendSlots_, receiveSlots_;
+    std::uint64_t layoutVersion_ = 0;
 };
 
 } // namespace pcisph

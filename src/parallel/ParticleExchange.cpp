@@ -80,16 +80,31 @@ HaloPlan::HaloPlan(const ParticleSet& owned, const Decomposition& decomposition,
 std::vector<float> HaloPlan::refresh(const std::vector<float>& owned, int components, Communicator& comm) const
 {
     const std::size_t c = std::size_t(components);
-    std::vector<std::vector<char>> send(send_.size());
+    std::vector<float> sendValues;
+    sendValues.reserve(sentCount() * c);
     for (std::size_t r = 0; r < send_.size(); ++r) {
         if (int(r) == comm.rank()) continue;
-        send[r].resize(send_[r].size() * c * sizeof(float));
-        char* at = send[r].data();
-        for (std::size_t i : send_[r]) {
-            std::memcpy(at, owned.data() + i * c, c * sizeof(float));
-            at += c * sizeof(float);
-        }
+        for (std::size_t i : send_[r])
+            sendValues.insert(sendValues.end(), owned.begin() + long(i * c), owned.begin() + long((i + 1) * c));
     }
+    return exchange(sendValues, components, comm);
+}
+
+std::vector<float> HaloPlan::exchange(const std::vector<float>& sendValues, int components, Communicator& comm) const
+{
+    const std::size_t c = std::size_t(components);
+    std::vector<std::vector<char>> send(send_.size());
+    std::size_t from = 0;
+    for (std::size_t r = 0; r < send_.size(); ++r) {
+        if (int(r) == comm.rank()) continue;
+        const std::size_t bytes = send_[r].size() * c * sizeof(float);
+        if ((from + send_[r].size()) * c > sendValues.size())
+            throw std::runtime_error("fewer halo values than the plan sends");
+        send[r].resize(bytes);
+        if (bytes > 0) std::memcpy(send[r].data(), sendValues.data() + from * c, bytes);
+        from += send_[r].size();
+    }
+    if (from * c != sendValues.size()) throw std::runtime_error("more halo values than the plan sends");
     const std::vector<std::vector<char>> received = comm.exchange(send);
     std::vector<float> halo(haloCount_ * c);
     std::size_t bytes = 0;

@@ -41,6 +41,10 @@ public:
     /// along the plan's routes: the halo's values, in the halo's order.
     std::vector<float> refresh(const std::vector<float>& owned, int components, Communicator& comm) const;
 
+    /// The same with only the values that travel: `sendValues` holds `components` floats for
+    /// each particle of sends(), rank by rank (this rank's own list skipped), in order.
+    std::vector<float> exchange(const std::vector<float>& sendValues, int components, Communicator& comm) const;
+
     std::size_t haloCount() const { return haloCount_; }
     /// The owned particles (indices at the plan's making) sent to each rank.
     const std::vector<std::vector<std::size_t>>& sends() const { return send_; }

@@ -3,7 +3,9 @@
 // are its own ones and halo copies of the other ranks' particles within the kernel support,
 // read-only: each pass computes them too, and the exchange then overwrites the copies'
 // values with their owners', so that the owned particles see what a serial run would.
-// Host only: the values travel through host buffers.
+// Only the values that travel leave the solver's arrays: the solver gathers the entries at
+// sendSlots(), the exchange carries them through host buffers, and the solver scatters
+// what comes back to receiveSlots().
 #pragma once
 
 #include <cstdint>
@@ -24,9 +26,20 @@ public:
     /// by haloIdOf).
     virtual void reordered(const std::vector<std::int64_t>& id) = 0;
 
-    /// `values` holds `components` floats a particle, in the solver's order: the entries of
-    /// the halo copies become their owners' values.
-    virtual void refresh(std::vector<float>& values, int components) = 0;
+    /// Where in the solver's arrays the values to send are, in the order exchange() takes
+    /// them (-1: a particle the solver removed, sent as zeros).
+    virtual const std::vector<int>& sendSlots() const = 0;
+
+    /// Where in the solver's arrays the values exchange() returns go, in its order (-1: a
+    /// copy the solver removed).
+    virtual const std::vector<int>& receiveSlots() const = 0;
+
+    /// Counts the reorders: the slots change with it.
+    virtual std::uint64_t layoutVersion() const = 0;
+
+    /// `sendValues`: `components` floats for each of sendSlots(); returns the owners'
+    /// values for each of receiveSlots().
+    virtual std::vector<float> exchange(const std::vector<float>& sendValues, int components) = 0;
 
     /// The largest of `value` over all ranks.
     virtual double globalMax(double value) = 0;

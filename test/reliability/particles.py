@@ -9,8 +9,11 @@ import os
 import re
 import sys
 
-import meshio
 import numpy as np
+
+if not hasattr(np, "string_"):  # Debian's meshio 5.0 reads it at import; NumPy 2 removed it
+    np.string_ = np.bytes_
+import meshio  # noqa: E402
 
 TIME_NAME = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 

@@ -1,7 +1,8 @@
-// HaloFields: a solver's arrays through a HaloExchange. The whole array is staged on the
-// host, its halo entries overwritten with the owners' values and copied back; the largest
-// value over the owned particles alone (the copies' values may come from a truncated
-// neighbourhood before their refresh) is reduced over all ranks.
+// HaloFields: a solver's arrays through a HaloExchange. The entries the other ranks read
+// are gathered on the backend into one buffer, staged on the host for the exchange, and
+// what comes back is scattered into the halo copies' entries: only the halo's values cross
+// to the host. The largest value over the owned particles alone (the copies' values may
+// come from a truncated neighbourhood before their refresh) is reduced over all ranks.
 #pragma once
 
 #include <cstdint>
@@ -9,7 +10,9 @@
 #include <vector>
 
 #include <thrust/copy.h>
+#include <thrust/for_each.h>
 #include <thrust/iterator/counting_iterator.h>
+#include <thrust/transform.h>
 #include <thrust/transform_reduce.h>
 
 #include "sph/HaloExchange.hpp"
@@ -31,6 +34,26 @@ struct LargerOf
     PCISPH_HD float operator()(float a, float b) const { return a > b ? a : b; }
 };
 
+/// field[slot[k]], or zeros where slot[k] is -1 (a particle the solver removed).
+template <class T> struct GatherSlot
+{
+    const T* field;
+    const int* slot;
+    PCISPH_HD T operator()(int k) const { return slot[k] >= 0 ? field[slot[k]] : T{}; }
+};
+
+/// field[slot[k]] = values[k] where slot[k] is a place (not -1).
+template <class T> struct ScatterSlot
+{
+    T* field;
+    const int* slot;
+    const T* values;
+    PCISPH_HD void operator()(int k) const
+    {
+        if (slot[k] >= 0) field[slot[k]] = values[k];
+    }
+};
+
 template <class Backend> class HaloFields
 {
 public:
@@ -50,14 +73,22 @@ public:
     {
         using T = typename Vector::value_type;
         static_assert(sizeof(T) % sizeof(float) == 0, "a field of floats");
-        const int n = particles_.count;
-        std::vector<T> host(static_cast<std::size_t>(n));
-        thrust::copy(field.begin(), field.begin() + n, host.begin());
-        std::vector<float> flat(host.size() * (sizeof(T) / sizeof(float)));
-        std::memcpy(flat.data(), host.data(), flat.size() * sizeof(float));
-        exchange.refresh(flat, int(sizeof(T) / sizeof(float)));
-        std::memcpy(host.data(), flat.data(), flat.size() * sizeof(float));
-        thrust::copy(host.begin(), host.end(), field.begin());
+        constexpr int components = int(sizeof(T) / sizeof(float));
+        if (exchange.layoutVersion() != layoutVersion_) {
+            upload(exchange.sendSlots(), sendSlots_);
+            upload(exchange.receiveSlots(), receiveSlots_);
+            layoutVersion_ = exchange.layoutVersion();
+        }
+        const int nSend = int(sendSlots_.size()), nReceive = int(receiveSlots_.size());
+        Vec<T> staged(std::size_t(nSend > nReceive ? nSend : nReceive));
+        thrust::transform(Backend::policy(), thrust::counting_iterator<int>(0), thrust::counting_iterator<int>(nSend),
+                          staged.begin(), GatherSlot<T>{raw(field), raw(sendSlots_)});
+        std::vector<float> send(std::size_t(nSend) * components);
+        copyToHost(staged, nSend, send);
+        const std::vector<float> received = exchange.exchange(send, components);
+        copyToBackend(received, nReceive, staged);
+        thrust::for_each(Backend::policy(), thrust::counting_iterator<int>(0), thrust::counting_iterator<int>(nReceive),
+                         ScatterSlot<T>{raw(field), raw(receiveSlots_), raw(staged)});
     }
 
     /// The largest of values[0, n) over the owned particles of every rank.
@@ -70,7 +101,34 @@ public:
     }
 
 private:
+    template <class T> using Vec = typename Backend::template Vector<T>;
+
+    /// The first n values of `from` as floats on the host.
+    template <class V> static void copyToHost(const V& from, int n, std::vector<float>& to)
+    {
+        std::vector<typename V::value_type> host(static_cast<std::size_t>(n));
+        thrust::copy(from.begin(), from.begin() + n, host.begin());
+        if (n > 0) std::memcpy(to.data(), host.data(), host.size() * sizeof(host[0]));
+    }
+
+    /// n values, given as floats, into the first n of `to`.
+    template <class V> static void copyToBackend(const std::vector<float>& from, int n, V& to)
+    {
+        std::vector<typename V::value_type> host(static_cast<std::size_t>(n));
+        if (n > 0) std::memcpy(host.data(), from.data(), host.size() * sizeof(host[0]));
+        thrust::copy(host.begin(), host.end(), to.begin());
+    }
+
+    static void upload(const std::vector<int>& from, Vec<int>& to)
+    {
+        to.resize(from.size());
+        thrust::copy(from.begin(), from.end(), to.begin());
+    }
+
     ParticleArrays<Backend>& particles_;
+    /// The exchange's slots, on the backend, as of its layoutVersion_.
+    Vec<int> sendSlots_, receiveSlots_;
+    std::uint64_t layoutVersion_ = ~std::uint64_t(0);
 };
 
 } // namespace pcisph
