@@ -17,30 +17,6 @@ namespace pcisph {
 
 namespace {
 
-/// The particles [first, first + n) of a set.
-ParticleSet slice(const ParticleSet& ps, std::size_t first, std::size_t n)
-{
-    ParticleSet out;
-    out.time = ps.time;
-    out.dp = ps.dp;
-    out.h = ps.h;
-    out.dimension = ps.dimension;
-    auto take = [&](const auto& from, auto& to) {
-        to.assign(from.begin() + std::ptrdiff_t(first), from.begin() + std::ptrdiff_t(first + n));
-    };
-    take(ps.x, out.x);
-    take(ps.y, out.y);
-    take(ps.z, out.z);
-    take(ps.ux, out.ux);
-    take(ps.uy, out.uy);
-    take(ps.uz, out.uz);
-    take(ps.p, out.p);
-    take(ps.rho, out.rho);
-    take(ps.type, out.type);
-    take(ps.id, out.id);
-    return out;
-}
-
 /// The pvtu: the arrays as writeParticles writes them, and the pieces.
 std::string pvtuText(std::size_t pieces)
 {
@@ -67,23 +43,33 @@ std::string pvtuText(std::size_t pieces)
 
 std::string pieceFileName(std::size_t rank) { return "particles_" + std::to_string(rank) + ".vtu"; }
 
+void writeParticlePiece(const fs::path& dir, std::size_t rank, const ParticleSet& particles, const fs::path& shownAsDir)
+{
+    const fs::path shown = shownAsDir.empty() ? dir : shownAsDir;
+    writeParticles(dir / pieceFileName(rank), particles, 0, shown / pieceFileName(rank));
+}
+
+void writePieceIndex(const fs::path& dir, std::size_t pieces, const fs::path& shownAsDir)
+{
+    const fs::path pvtu = dir / parallelParticleFile;
+    try {
+        writeTextAtomically(pvtu, pvtuText(pieces));
+    } catch (const WriteError& e) {
+        throw WriteError((shownAsDir.empty() ? dir : shownAsDir) / parallelParticleFile, e.errorNumber());
+    }
+}
+
 void writeParticlePieces(const fs::path& dir, const ParticleSet& particles, const std::vector<std::size_t>& pieceCounts,
                          const fs::path& shownAsDir)
 {
     if (std::accumulate(pieceCounts.begin(), pieceCounts.end(), std::size_t(0)) != particles.size())
         throw std::logic_error("writeParticlePieces: the pieces do not add up to the particles");
-    const fs::path shown = shownAsDir.empty() ? dir : shownAsDir;
     std::size_t first = 0;
     for (std::size_t r = 0; r < pieceCounts.size(); ++r) {
-        writeParticles(dir / pieceFileName(r), slice(particles, first, pieceCounts[r]), 0, shown / pieceFileName(r));
+        writeParticlePiece(dir, r, particles.slice(first, pieceCounts[r]), shownAsDir);
         first += pieceCounts[r];
     }
-    const fs::path pvtu = dir / parallelParticleFile;
-    try {
-        writeTextAtomically(pvtu, pvtuText(pieceCounts.size()));
-    } catch (const WriteError& e) {
-        throw WriteError(shown / parallelParticleFile, e.errorNumber());
-    }
+    writePieceIndex(dir, pieceCounts.size(), shownAsDir);
 }
 
 fs::path particleFileIn(const fs::path& timeDir)

@@ -21,6 +21,16 @@ inline const char* const parallelParticleFile = "particles.pvtu";
 /// The name of piece `rank`'s file.
 std::string pieceFileName(std::size_t rank);
 
+/// Writes the piece of rank `rank` (particles_<rank>.vtu) into `dir`, through
+/// writeParticles (complete or absent); errors name the file as in shownAsDir when given.
+void writeParticlePiece(const std::filesystem::path& dir, std::size_t rank, const ParticleSet& particles,
+                        const std::filesystem::path& shownAsDir = {});
+
+/// Writes dir/particles.pvtu naming the pieces of ranks 0 to pieces - 1 (complete or
+/// absent); errors name the file as in shownAsDir when given.
+void writePieceIndex(const std::filesystem::path& dir, std::size_t pieces,
+                     const std::filesystem::path& shownAsDir = {});
+
 /// Writes `particles` as consecutive pieces of pieceCounts[r] particles each into `dir`
 /// (particles_<r>.vtu), then dir/particles.pvtu naming them, each file through
 /// writeParticles (so each appears complete or not at all; a time is complete once its

@@ -78,10 +78,11 @@ struct ParticleSet
             h = other.h;
             dimension = other.dimension;
         }
+        // Whether this set carries regions, asked before its size grows.
+        const bool regions = hasRegions() || (empty() && regionNames.empty());
         for (auto field : {&ParticleSet::x, &ParticleSet::y, &ParticleSet::z, &ParticleSet::ux, &ParticleSet::uy,
                            &ParticleSet::uz, &ParticleSet::p, &ParticleSet::rho})
             (this->*field).insert((this->*field).end(), (other.*field).begin(), (other.*field).end());
-        const bool regions = hasRegions() || (empty() && regionNames.empty());
         if (regions && other.hasRegions() && (regionNames.empty() || regionNames == other.regionNames)) {
             regionNames = other.regionNames;
             region.insert(region.end(), other.region.begin(), other.region.end());
@@ -91,6 +92,35 @@ struct ParticleSet
         }
         type.insert(type.end(), other.type.begin(), other.type.end());
         id.insert(id.end(), other.id.begin(), other.id.end());
+    }
+
+    /// The particles [first, first + n) as a set of their own, with this one's field data
+    /// and, where it has them, their regions.
+    ParticleSet slice(std::size_t first, std::size_t n) const
+    {
+        ParticleSet out;
+        out.time = time;
+        out.dp = dp;
+        out.h = h;
+        out.dimension = dimension;
+        auto take = [first, n](const auto& from, auto& to) {
+            to.assign(from.begin() + std::ptrdiff_t(first), from.begin() + std::ptrdiff_t(first + n));
+        };
+        take(x, out.x);
+        take(y, out.y);
+        take(z, out.z);
+        take(ux, out.ux);
+        take(uy, out.uy);
+        take(uz, out.uz);
+        take(p, out.p);
+        take(rho, out.rho);
+        take(type, out.type);
+        take(id, out.id);
+        if (hasRegions()) {
+            take(region, out.region);
+            out.regionNames = regionNames;
+        }
+        return out;
     }
 
     Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
