@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -101,19 +100,33 @@ int runParallelCase(const ArgList& args, Communicator& comm, std::chrono::steady
                                        ? FunctionObjectList()
                                        : FunctionObjectList(runTime.controlDict(), caseDir, runTime.startTimeName(),
                                                             SampleContext::from(settings, solver.particleMass()));
-    std::unique_ptr<TimeWriter> writer;
-    if (comm.master()) {
-        writer = std::make_unique<TimeWriter>(caseDir, runTime.startTimeName(), runTime.startTime());
-        // One piece a rank: the particles each rank owned, as the download gathered them.
-        writer->writePieces([&solver] { return solver.gatheredPerRank(); });
-        for (const std::string& line : writer->tidied()) std::cout << "Tidied   : " << line << '\n';
-    }
+    // Every rank writes the piece of its own particles; rank 0 tidies the case, completes
+    // each time and lists it. The ranks agree through reductions on the main thread only:
+    // MpiSession asks MPI for MPI_THREAD_FUNNELED, so the background writes (a thread of
+    // each rank's TimeWriter) only write files, and the steps that need every rank wait
+    // for the main loop (TimeWriter::poll after each step, the next write, the end).
+    WriteRanks ranks;
+    ranks.rank = comm.rank();
+    ranks.size = comm.size();
+    ranks.any = [&comm](bool mine) { return comm.max(mine ? 1.0 : 0.0) > 0; };
+    ranks.gather = [&comm](const std::string& mine) {
+        std::vector<std::vector<char>> send(std::size_t(comm.size()));
+        send[0].assign(mine.begin(), mine.end());
+        std::vector<std::string> all;
+        for (const std::vector<char>& r : comm.exchange(send))
+            if (comm.master()) all.emplace_back(r.begin(), r.end());
+        return all;
+    };
+    TimeWriter writer(caseDir, runTime.startTimeName(), runTime.startTime(), std::move(ranks));
+    for (const std::string& line : writer.tidied()) std::cout << "Tidied   : " << line << '\n';
     std::cout << '\n';
 
+    RankLoop rank;
+    rank.master = comm.master();
+    rank.anyRank = [&comm](bool stop) { return comm.max(stop ? 1.0 : 0.0) > 0; };
+    rank.downloadPiece = [&solver](ParticleSet& piece) { solver.downloadOwned(piece); };
     ParticleSet state;
-    SolverRun run(
-        runTime, settings, solver, functions, writer.get(),
-        [&comm](bool stop) { return comm.max(stop ? 1.0 : 0.0) > 0; }, state, started, std::cout);
+    SolverRun run(runTime, settings, solver, functions, writer, std::move(rank), state, started, std::cout);
     while (run.loop()) {}
     run.finish();
     return 0;

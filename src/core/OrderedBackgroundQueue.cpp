@@ -77,6 +77,12 @@ void OrderedBackgroundQueue::runHere(Job job)
     if (std::exception_ptr error = perform(sequence, job, false)) std::rethrow_exception(error);
 }
 
+bool OrderedBackgroundQueue::idle()
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    return done_ == submitted_;
+}
+
 void OrderedBackgroundQueue::finish()
 {
     std::exception_ptr error;

@@ -55,6 +55,9 @@ public:
     /// throws, no job is in flight.
     void finish();
 
+    /// Whether every job submitted is over (finish() would not wait).
+    bool idle();
+
     int maxInFlight() const { return maxInFlight_; }
 
 private:

@@ -282,18 +282,19 @@ void ParallelSolver::gatherOnMaster(const ParticleSet& ps, ParticleSet& out) con
     send[0] = packParticles(ps, all);
     const std::vector<std::vector<char>> received = comm_.exchange(send);
     out = emptyLike(ps);
-    gathered_.assign(received.size(), 0);
     if (!comm_.master()) return;
-    for (std::size_t r = 0; r < received.size(); ++r) {
-        const std::size_t before = out.size();
-        unpackParticles(received[r], out);
-        gathered_[r] = out.size() - before;
-    }
+    for (const std::vector<char>& r : received) unpackParticles(r, out);
 }
 
 void ParallelSolver::download(ParticleSet& out) const
 {
     gatherOnMaster(owned_, out);
+    logRanks();
+}
+
+void ParallelSolver::downloadOwned(ParticleSet& out) const
+{
+    out = owned_;
     logRanks();
 }
 

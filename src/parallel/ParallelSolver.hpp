@@ -10,10 +10,10 @@
 //      density error of all ranks;
 //   4. keeps its own particles (and the copies, for the next step when nothing changed rank).
 // The step's report, the stable time step and the particle counts are those of all ranks.
-// The downloads gather the particles on rank 0 (the others get none), for the writes and
-// the function objects there. When no particle changed rank and the halos are the same, the
-// step's solver goes on as it is; otherwise it is set up afresh from the owned particles
-// (positions, velocities; p starts at 0 every step and the densities are recomputed).
+// The downloads gather the particles on rank 0 (the others get none), for the function
+// objects and the diagnostics there; downloadOwned gives a rank its own, the piece it writes. When no particle changed
+// rank and the halos are the same, the step's solver goes on as it is; otherwise it is set up afresh from the owned
+// particles (positions, velocities; p starts at 0 every step and the densities are recomputed).
 //
 // The same sums as a serial run's, in the same order: the subdomains' bounds are faces of
 // the solver's cells (Decomposition::snapToCells), so all the particles of a cell are on
@@ -83,9 +83,9 @@ public:
     std::vector<double> exchangeSharePerRank() const;
     void resetExchangeShare();
     int ranks() const { return comm_.size(); }
-    /// On rank 0: how many of the particles the last download gathered came from each rank
-    /// (the pieces of a write), in rank order.
-    const std::vector<std::size_t>& gatheredPerRank() const { return gathered_; }
+    /// This rank's own particles (no halo copies), as they are now: the piece of a write.
+    /// Not collective; on rank 0 it logs the rank line, as download does.
+    void downloadOwned(ParticleSet& out) const;
 
 private:
     /// The step's solver on the owned particles and their halo.
@@ -137,7 +137,6 @@ private:
 
     std::size_t totalFluid_ = 0, totalBoundary_ = 0;
     std::vector<std::int64_t> perRank_;
-    mutable std::vector<std::size_t> gathered_;
     double exchangeShare_ = 0;
     double waitTotal_ = 0, stepTotal_ = 0; ///< s, since resetExchangeShare
 };

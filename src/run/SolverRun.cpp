@@ -33,18 +33,21 @@ TimeStepControl::Settings timeStepSettings(const TimeControl& runTime, const Sph
 SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver,
                      FunctionObjectList& functions, TimeWriter& writer, ParticleSet& particles,
                      std::chrono::steady_clock::time_point started, std::ostream& log)
-    : SolverRun(runTime, settings, solver, functions, &writer, nullptr, particles, started, log)
+    : SolverRun(runTime, settings, solver, functions, writer, RankLoop(), particles, started, log)
 {
 }
 
 SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver,
-                     FunctionObjectList& functions, TimeWriter* writer, std::function<bool(bool)> anyRank,
-                     ParticleSet& particles, std::chrono::steady_clock::time_point started, std::ostream& log)
+                     FunctionObjectList& functions, TimeWriter& writer, RankLoop rank, ParticleSet& particles,
+                     std::chrono::steady_clock::time_point started, std::ostream& log)
     : runTime_(runTime), settings_(settings), solver_(solver), functions_(functions), writer_(writer),
-      anyRank_(std::move(anyRank)), particles_(particles), log_(log), dtControl_(timeStepSettings(runTime, settings)),
+      master_(rank.master), anyRank_(std::move(rank.anyRank)), downloadPiece_(std::move(rank.downloadPiece)),
+      particles_(particles), log_(log), dtControl_(timeStepSettings(runTime, settings)),
       guardedStep_(solver, dtControl_, settings, log,
                    [this](ParticleSet& lastGood) {
-                       if (runTime_.timeIndex() > writtenIndex_) writeState(lastGood, false);
+                       if (runTime_.timeIndex() <= writtenIndex_) return;
+                       if (downloadPiece_) downloadPiece_(lastGood); // the state restored, on every rank
+                       writeState(lastGood, false);
                    }),
       summary_(started), regions_(ParticleRegions::of(particles))
 {
@@ -73,23 +76,30 @@ bool SolverRun::loop()
     // What is due at the new time, with one copy from the device for it: all particles to
     // write (the function objects then sample those), else the ones the function objects
     // ask for.
+    // A parallel run's time in flight goes into place once every rank's piece is written.
+    t0 = RunSummary::Clock::now();
+    guardWrite([this] { writer_.poll(); }, runTime_.timeName());
+    summary_.writing(RunSummary::secondsSince(t0));
+
     const long index = runTime_.timeIndex();
     // clockTime and cpuTime write times differ between ranks: any rank's is every rank's.
     const bool write = anyRank_ ? anyRank_(runTime_.writeTime()) : runTime_.writeTime();
     const bool due = functions_.due(index, runTime_.value(), write);
     const bool stopNow = anyRank_ ? anyRank_(StopSignals::requested()) : StopSignals::requested();
+    // A parallel run's rank copies its own particles only: the function objects then ask for
+    // theirs, gathered on rank 0.
     t0 = RunSummary::Clock::now();
-    if (write || stopNow) solver_.download(particles_);
+    if ((write || stopNow) && downloadPiece_) downloadPiece_(particles_);
+    else if (write || stopNow) solver_.download(particles_);
     summary_.writing(RunSummary::secondsSince(t0));
     t0 = RunSummary::Clock::now();
-    if (due) sample(write || stopNow, index, write);
+    if (due) sample((write || stopNow) && !downloadPiece_, index, write);
     summary_.sampling(RunSummary::secondsSince(t0));
     t0 = RunSummary::Clock::now();
     if (write || stopNow) writeState(particles_, !stopNow);
     summary_.writing(RunSummary::secondsSince(t0));
     if (stopNow) {
-        log_ << StopSignals::signalName() << ": wrote " << runTime_.timeName() << '/'
-             << (writer_ ? writer_->fileName() : std::string("particles.vtu"))
+        log_ << StopSignals::signalName() << ": wrote " << runTime_.timeName() << '/' << writer_.fileName()
              << " and stopped; startFrom latestTime goes on from there\n";
         stopped_ = true;
         return false;
@@ -100,8 +110,8 @@ bool SolverRun::loop()
 bool SolverRun::readControlDictIfModified()
 {
     if (!anyRank_) return runTime_.readIfModified();
-    const bool modified = anyRank_(writer_ ? runTime_.readIfModified() : false);
-    if (modified && !writer_) runTime_.readIfModified(true);
+    const bool modified = anyRank_(master_ ? runTime_.readIfModified() : false);
+    if (modified && !master_) runTime_.readIfModified(true);
     return modified;
 }
 
@@ -115,7 +125,7 @@ void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
         forces = std::make_shared<BoundaryForces>();
         solver_.downloadBoundaryForces(*forces);
     }
-    if (!writer_) { // another rank samples: the same copies, for the gather, and the same schedule
+    if (!master_) { // another rank samples: the same copies, for the gather, and the same schedule
         if (!particlesCopied && request.particles) solver_.download(request, sampled_);
         functions_.skip(timeIndex, time, writeTime);
         return;
@@ -141,34 +151,39 @@ void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
 
 std::string SolverRun::stoppedAfterFailedWrite(const std::string& timeName) const
 {
-    if (!writer_) return "The run stopped at t = " + timeName + ".";
-    const auto& listed = writer_->series().entries();
+    if (!master_) return "The run stopped at t = " + timeName + ".";
+    const auto& listed = writer_.series().entries();
     return "The run stopped at t = " + timeName + "; the times written before are complete (the newest: " +
            (listed.empty() ? runTime_.startTimeName() : listed.back().name) +
            "). Make room, then run again: startFrom latestTime goes on from there.";
+}
+
+void SolverRun::guardWrite(const std::function<void()>& writerStep, const std::string& timeName)
+{
+    try {
+        writerStep();
+    } catch (const WriteError& e) {
+        throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(timeName));
+    }
 }
 
 void SolverRun::writeState(ParticleSet& state, bool inBackground)
 {
     const std::string name = runTime_.timeName();
     state.time = runTime_.value();
-    if (!writer_) { // rank 0 writes
-        writtenIndex_ = runTime_.timeIndex();
-        return;
-    }
     regions_.apply(state); // the solver's sets carry no regions
-    try {
-        if (inBackground) {
-            writer_->writeInBackground(name, runTime_.value(), std::move(state), runTime_.purgeList());
-        } else {
-            writer_->finishWrites();
-            writer_->write(name, runTime_.value(), state, runTime_.purgeList());
-        }
-    } catch (const WriteError& e) {
-        throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(name));
-    }
+    guardWrite(
+        [&] {
+            if (inBackground) {
+                writer_.writeInBackground(name, runTime_.value(), std::move(state), runTime_.purgeList());
+            } else {
+                writer_.finishWrites();
+                writer_.write(name, runTime_.value(), state, runTime_.purgeList());
+            }
+        },
+        name);
     writtenIndex_ = runTime_.timeIndex();
-    log_ << "Writing " << name << '/' << writer_->fileName() << '\n' << std::flush;
+    log_ << "Writing " << name << '/' << writer_.fileName() << '\n' << std::flush;
 }
 
 void SolverRun::finish()
@@ -181,11 +196,7 @@ void SolverRun::finish()
     functions_.finish();
     summary_.sampling(RunSummary::secondsSince(t0));
     t0 = RunSummary::Clock::now();
-    try {
-        if (writer_) writer_->finishWrites();
-    } catch (const WriteError& e) {
-        throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(runTime_.timeName()));
-    }
+    guardWrite([this] { writer_.finishWrites(); }, runTime_.timeName());
     summary_.writing(RunSummary::secondsSince(t0));
 
     summary_.print(log_, guardedStep_, settings_.solver == SolverMethod::PCISPH);

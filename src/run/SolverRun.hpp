@@ -22,6 +22,17 @@
 
 namespace pcisph {
 
+/// What one rank of a parallel run adds to the loop.
+struct RankLoop
+{
+    /// Rank 0: it looks for controlDict's changes and runs the function objects.
+    bool master = true;
+    /// This rank's "stop now" made every rank's: true if any rank's is (collective).
+    std::function<bool(bool)> anyRank;
+    /// This rank's own particles: its piece of a write.
+    std::function<void(ParticleSet&)> downloadPiece;
+};
+
 class SolverRun
 {
 public:
@@ -33,12 +44,12 @@ public:
     SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver, FunctionObjectList& functions,
               TimeWriter& writer, ParticleSet& particles, std::chrono::steady_clock::time_point started,
               std::ostream& log);
-    /// The same for one rank of a parallel run: `writer` is rank 0's (nullptr on the other
-    /// ranks, which take the same steps and downloads but neither write nor sample), and
-    /// `anyRank` turns this rank's "stop now" into every rank's (true if any rank's is).
+    /// The same for one rank of a parallel run: every rank takes the same steps, downloads
+    /// and writes (`writer` is the rank's parallel one: it writes the rank's piece, which
+    /// rank.downloadPiece gives), rank 0 alone samples and logs.
     SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver, FunctionObjectList& functions,
-              TimeWriter* writer, std::function<bool(bool)> anyRank, ParticleSet& particles,
-              std::chrono::steady_clock::time_point started, std::ostream& log);
+              TimeWriter& writer, RankLoop rank, ParticleSet& particles, std::chrono::steady_clock::time_point started,
+              std::ostream& log);
     SolverRun(const SolverRun&) = delete;
     SolverRun& operator=(const SolverRun&) = delete;
 
@@ -54,10 +65,14 @@ public:
     void finish();
 
 private:
-    /// Writes the particles as the time directory of now: on a host thread of its own while
-    /// the solver goes on (inBackground), else before returning. A failed write, also one
-    /// in the background found at the next write, stops the run with what it wrote intact.
+    /// Writes the particles as the time directory of now (a parallel run: the rank's own
+    /// particles): on a host thread of its own while the solver goes on (inBackground),
+    /// else before returning. A failed write, also one in the background found at the next
+    /// write, stops the run with what it wrote intact.
     void writeState(ParticleSet& state, bool inBackground);
+    /// Calls a writer's step (write, poll, finish); a WriteError stops the run with
+    /// stoppedAfterFailedWrite's words.
+    void guardWrite(const std::function<void()>& writerStep, const std::string& timeName);
     /// The function objects due now, on `particles` when they were copied for the write,
     /// else on the particles they ask for, in the background.
     void sample(bool particlesCopied, long timeIndex, bool writeTime);
@@ -71,8 +86,10 @@ private:
     const SphSettings& settings_;
     ParticleSolver& solver_;
     FunctionObjectList& functions_;
-    TimeWriter* writer_; ///< nullptr: another rank writes
-    std::function<bool(bool)> anyRank_;
+    TimeWriter& writer_;
+    bool master_ = true;                              ///< rank 0 of a parallel run, or the serial run
+    std::function<bool(bool)> anyRank_;               ///< a parallel run's
+    std::function<void(ParticleSet&)> downloadPiece_; ///< a parallel run's
     ParticleSet& particles_;
     std::ostream& log_;
     TimeStepControl dtControl_;

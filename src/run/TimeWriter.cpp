@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <iostream>
 #include <system_error>
 #include <thread>
@@ -33,6 +34,19 @@ int TimeWriter::defaultConcurrentWrites() { return std::clamp(int(std::thread::h
 TimeWriter::TimeWriter(const fs::path& caseDir, const std::string& startTimeName, double startTime,
                        int maxConcurrentWrites)
     : caseDir_(caseDir), queue_(maxConcurrentWrites)
+{
+    tidy(startTimeName, startTime);
+}
+
+TimeWriter::TimeWriter(const fs::path& caseDir, const std::string& startTimeName, double startTime, WriteRanks ranks)
+    : caseDir_(caseDir), pieces_(true), ranks_(std::move(ranks)), queue_(1)
+{
+    if (ranks_.rank == 0) tidy(startTimeName, startTime);
+    // The other ranks write into the case once rank 0 has tidied it.
+    ranks_.any(false);
+}
+
+void TimeWriter::tidy(const std::string& startTimeName, double startTime)
 {
     // Leftovers of a run that was killed while writing: never a complete time.
     std::error_code ec;
@@ -93,22 +107,27 @@ OrderedBackgroundQueue::Job TimeWriter::writeJob(const std::string& timeName, do
         const std::string name = old.filename().string();
         if (name != timeName && old.parent_path() == caseDir_) job.holds.push_back(name);
     }
-    std::vector<std::size_t> pieces;
-    if (pieceCounts_) pieces = pieceCounts_();
-    const std::string fileName = pieceCounts_ ? parallelParticleFile : serialParticleFile;
-    job.work = [this, timeName, particles = std::move(particles), pieces = std::move(pieces)] {
-        if (pieceCounts_) writePieceFiles(timeName, *particles, pieces);
-        else writeFile(timeName, *particles);
-    };
+    job.work = [this, timeName, particles = std::move(particles)] { writeFile(timeName, *particles); };
     // Published in the order of the calls: the series lists complete files in time order,
     // and a purge comes after every earlier write is over.
-    job.inOrder = [this, timeName, time, purge, fileName] { publish(timeName, time, purge, fileName); };
+    job.inOrder = [this, timeName, time, purge] { publish(timeName, time, purge, serialParticleFile); };
     return job;
 }
 
 void TimeWriter::write(const std::string& timeName, double time, const ParticleSet& particles,
                        const std::vector<fs::path>& purge)
 {
+    if (pieces_) {
+        completeStaged();
+        staged_ = Staged{timeName, time, purge, nullptr};
+        try {
+            writePiece(timeName, particles);
+        } catch (...) {
+            staged_->error = std::current_exception();
+        }
+        completeStaged();
+        return;
+    }
     // The caller's set outlives the call, which returns when the write is over.
     std::shared_ptr<const ParticleSet> borrowed(&particles, [](const ParticleSet*) {});
     queue_.runHere(writeJob(timeName, time, std::move(borrowed), purge));
@@ -117,10 +136,33 @@ void TimeWriter::write(const std::string& timeName, double time, const ParticleS
 void TimeWriter::writeInBackground(std::string timeName, double time, ParticleSet particles,
                                    std::vector<fs::path> purge)
 {
+    if (pieces_) {
+        // The background thread writes the piece and nothing else: the steps that need the
+        // other ranks are the main thread's (completeStaged).
+        completeStaged();
+        staged_ = Staged{timeName, time, std::move(purge), nullptr};
+        OrderedBackgroundQueue::Job job;
+        job.work = [this, timeName, own = std::make_shared<const ParticleSet>(std::move(particles))] {
+            writePiece(timeName, *own);
+        };
+        queue_.submit(std::move(job));
+        return;
+    }
     queue_.submit(writeJob(timeName, time, std::make_shared<const ParticleSet>(std::move(particles)), purge));
 }
 
-void TimeWriter::finishWrites() { queue_.finish(); }
+void TimeWriter::finishWrites()
+{
+    if (pieces_) completeStaged();
+    else queue_.finish();
+}
+
+void TimeWriter::poll()
+{
+    if (!pieces_ || !staged_) return;
+    if (ranks_.any(!queue_.idle())) return; // a rank still writes its piece
+    completeStaged();
+}
 
 TimeWriter::~TimeWriter() = default;
 
@@ -144,50 +186,32 @@ void TimeWriter::writeFile(const std::string& timeName, const ParticleSet& parti
     } else if (fs::exists(status)) {
         throw WriteError(file, 0, dir.string() + " exists and is not a folder");
     } else {
-        // A new time: written whole in a hidden folder, then renamed into place. The user
-        // knows the time directory, not the staging folder: errors name the former.
-        const fs::path stage = caseDir_ / stagingName(timeName);
-        fs::remove_all(stage, ec);
-        try {
-            writeParticles(stage / "particles.vtu", particles, 0, file);
-            int err = syncToDisk(stage / "particles.vtu", false);
-            if (!err) err = syncToDisk(stage, true);
-            if (err) throw WriteError(file, err);
-            fs::rename(stage, dir, ec);
-            if (ec) throw WriteError(file, ec.value(), "cannot rename " + stage.string() + " to " + dir.string());
-        } catch (...) {
-            std::error_code rc;
-            fs::remove_all(stage, rc);
-            throw;
-        }
+        // A new time: written whole in a hidden folder, then renamed into place.
+        fs::remove_all(caseDir_ / stagingName(timeName), ec);
+        renameStagedIntoPlace(timeName, file, [&](const fs::path& stage) {
+            writeParticles(stage / serialParticleFile, particles, 0, file);
+            if (const int err = syncToDisk(stage / serialParticleFile, false)) throw WriteError(file, err);
+        });
+        return;
     }
     syncToDisk(caseDir_, true);
 }
 
-void TimeWriter::writePieceFiles(const std::string& timeName, const ParticleSet& particles,
-                                 const std::vector<std::size_t>& pieceCounts)
+void TimeWriter::renameStagedIntoPlace(const std::string& timeName, const fs::path& file,
+                                       const std::function<void(const fs::path& stage)>& fill)
 {
     const fs::path dir = caseDir_ / timeName;
-    const fs::path file = dir / parallelParticleFile;
-    std::error_code ec;
-    const fs::file_status status = fs::status(dir, ec);
-    if (fs::exists(status) && !fs::is_directory(status))
-        throw WriteError(file, 0, dir.string() + " exists and is not a folder");
-    // Written whole in a hidden folder, then renamed into place; a time written before is
-    // renamed away first (a kill between the two renames leaves the time absent, never
-    // half of it; the hidden folder is tidied at the next start).
     const fs::path stage = caseDir_ / stagingName(timeName);
     const fs::path old = caseDir_ / (purgingPrefix + timeName);
-    fs::remove_all(stage, ec);
+    std::error_code ec;
     try {
+        const fs::file_status status = fs::status(dir, ec);
+        if (fs::exists(status) && !fs::is_directory(status))
+            throw WriteError(file, 0, dir.string() + " exists and is not a folder");
         fs::create_directories(stage, ec);
         if (ec) throw WriteError(file, ec.value(), "cannot create " + stage.string());
-        writeParticlePieces(stage, particles, pieceCounts, dir);
-        int err = 0;
-        for (std::size_t r = 0; r < pieceCounts.size() && !err; ++r) err = syncToDisk(stage / pieceFileName(r), false);
-        if (!err) err = syncToDisk(stage / parallelParticleFile, false);
-        if (!err) err = syncToDisk(stage, true);
-        if (err) throw WriteError(file, err);
+        fill(stage);
+        if (const int err = syncToDisk(stage, true)) throw WriteError(file, err);
         if (fs::is_directory(status)) {
             fs::remove_all(old, ec);
             fs::rename(dir, old, ec);
@@ -202,6 +226,88 @@ void TimeWriter::writePieceFiles(const std::string& timeName, const ParticleSet&
     }
     syncToDisk(caseDir_, true);
     fs::remove_all(old, ec);
+}
+
+void TimeWriter::writePiece(const std::string& timeName, const ParticleSet& particles)
+{
+    const fs::path dir = caseDir_ / timeName;
+    const fs::path stage = caseDir_ / stagingName(timeName);
+    const std::string name = pieceFileName(std::size_t(ranks_.rank));
+    // Every rank makes the folder: the first one creates it, the others find it there.
+    std::error_code ec;
+    fs::create_directories(stage, ec);
+    if (ec) throw WriteError(dir / name, ec.value(), "cannot create " + stage.string());
+    writeParticlePiece(stage, std::size_t(ranks_.rank), particles, dir);
+    if (const int err = syncToDisk(stage / name, false)) throw WriteError(dir / name, err);
+}
+
+namespace {
+
+/// A failed piece as text for rank 0 (errno, path, what()); empty for none.
+std::string relayable(const std::exception_ptr& error, const fs::path& piece)
+{
+    if (!error) return {};
+    try {
+        std::rethrow_exception(error);
+    } catch (const WriteError& e) {
+        return std::to_string(e.errorNumber()) + '\n' + e.path().string() + '\0' + e.what();
+    } catch (const std::exception& e) {
+        return "0\n" + piece.string() + '\0' + "cannot write " + piece.string() + ": " + e.what();
+    } catch (...) {
+        return "0\n" + piece.string() + '\0' + "cannot write " + piece.string();
+    }
+}
+
+WriteError relayed(const std::string& text)
+{
+    const std::size_t line = text.find('\n');
+    const std::size_t end = text.find('\0', line);
+    return WriteError::relayed(text.substr(line + 1, end - line - 1), std::atoi(text.c_str()), text.substr(end + 1));
+}
+
+} // namespace
+
+void TimeWriter::completeStaged()
+{
+    if (!staged_) return;
+    const Staged staged = std::move(*staged_);
+    staged_.reset();
+    const fs::path dir = caseDir_ / staged.timeName;
+    std::exception_ptr error = staged.error;
+    try {
+        queue_.finish();
+    } catch (...) {
+        error = std::current_exception();
+    }
+    // A piece that failed on any rank: rank 0 names the lowest such rank's file.
+    if (ranks_.any(error != nullptr)) {
+        const std::vector<std::string> reports = ranks_.gather(
+            relayable(error, dir / pieceFileName(std::size_t(ranks_.rank))));
+        if (ranks_.rank != 0) throw ErrorOnAnotherRank();
+        std::error_code rc;
+        fs::remove_all(caseDir_ / stagingName(staged.timeName), rc); // every rank is done with it
+        for (const std::string& report : reports)
+            if (!report.empty()) throw relayed(report);
+        throw WriteError(dir / parallelParticleFile, 0, "a rank failed to write its piece");
+    }
+    // Every piece is complete: rank 0 adds the .pvtu and renames the folder into place.
+    std::exception_ptr published;
+    if (ranks_.rank == 0) {
+        try {
+            const fs::path pvtu = dir / parallelParticleFile;
+            renameStagedIntoPlace(staged.timeName, pvtu, [&](const fs::path& stage) {
+                writePieceIndex(stage, std::size_t(ranks_.size), dir);
+                if (const int err = syncToDisk(stage / parallelParticleFile, false)) throw WriteError(pvtu, err);
+            });
+            publish(staged.timeName, staged.time, staged.purge, parallelParticleFile);
+        } catch (...) {
+            published = std::current_exception();
+        }
+    }
+    if (ranks_.any(published != nullptr)) {
+        if (published) std::rethrow_exception(published);
+        throw ErrorOnAnotherRank();
+    }
 }
 
 void TimeWriter::publish(const std::string& timeName, double time, const std::vector<fs::path>& purge,

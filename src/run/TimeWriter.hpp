@@ -4,9 +4,11 @@
 #pragma once
 
 #include <cstddef>
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,20 @@
 #include "io/ParticleFile.hpp"
 
 namespace pcisph {
+
+/// What the writes of one rank of a parallel run need of the other ranks. Each call is
+/// collective: every rank makes it, in the same order, and only from the thread that calls
+/// TimeWriter's write(), writeInBackground(), finishWrites() and poll() (the main thread:
+/// the background writes never call them).
+struct WriteRanks
+{
+    int rank = 0;
+    int size = 1;
+    /// True on every rank when `mine` is true on any rank.
+    std::function<bool(bool mine)> any;
+    /// Every rank's `mine` in rank order, on rank 0; the other ranks get an empty list.
+    std::function<std::vector<std::string>(const std::string& mine)> gather;
+};
 
 class TimeWriter
 {
@@ -28,6 +44,22 @@ public:
     /// below 1 count as 1: each write then waits for the one before).
     TimeWriter(const std::filesystem::path& caseDir, const std::string& startTimeName, double startTime,
                int maxConcurrentWrites = defaultConcurrentWrites());
+
+    /// The writer of one rank of a parallel run: each rank writes the piece of its own
+    /// particles, <time>/particles_<rank>.vtu, and rank 0 completes the time with
+    /// <time>/particles.pvtu (io/ParticlePieces.hpp) and lists the .pvtu in the series.
+    /// Rank 0 tidies the case and rewrites the series as the constructor above does; the
+    /// other ranks return once it has (collective). write(), writeInBackground(),
+    /// finishWrites() and poll() are then collective too, and their particles are this
+    /// rank's own. A time directory is complete with every piece and the .pvtu, or absent:
+    /// each rank writes and syncs its piece in the time's staging folder; once every rank's
+    /// piece is there, rank 0 writes the .pvtu, syncs the folder and renames it into place
+    /// (a time written before is renamed away first, and removed after), then lists it.
+    /// A write that fails on any rank throws on every rank: on rank 0 the WriteError of
+    /// the lowest rank that failed (naming the file as in the time directory), on the others
+    /// ErrorOnAnotherRank; the staging folder is removed and the time is not listed.
+    TimeWriter(const std::filesystem::path& caseDir, const std::string& startTimeName, double startTime,
+               WriteRanks ranks);
 
     /// A quarter of the host's hardware threads, 1 to 4: each write takes a core to encode
     /// (zlib) and the solver keeps the others; more than 4 only adds memory (a copy of the
@@ -64,12 +96,25 @@ public:
     /// that an earlier write in flight purges (it writes the time anew after the purge).
     /// A failed write lists nothing and purges nothing; the writes after it still publish
     /// (their files are complete), and its error is the one thrown.
+    ///
+    /// A parallel run's writeInBackground writes this rank's piece on the host thread while
+    /// the solver goes on; the steps that need every rank (whether all the pieces are
+    /// there, rank 0's rename and listing, agreeing on an error) wait for the main thread:
+    /// poll() after a step, the next write, or finishWrites(). One time is in flight at a
+    /// time: a write first completes the one before on every rank.
     void writeInBackground(std::string timeName, double time, ParticleSet particles,
                            std::vector<std::filesystem::path> purge = {});
     /// Waits for all the background writes; throws the error of the oldest one that failed
     /// (the others' errors go to std::cerr). After it returns or throws, no write is in
-    /// flight and series() is what is on disk.
+    /// flight and series() is what is on disk. In a parallel run it completes the time in
+    /// flight on every rank (collective).
     void finishWrites();
+    /// A parallel run's time in flight, at a point where every rank is in its main loop
+    /// (collective; a serial run's writer does nothing): when every rank has written its
+    /// piece, rank 0 renames the time into place and lists it; else nothing happens. One
+    /// reduction over the ranks while a time is in flight, none otherwise. Throws as
+    /// finishWrites() does.
+    void poll();
     /// Waits for the background writes in flight (a run that stops on an error elsewhere
     /// still finishes the files it is writing); their errors are dropped, never thrown.
     ~TimeWriter();
@@ -85,17 +130,22 @@ public:
     /// The hidden folder a new time directory is written in before its rename.
     static std::string stagingName(const std::string& timeName);
 
-    /// A parallel run's writes: `pieceCounts`, asked at each write() or writeInBackground()
-    /// call, splits the particles into consecutive pieces, one a rank, written as
-    /// <time>/particles_<rank>.vtu and <time>/particles.pvtu (io/ParticlePieces.hpp); the
-    /// series lists the .pvtu. A time directory is complete with all of them or absent: it
-    /// is written whole in the staging folder and renamed into place (an existing one is
-    /// renamed away first, and removed after).
-    void writePieces(std::function<std::vector<std::size_t>()> pieceCounts) { pieceCounts_ = std::move(pieceCounts); }
-    /// The file a write lists: particles.vtu, or particles.pvtu with pieces.
-    std::string fileName() const { return pieceCounts_ ? "particles.pvtu" : "particles.vtu"; }
+    /// The file a write lists: particles.vtu, or particles.pvtu in a parallel run.
+    std::string fileName() const { return pieces_ ? "particles.pvtu" : "particles.vtu"; }
 
 private:
+    /// A parallel run's time whose pieces are being written.
+    struct Staged
+    {
+        std::string timeName;
+        double time = 0;
+        std::vector<std::filesystem::path> purge;
+        std::exception_ptr error; ///< of this rank's piece, when written on the main thread
+    };
+
+    /// What the constructors share: the leftovers of an interrupted write removed, the
+    /// series rewritten for a start at `startTime`.
+    void tidy(const std::string& startTimeName, double startTime);
     /// The job of one write: its file (concurrent with other writes), then in its turn the
     /// series and the purge. `particles` lives until the job is over.
     OrderedBackgroundQueue::Job writeJob(const std::string& timeName, double time,
@@ -103,9 +153,19 @@ private:
                                          const std::vector<std::filesystem::path>& purge);
     /// The file of a write: <timeName>/particles.vtu complete on disk (concurrent).
     void writeFile(const std::string& timeName, const ParticleSet& particles);
-    /// The same for a parallel run's pieces.
-    void writePieceFiles(const std::string& timeName, const ParticleSet& particles,
-                         const std::vector<std::size_t>& pieceCounts);
+    /// Makes <timeName> the staging folder once `fill` has written (and synced) its files
+    /// into it: the folder is synced and renamed into place; a time directory there before
+    /// is renamed away first and removed after (a kill between the two renames leaves the
+    /// time absent, never half of it; the hidden folders are tidied at the next start). On
+    /// failure the staging folder is removed and the WriteError names `file` (the user knows
+    /// the time directory, not the staging folder).
+    void renameStagedIntoPlace(const std::string& timeName, const std::filesystem::path& file,
+                               const std::function<void(const std::filesystem::path& stage)>& fill);
+    /// This rank's piece of a parallel run's time, written and synced in its staging folder.
+    void writePiece(const std::string& timeName, const ParticleSet& particles);
+    /// The parallel run's time in flight completed on every rank (collective), or its error
+    /// thrown on every rank.
+    void completeStaged();
     /// The series and the purge of a write (one at a time, in order).
     void publish(const std::string& timeName, double time, const std::vector<std::filesystem::path>& purge,
                  const std::string& fileName);
@@ -113,8 +173,10 @@ private:
     std::filesystem::path caseDir_;
     ParticleSeries series_; ///< touched only by the write whose turn it is
     std::vector<std::string> tidied_;
-    std::function<std::vector<std::size_t>()> pieceCounts_; ///< empty: one particles.vtu
-    OrderedBackgroundQueue queue_;                          ///< last: its jobs use the members above
+    bool pieces_ = false;          ///< a parallel run's writer: one piece a rank
+    WriteRanks ranks_;             ///< with pieces_
+    std::optional<Staged> staged_; ///< with pieces_: the time in flight
+    OrderedBackgroundQueue queue_; ///< last: its jobs use the members above
 };
 
 } // namespace pcisph

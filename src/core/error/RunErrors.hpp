@@ -21,12 +21,26 @@ public:
     {
     }
 
+    /// The error as another rank of a parallel run reported it: `what` is its what().
+    static WriteError relayed(std::filesystem::path path, int errorNumber, const std::string& what)
+    {
+        return WriteError(Relayed{}, std::move(path), errorNumber, what);
+    }
+
     const std::filesystem::path& path() const noexcept { return path_; }
     /// The system's error number (ENOSPC for a full disk), 0 when unknown.
     int errorNumber() const noexcept { return errno_; }
     bool diskFull() const noexcept { return errno_ == ENOSPC || errno_ == EDQUOT; }
 
 private:
+    struct Relayed
+    {
+    };
+    WriteError(Relayed, std::filesystem::path path, int errorNumber, const std::string& what)
+        : std::runtime_error(what), path_(std::move(path)), errno_(errorNumber)
+    {
+    }
+
     static std::string describe(const std::filesystem::path& path, int e, const std::string& detail)
     {
         std::string s = "cannot write " + path.string();
@@ -37,6 +51,15 @@ private:
 
     std::filesystem::path path_;
     int errno_ = 0;
+};
+
+/// Thrown on the ranks of a parallel run other than the one that reports an error all the
+/// ranks know of (rank 0, or the rank that found it in the input): they end quietly with
+/// exit code 1.
+class ErrorOnAnotherRank : public std::runtime_error
+{
+public:
+    ErrorOnAnotherRank() : std::runtime_error("an error on another rank") {}
 };
 
 /// A failure of the backend's device (a kernel fault, an allocation that fails) in a named
