@@ -114,6 +114,9 @@ int main(int argc, char** argv)
             } catch (const InputError&) {
                 if (comm.master()) throw; // every rank read the same input: rank 0 reports it
                 return 1;
+            } catch (const ErrorOnEveryRank&) {
+                if (comm.master()) throw; // a failed write: every rank stops here, rank 0 reports it
+                return 1;
             } catch (const std::exception& e) {
                 // An error the other ranks, waiting on this one, may not know of: every rank
                 // ends. Where all ranks stop alike (a step that cannot go on), rank 0's

@@ -434,7 +434,8 @@ void ParallelSolver::resetExchangeShare()
 
 void ParallelSolver::logRanks() const
 {
-    if (!log_) return;
+    if (!log_ || loggedRanksAt_ == steps_) return; // once a step: a write and a sampling may both ask
+    loggedRanksAt_ = steps_;
     *log_ << "Ranks    : particles";
     for (std::int64_t n : perRank_) *log_ << ' ' << n;
     *log_ << "; the last step waited on exchanges " << int(std::lround(100 * exchangeShare_))

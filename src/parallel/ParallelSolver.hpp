@@ -109,7 +109,7 @@ private:
     void countParticles();
     /// The particles of `ps` on rank 0 (appended in rank order), none on the others.
     void gatherOnMaster(const ParticleSet& ps, ParticleSet& out) const;
-    /// The rank line of the log: particles per rank, exchange share.
+    /// The rank line of the log: particles per rank, exchange share (once a step).
     void logRanks() const;
 
     Backend backend_;
@@ -131,6 +131,7 @@ private:
     double haloRadius_ = 0;                            ///< m
     bool setUpDone_ = false;                           ///< local_ holds owned_ as it is now
     long steps_ = 0;
+    mutable long loggedRanksAt_ = -1; ///< steps_ when logRanks last logged
     bool phaseTiming_ = false;
     bool keepBoundaryForces_ = false;
     std::vector<std::pair<std::string, double>> phaseTotals_;

@@ -163,7 +163,10 @@ void SolverRun::guardWrite(const std::function<void()>& writerStep, const std::s
     try {
         writerStep();
     } catch (const WriteError& e) {
-        throw std::runtime_error(std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(timeName));
+        const std::string what = std::string(e.what()) + "\n    " + stoppedAfterFailedWrite(timeName);
+        // A parallel run's writer throws only errors that every rank has agreed on.
+        if (anyRank_) throw ErrorOnEveryRank(what);
+        throw std::runtime_error(what);
     }
 }
 

@@ -62,6 +62,15 @@ public:
     ErrorOnAnotherRank() : std::runtime_error("an error on another rank") {}
 };
 
+/// An error that every rank of a parallel run has agreed on and stops on together (a write
+/// that failed on one of them): rank 0 reports it, the others throw ErrorOnAnotherRank, and
+/// since no rank waits on another, none needs to be ended.
+class ErrorOnEveryRank : public std::runtime_error
+{
+public:
+    using std::runtime_error::runtime_error;
+};
+
 /// A failure of the backend's device (a kernel fault, an allocation that fails) in a named
 /// phase of a step. what() names the phase.
 class DeviceError : public std::runtime_error

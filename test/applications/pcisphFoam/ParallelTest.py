@@ -8,6 +8,9 @@ on the one of $PCISPH_TEST_BACKEND (cuda: every rank shares the host's GPU):
     ParallelTest.py restart       2 ranks SIGKILLed, restarted on 3: every time complete, endTime
     ParallelTest.py stop          stopAt writeNow edited in during a run on 3 ranks
     ParallelTest.py badInput      a bad decomposeParDict, a rank count that is not numberOfSubdomains
+    ParallelTest.py pieces        2 ranks: piece r of each time holds the particles rank r owned;
+                                  a piece rank 1 cannot write (a file size limit on rank 1 alone)
+                                  stops both ranks with one message naming it, nothing half written
 
 The bounds: a parallel step adds the same terms in the same order as the serial step (cuts
 on cell faces, particles in the serial order; src/parallel/ParallelSolver.hpp), so the only
@@ -351,9 +354,68 @@ def bad_input():
            "numberOfSubdomains is 2 but the run has 3 ranks", "mpirun -np 2")
 
 
+def pieces():
+    """Each rank writes the piece of its own particles: on two subdomains cut along x, piece 0
+    lies left of piece 1 and each holds as many particles as the log's rank line says its
+    rank owned at that write. Then a restart on which rank 1 alone may not write a file
+    over 4 KiB (ulimit -f, as a quota would; an MPMD launch gives the limit to that rank)."""
+    case = dam_break("pieces", dp=0.4, endTime="0.04", writeInterval="0.02")
+    decompose(case, 2)
+    out = run_parallel(case, 2, "-noFunctionObjects")
+    if out.returncode != 0:
+        fail("the run on 2 ranks failed", out)
+    owned = {}
+    counts = None
+    for line in out.stdout.splitlines():
+        m = re.match(r"Ranks    : particles ((?:\d+ ?)+);", line)
+        if m:
+            counts = [int(n) for n in m.group(1).split()]
+        m = re.match(r"Writing (\S+)/particles.pvtu", line)
+        if m:
+            owned[m.group(1)] = counts
+    times, hidden = check_parallel_case(case, {"0.02": 2, "0.04": 2})
+    if times[1:] != ["0.02", "0.04"] or hidden or sorted(owned) != times[1:]:
+        fail(f"times {times}, hidden {hidden}, logged writes {sorted(owned)}", out)
+    for t in times[1:]:
+        piece = [particles.read(os.path.join(case, t, f"particles_{r}.vtu")) for r in (0, 1)]
+        sizes = [len(p["id"]) for p in piece]
+        if sizes != owned[t]:
+            fail(f"t = {t}: pieces of {sizes} particles, the ranks owned {owned[t]}")
+        if not piece[0]["x"][:, 0].max() <= piece[1]["x"][:, 0].min():
+            fail(f"t = {t}: piece 0 reaches x = {piece[0]['x'][:, 0].max()}, right of piece 1's "
+                 f"{piece[1]['x'][:, 0].min()}: not each rank's subdomain")
+    print(f"ok: 2 ranks: pieces of {owned['0.04']} particles at 0.04 s, the ranks' own, left and right of the cut")
+
+    set_entries(os.path.join(case, "system", "controlDict"), {"endTime": "0.1"})
+    before = {t: sorted(os.listdir(os.path.join(case, t))) for t in times}
+    with open(os.path.join(case, "particles.vtu.series")) as f:
+        series = f.read()
+    solver = [os.path.join(BIN, "pcisphFoam"), "-case", case, "-backend", BACKEND, "-parallel", "-noFunctionObjects"]
+    # Shared memory between the ranks would need files over the limit: TCP within the host.
+    command = [MPIEXEC, "--oversubscribe", "--mca", "btl", "self,tcp", "-np", "1", *solver, ":", "-np", "1",
+               "sh", "-c", 'ulimit -f 8 && exec "$@"', "sh", *solver]
+    out = subprocess.run(command, env=MPI_ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300)
+    if out.returncode == 0:
+        fail("the run whose rank 1 cannot write its piece ended with exit 0", out)
+    messages = [line for line in out.stderr.splitlines() if line.startswith("--> pcisphFoam")]
+    if len(messages) != 1 or "0.06/particles_1.vtu" not in messages[0] or "File too large" not in messages[0]:
+        fail(f"{len(messages)} messages, expected one naming 0.06/particles_1.vtu: {messages}", out)
+    if "MPI_ABORT" in out.stderr:
+        fail("the ranks were aborted: they agreed on the error and should stop by themselves", out)
+    after, hidden = check_parallel_case(case)
+    if after != times or hidden:
+        fail(f"after the failed write: times {after}, hidden {hidden}; expected {times} and nothing hidden")
+    if {t: sorted(os.listdir(os.path.join(case, t))) for t in after} != before:
+        fail("the times written before the failed one changed")
+    with open(os.path.join(case, "particles.vtu.series")) as f:
+        if f.read() != series:
+            fail("the series changed")
+    print(f"ok: rank 1 cannot write its piece of 0.06: {messages[0]}; times {after} as before, nothing hidden")
+
+
 def main(argv):
     tests = {"hydrostatic": hydrostatic, "conservation": conservation, "damBreak": dam_break_front,
-             "restart": restart, "stop": stop, "badInput": bad_input}
+             "restart": restart, "stop": stop, "badInput": bad_input, "pieces": pieces}
     if len(argv) != 2 or argv[1] not in tests:
         sys.exit(f"usage: {argv[0]} {'|'.join(tests)}")
     os.makedirs(WORK, exist_ok=True)
