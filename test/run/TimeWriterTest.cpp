@@ -1,19 +1,27 @@
 // TimeWriter with several background writes in flight: every time directory complete, the
 // series in time order, purgeWrite after the writes it names, a failed write reported
-// without stalling the others.
+// without stalling the others. A parallel run's writers, two ranks as two threads: each
+// writes its own piece, the time appears once both are there, a piece that fails on rank 1
+// is reported on rank 0 and leaves nothing.
 #define BOOST_TEST_MODULE run_TimeWriter
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <unistd.h>
 
+#include "core/error/RunErrors.hpp"
 #include "io/ParticleFile.hpp"
+#include "io/ParticlePieces.hpp"
 #include "run/TimeWriter.hpp"
 
 using namespace pcisph;
@@ -87,7 +95,142 @@ void checkTime(const fs::path& caseDir, int k, std::size_t count)
     }
 }
 
+/// The ranks of a parallel run as threads of one process: each collective waits for every
+/// rank's contribution and hands every rank all of them.
+class ThreadRanks
+{
+public:
+    explicit ThreadRanks(int n) : n_(n), slots_(std::size_t(n)) {}
+
+    std::vector<std::string> allGather(int rank, const std::string& mine)
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        const long generation = generation_;
+        slots_[std::size_t(rank)] = mine;
+        if (++arrived_ == n_) {
+            result_ = slots_;
+            arrived_ = 0;
+            ++generation_;
+            changed_.notify_all();
+        } else {
+            changed_.wait(lock, [&] { return generation_ != generation; });
+        }
+        return result_;
+    }
+
+    WriteRanks of(int rank)
+    {
+        WriteRanks w;
+        w.rank = rank;
+        w.size = n_;
+        w.any = [this, rank](bool mine) {
+            const auto all = allGather(rank, mine ? "1" : "");
+            return std::any_of(all.begin(), all.end(), [](const std::string& s) { return !s.empty(); });
+        };
+        w.gather = [this, rank](const std::string& mine) {
+            auto all = allGather(rank, mine);
+            return rank == 0 ? all : std::vector<std::string>();
+        };
+        return w;
+    }
+
+private:
+    int n_;
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::vector<std::string> slots_, result_;
+    int arrived_ = 0;
+    long generation_ = 0;
+};
+
+/// Rank r's particles of a two-rank run: ids 10 r to 10 r + 9, pressure the time's k.
+ParticleSet rankParticles(int rank, int k)
+{
+    ParticleSet s = TempCase::particles(10, 0.1 * k, float(k));
+    for (std::int64_t& id : s.id) id += 10 * rank;
+    return s;
+}
+
 } // namespace
+
+BOOST_AUTO_TEST_CASE(parallel_ranks_write_their_own_pieces_and_the_time_appears_when_all_are_there)
+{
+    TempCase c;
+    ThreadRanks ranks(2);
+    bool absentBeforeCompleted[2] = {false, false};
+    std::exception_ptr errors[2];
+    std::vector<std::string> series;
+    auto rank = [&](int r) {
+        try {
+            TimeWriter writer(c.dir, "0", 0.0, ranks.of(r));
+            for (int k = 1; k <= 3; ++k) {
+                writer.writeInBackground(name(k), 0.1 * k, rankParticles(r, k));
+                // No rank has completed the time yet: it is not in place.
+                ranks.allGather(r, "");
+                if (k == 1) absentBeforeCompleted[r] = !fs::exists(c.dir / name(k));
+                ranks.allGather(r, "");
+                writer.poll();
+            }
+            writer.finishWrites();
+            if (r == 0) series = listed(writer.series());
+        } catch (...) {
+            errors[r] = std::current_exception();
+        }
+    };
+    std::thread other(rank, 1);
+    rank(0);
+    other.join();
+    for (const std::exception_ptr& e : errors) BOOST_TEST(!e);
+    BOOST_TEST(absentBeforeCompleted[0]);
+    BOOST_TEST(absentBeforeCompleted[1]);
+    const std::vector<std::string> expected{"0", "0.1", "0.2", "0.3"};
+    BOOST_TEST(series == expected, boost::test_tools::per_element());
+    BOOST_TEST(listed(ParticleSeries::read(c.dir)) == expected, boost::test_tools::per_element());
+    for (int k = 1; k <= 3; ++k) BOOST_TEST_CONTEXT("time " << name(k))
+        {
+            for (int r = 0; r < 2; ++r) {
+                const ParticleSet piece = readParticles(c.dir / name(k) / pieceFileName(std::size_t(r)));
+                BOOST_TEST(piece.id == rankParticles(r, k).id, boost::test_tools::per_element());
+                BOOST_TEST(piece.p.at(0) == float(k));
+            }
+            BOOST_TEST(readParticleFile(c.dir / name(k) / "particles.pvtu").size() == 20u);
+        }
+    BOOST_TEST(hidden(c.dir).empty());
+}
+
+BOOST_AUTO_TEST_CASE(a_piece_that_fails_on_rank_1_is_reported_on_rank_0_and_leaves_nothing)
+{
+    TempCase c;
+    ThreadRanks ranks(2);
+    std::string reported[2];
+    bool quiet = false;
+    auto rank = [&](int r) {
+        try {
+            TimeWriter writer(c.dir, "0", 0.0, ranks.of(r));
+            writer.writeInBackground(name(1), 0.1, rankParticles(r, 1));
+            ParticleSet piece = rankParticles(r, 2);
+            if (r == 1) piece.id.pop_back(); // arrays of unequal length: writeParticles refuses them
+            writer.writeInBackground(name(2), 0.2, piece);
+            writer.finishWrites();
+        } catch (const ErrorOnAnotherRank&) {
+            quiet = r == 1;
+        } catch (const std::exception& e) {
+            reported[r] = e.what();
+        }
+    };
+    std::thread other(rank, 1);
+    rank(0);
+    other.join();
+    BOOST_TEST_MESSAGE(reported[0]);
+    BOOST_TEST(reported[0].find((c.dir / "0.2" / "particles_1.vtu").string()) != std::string::npos);
+    BOOST_TEST(reported[1].empty());
+    BOOST_TEST(quiet, "rank 1 throws ErrorOnAnotherRank");
+    BOOST_TEST(fs::is_regular_file(c.dir / "0.1" / "particles.pvtu"));
+    BOOST_TEST(!fs::exists(c.dir / "0.2"));
+    const std::vector<std::string> expected{"0", "0.1"};
+    BOOST_TEST(listed(ParticleSeries::read(c.dir)) == expected, boost::test_tools::per_element());
+    BOOST_TEST(hidden(c.dir).empty());
+}
 
 BOOST_AUTO_TEST_CASE(concurrent_writes_are_complete_and_listed_in_order)
 {
