@@ -73,21 +73,20 @@ bool SolverRun::loop()
     logStep(log_, runTime_, settings_, solver_, step.report, step.notes);
     summary_.step(stepSeconds, step.report, runTime_.timeName(), settings_.solver == SolverMethod::PCISPH);
 
-    // What is due at the new time, with one copy from the device for it: all particles to
-    // write (the function objects then sample those), else the ones the function objects
-    // ask for.
     // A parallel run's time in flight goes into place once every rank's piece is written.
     t0 = RunSummary::Clock::now();
     guardWrite([this] { writer_.poll(); }, runTime_.timeName());
     summary_.writing(RunSummary::secondsSince(t0));
 
+    // What is due at the new time, with one copy from the device for it: all particles to
+    // write (the function objects then sample those; a parallel run's rank copies its own
+    // particles only, and the function objects ask for theirs, gathered on rank 0), else
+    // the ones the function objects ask for.
     const long index = runTime_.timeIndex();
     // clockTime and cpuTime write times differ between ranks: any rank's is every rank's.
     const bool write = anyRank_ ? anyRank_(runTime_.writeTime()) : runTime_.writeTime();
     const bool due = functions_.due(index, runTime_.value(), write);
     const bool stopNow = anyRank_ ? anyRank_(StopSignals::requested()) : StopSignals::requested();
-    // A parallel run's rank copies its own particles only: the function objects then ask for
-    // theirs, gathered on rank 0.
     t0 = RunSummary::Clock::now();
     if ((write || stopNow) && downloadPiece_) downloadPiece_(particles_);
     else if (write || stopNow) solver_.download(particles_);

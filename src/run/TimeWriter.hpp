@@ -116,7 +116,9 @@ public:
     /// finishWrites() does.
     void poll();
     /// Waits for the background writes in flight (a run that stops on an error elsewhere
-    /// still finishes the files it is writing); their errors are dropped, never thrown.
+    /// still finishes the files it is writing); their errors are dropped, never thrown. A
+    /// parallel run's time in flight stays in its staging folder (tidied at the next start):
+    /// completing it needs every rank.
     ~TimeWriter();
     TimeWriter(const TimeWriter&) = delete;
     TimeWriter& operator=(const TimeWriter&) = delete;

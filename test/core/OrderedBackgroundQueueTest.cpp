@@ -1,5 +1,6 @@
 // OrderedBackgroundQueue: jobs run at once, their in-order parts in submission order, a
-// failed job's error at the next call, what a job holds kept from the jobs after it.
+// failed job's error at the next call, what a job holds kept from the jobs after it, idle()
+// once every job is over.
 #define BOOST_TEST_MODULE core_OrderedBackgroundQueue
 #include <boost/test/unit_test.hpp>
 
@@ -181,4 +182,24 @@ BOOST_AUTO_TEST_CASE(the_destructor_finishes_the_jobs_and_drops_their_errors)
                          {}});
     }
     BOOST_TEST(done.load() == 2);
+}
+
+BOOST_AUTO_TEST_CASE(idle_once_every_job_is_over_failed_ones_too)
+{
+    OrderedBackgroundQueue queue(1);
+    BOOST_TEST(queue.idle());
+    std::atomic<bool> release{false};
+    queue.submit(Job{[&] {
+                         while (!release) sleepMs(1);
+                         throw std::runtime_error("failed");
+                     },
+                     {},
+                     {},
+                     {}});
+    BOOST_TEST(!queue.idle());
+    release = true;
+    for (int i = 0; i < 5000 && !queue.idle(); ++i) sleepMs(1);
+    BOOST_TEST(queue.idle());
+    BOOST_CHECK_THROW(queue.finish(), std::runtime_error);
+    BOOST_TEST(queue.idle());
 }
