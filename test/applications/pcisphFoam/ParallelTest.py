@@ -358,7 +358,7 @@ def pieces():
     """Each rank writes the piece of its own particles: on two subdomains cut along x, piece 0
     lies left of piece 1 and each holds as many particles as the log's rank line says its
     rank owned at that write. Then a restart on which rank 1 alone may not write a file of
-    more than 8 blocks of the shell's ulimit -f (a few KiB; a piece is about 100 KiB), as a
+    more than 8 blocks of the shell's ulimit -f (a few KiB; a piece is about 60 KiB), as a
     quota would refuse it: an MPMD launch gives the limit to that rank only."""
     case = dam_break("pieces", dp=0.4, endTime="0.04", writeInterval="0.02")
     decompose(case, 2)
