@@ -77,10 +77,9 @@ PCISPH_HD inline Real4 viscousPairAcceleration(const SphConstants& k, const Real
         const float c = pair * k.m * k.nu * (vi.w + vj.w) * (dW * r) / (r2 + k.eta2);
         return c * vij;
     }
-    // Monaghan: Pi_ij = -alpha c0 mu_ij / rho_ij for approaching pairs,
-    // mu_ij = h v_ij.r_ij / (r^2 + eta^2); a_i -= m Pi_ij gradW_ij.
-    const float vr = dot(vij, d);
-    if (!(vr < 0.f)) return Real4{0, 0, 0, 0};
+    // Monaghan: Pi_ij = -alpha c0 mu_ij / rho_ij, mu_ij = h min(v_ij.r_ij, 0) / (r^2 + eta^2)
+    // (zero for receding pairs, without a branch); a_i -= m Pi_ij gradW_ij.
+    const float vr = fminf(dot(vij, d), 0.f);
     const float mu = k.kernel.h * vr / (r2 + k.eta2);
     // rho_ij = (rho_i + rho_j) / 2, from 1/rho_i and 1/rho_j
     const float rhoij = 0.5f * (vi.w + vj.w) / (vi.w * vj.w);
