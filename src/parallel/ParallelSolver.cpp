@@ -159,6 +159,7 @@ void ParallelSolver::setUp()
     unpackParticles(packParticles(both, order), all);
     local_ = makeParticleSolver(backend_, settings_, all);
     local_->keepBoundaryForces(keepBoundaryForces_);
+    local_->keepBoundaryForcesOf(wantedById_);
     refresh_ = std::make_unique<HaloRefresh>(plan_, owned_, halo_, comm_);
     local_->setHaloExchange(refresh_.get());
     local_->setPhaseTiming(phaseTiming_);
@@ -316,6 +317,12 @@ void ParallelSolver::keepBoundaryForces(bool on)
 {
     keepBoundaryForces_ = on;
     if (local_) local_->keepBoundaryForces(on);
+}
+
+void ParallelSolver::keepBoundaryForcesOf(std::vector<std::uint8_t> wantedById)
+{
+    wantedById_ = std::move(wantedById);
+    if (local_) local_->keepBoundaryForcesOf(wantedById_);
 }
 
 void ParallelSolver::downloadBoundaryForces(BoundaryForces& out) const

@@ -59,6 +59,7 @@ public:
     void download(const ParticleRequest& request, ParticleSet& out) const override;
     void removedInLastStep(ParticleSet& leftDomain, ParticleSet& enteredWalls) const override;
     void keepBoundaryForces(bool on) override;
+    void keepBoundaryForcesOf(std::vector<std::uint8_t> wantedById) override;
     /// Gathered on rank 0 (collective: every rank calls it), the others get none.
     void downloadBoundaryForces(BoundaryForces& out) const override;
     void evaluateBoundaryForces() override;
@@ -134,6 +135,7 @@ private:
     mutable long loggedRanksAt_ = -1; ///< steps_ when logRanks last logged
     bool phaseTiming_ = false;
     bool keepBoundaryForces_ = false;
+    std::vector<std::uint8_t> wantedById_; ///< keepBoundaryForcesOf, handed to each step's solver
     std::vector<std::pair<std::string, double>> phaseTotals_;
 
     std::size_t totalFluid_ = 0, totalBoundary_ = 0;

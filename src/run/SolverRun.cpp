@@ -53,6 +53,7 @@ SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, Particle
 {
     StopSignals::install();
     solver_.keepBoundaryForces(functions_.readsBoundaryForces());
+    if (functions_.readsBoundaryForces()) solver_.keepBoundaryForcesOf(functions_.boundaryForceIds());
     guardedStep_.checkStart(particles_);
     summary_.loopStarts();
     log_ << "Starting time loop\n\n";

@@ -49,6 +49,17 @@ ForcesFunctionObject::ForcesFunctionObject(const std::string& name, const Dictio
     CofR_ = dict.getOrDefault<Vec3>("CofR", Vec3{0, 0, 0});
 }
 
+bool ForcesFunctionObject::markBoundaryForceIds(std::vector<std::uint8_t>& wantedById) const
+{
+    const std::size_t n = regions_->idCount();
+    if (wantedById.size() < n) wantedById.resize(n, 0);
+    for (std::size_t id = 0; id < n; ++id) {
+        const int r = regions_->regionOf(std::int64_t(id));
+        if (r >= 0 && inPatch_[std::size_t(r)]) wantedById[id] = 1;
+    }
+    return true;
+}
+
 ForceAndMoment ForcesFunctionObject::integrate(const BoundaryForces& f) const
 {
     ForceAndMoment s;

@@ -33,6 +33,8 @@ public:
     bool readsParticles() const override { return false; }
     bool readsBoundaryForces() const override { return true; }
     void setBoundaryForces(std::shared_ptr<const BoundaryForces> f) override { forces_ = std::move(f); }
+    /// The particles of its patches.
+    bool markBoundaryForceIds(std::vector<std::uint8_t>& wantedById) const override;
 
     /// The row of `time` from the forces handed over last (setBoundaryForces).
     void write(const ParticleSampler& sampler, double time) override;

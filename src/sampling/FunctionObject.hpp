@@ -2,11 +2,13 @@
 // and files, and the row it writes from a sampled particle set.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/dictionary/Dictionary.hpp"
 #include "sampling/ParticleSampler.hpp"
@@ -55,6 +57,13 @@ public:
     virtual bool readsParticles() const { return true; }
     virtual bool readsBoundaryForces() const { return false; }
     virtual void setBoundaryForces(std::shared_ptr<const BoundaryForces>) {}
+    /// Marks the ids of the boundary particles whose forces write() integrates
+    /// (wantedById[id] = 1, grown as needed); false when it cannot tell (then all are read).
+    virtual bool markBoundaryForceIds(std::vector<std::uint8_t>& wantedById) const
+    {
+        (void)wantedById;
+        return false;
+    }
 
     /// The keys every type accepts.
     static const std::vector<std::string>& commonKeys();

@@ -63,6 +63,9 @@ public:
     /// The boundary forces of the state the next execute, executeInBackground or executeAll
     /// evaluates (call when request() says boundaryForces); handed to the objects due then.
     void setBoundaryForces(std::shared_ptr<const BoundaryForces> forces);
+    /// The ids of the boundary particles the objects that read boundary forces integrate
+    /// (ParticleSolver::keepBoundaryForcesOf); empty when one of them reads all.
+    std::vector<std::uint8_t> boundaryForceIds() const;
     /// Evaluates the function objects that are due on `particles` (the state at `time`),
     /// after the evaluation in the background, if any, has finished.
     void execute(const ParticleSet& particles, long timeIndex, double time, bool writeTime);

@@ -418,6 +418,14 @@ bool FunctionObjectList::readsBoundaryForces() const
     return std::any_of(objects_.begin(), objects_.end(), [](const auto& o) { return o->readsBoundaryForces(); });
 }
 
+std::vector<std::uint8_t> FunctionObjectList::boundaryForceIds() const
+{
+    std::vector<std::uint8_t> wanted;
+    for (const auto& o : objects_)
+        if (o->readsBoundaryForces() && !o->markBoundaryForceIds(wanted)) return {};
+    return wanted;
+}
+
 void FunctionObjectList::setBoundaryForces(std::shared_ptr<const BoundaryForces> forces)
 {
     boundaryForces_ = std::move(forces);

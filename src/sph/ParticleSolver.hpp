@@ -177,6 +177,11 @@ public:
     /// neighbours (the others feel none), in any order (empty before the first step that
     /// kept them): a copy to the host.
     virtual void downloadBoundaryForces(BoundaryForces& out) const = 0;
+    /// Narrows downloadBoundaryForces to the boundary particles marked by id
+    /// (wantedById[id] != 0; an id past its end is not wanted), the patches of the forces
+    /// function objects, so that only their forces leave the solver; empty: every one. A
+    /// solver may copy more (the function objects integrate their patches alone).
+    virtual void keepBoundaryForcesOf(std::vector<std::uint8_t> wantedById) { (void)wantedById; }
     /// The forces of the current state, as a written time holds it (its p, the densities of
     /// its positions), for downloadBoundaryForces: forces on written times (sampleGauges).
     virtual void evaluateBoundaryForces() = 0;

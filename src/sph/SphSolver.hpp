@@ -34,6 +34,8 @@
 #include <thrust/copy.h>
 #include <thrust/fill.h>
 #include <thrust/for_each.h>
+#include <thrust/gather.h>
+#include <thrust/iterator/counting_iterator.h>
 #include <thrust/transform_reduce.h>
 
 #include "sph/HaloExchange.hpp"
@@ -133,11 +135,17 @@ public:
 
     void keepBoundaryForces(bool on) override { keepBoundaryForces_ = on; }
 
+    void keepBoundaryForcesOf(std::vector<std::uint8_t> wantedById) override
+    {
+        wantedById_.resize(wantedById.size());
+        thrust::copy(wantedById.begin(), wantedById.end(), wantedById_.begin());
+    }
+
     void downloadBoundaryForces(BoundaryForces& out) const override
     {
-        const std::size_t n = boundaryForcesKept_;
         const bool d3 = settings_.dimension == 3;
-        const BoundaryForceArrays& f = boundaryForces_;
+        const BoundaryForceArrays& f = wantedById_.empty() ? boundaryForces_ : wantedBoundaryForces();
+        const std::size_t n = wantedById_.empty() ? boundaryForcesKept_ : boundaryForcesWanted_;
         std::vector<Real4> x(n), fp(n), fv(n);
         std::vector<long long> id(n);
         const auto count = std::ptrdiff_t(n);
@@ -428,6 +436,33 @@ private:
     bool keepBoundaryForces_ = false;
     BoundaryForceArrays boundaryForces_;
     std::size_t boundaryForcesKept_ = 0;
+    /// keepBoundaryForcesOf: the ids wanted (empty: all), and the kept forces of those,
+    /// boundaryForcesWanted_ of them, compacted for the copy to the host.
+    typename Backend::template Vector<std::uint8_t> wantedById_;
+    mutable BoundaryForceArrays wanted_;
+    mutable std::size_t boundaryForcesWanted_ = 0;
+
+    /// The kept forces of the wanted ids, compacted on the backend.
+    const BoundaryForceArrays& wantedBoundaryForces() const
+    {
+        const BoundaryForceArrays& f = boundaryForces_;
+        const int n = int(boundaryForcesKept_);
+        typename Backend::template Vector<int> index(std::size_t(n > 0 ? n : 1));
+        const auto end = thrust::copy_if(
+            Backend::policy(), thrust::counting_iterator<int>(0), thrust::counting_iterator<int>(n), index.begin(),
+            WantedId{raw(f.id), raw(wantedById_), static_cast<long long>(wantedById_.size())});
+        const int m = int(end - index.begin());
+        for (auto* a : {&wanted_.pressure, &wanted_.viscous, &wanted_.position})
+            if (a->size() < std::size_t(m)) a->resize(std::size_t(m));
+        if (wanted_.id.size() < std::size_t(m)) wanted_.id.resize(std::size_t(m));
+        const auto first = index.begin(), last = index.begin() + m;
+        thrust::gather(Backend::policy(), first, last, f.pressure.begin(), wanted_.pressure.begin());
+        thrust::gather(Backend::policy(), first, last, f.viscous.begin(), wanted_.viscous.begin());
+        thrust::gather(Backend::policy(), first, last, f.position.begin(), wanted_.position.begin());
+        thrust::gather(Backend::policy(), first, last, f.id.begin(), wanted_.id.begin());
+        boundaryForcesWanted_ = std::size_t(m);
+        return wanted_;
+    }
 };
 
 } // namespace pcisph

@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -79,6 +80,22 @@ SampleContext withRegions(SampleContext c)
 }
 
 } // namespace
+
+BOOST_AUTO_TEST_CASE(forces_want_the_boundary_forces_of_their_patches_alone)
+{
+    TempCase tc;
+    const SampleContext c = withRegions(context(3, 0.02));
+    FunctionObjectList one(controlDict("    loads { type forces; patches (obstacle); writeControl timeStep; }"), tc.dir,
+                           "0", c);
+    // ids 2, 5, 8 are the obstacle's (region k % 3 == 2)
+    BOOST_TEST(one.boundaryForceIds() == (std::vector<std::uint8_t>{0, 0, 1, 0, 0, 1, 0, 0, 1}));
+    FunctionObjectList two(controlDict("    a { type forces; patches (obstacle); writeControl timeStep; }\n"
+                                       "    b { type forces; patches (water); writeControl timeStep; }"),
+                           tc.dir, "0", c);
+    BOOST_TEST(two.boundaryForceIds() == (std::vector<std::uint8_t>{1, 0, 1, 1, 0, 1, 1, 0, 1}));
+    FunctionObjectList none(controlDict("    h { type surgeFront; writeControl timeStep; }"), tc.dir, "0", c);
+    BOOST_TEST(none.boundaryForceIds().empty());
+}
 
 BOOST_AUTO_TEST_CASE(forces_sum_the_patches_in_openfoams_layout)
 {

@@ -1,10 +1,12 @@
 // The force of the fluid on the boundary particles (keepBoundaryForces, the forces function
 // object): in a still 2D tank the side wall carries rho g H^2 / 2 per unit width and the
 // floor the water's weight; in a moving flow the force on the walls is minus the walls' terms
-// on the fluid (action and reaction), with noSlip and freeSlip walls, PCISPH and WCSPH.
+// on the fluid (action and reaction), with noSlip and freeSlip walls, PCISPH and WCSPH; a
+// download narrowed to some ids (keepBoundaryForcesOf) holds those, with the same forces.
 #define BOOST_TEST_MODULE sphBoundaryForce
 #include "SphTestSupport.hpp"
 
+#include <cstdint>
 #include <map>
 
 using namespace pcisph;
@@ -198,4 +200,52 @@ BOOST_AUTO_TEST_CASE(forcesOfAWrittenStateAgreeWithTheRun)
                                                    << tank.lastSideWall.x << ", " << tank.lastFloor.y);
     BOOST_TEST(std::abs(side.x - tank.lastSideWall.x) < 0.01 * std::abs(tank.lastSideWall.x));
     BOOST_TEST(std::abs(floor.y - tank.lastFloor.y) < 0.01 * std::abs(tank.lastFloor.y));
+}
+
+BOOST_AUTO_TEST_CASE(narrowedDownloadHoldsTheWantedParticlesWithTheirForces)
+{
+    // The column of checkActionAndReaction after a few steps; the wanted ids are those of
+    // the boundary particles left of the tank's middle (floor and left wall), every second.
+    const double dp = 0.01;
+    const ParticleSet ps = tank2D(dp, 30, 15, 3);
+    auto solver = makeParticleSolver(backendUnderTest(), testSettings(2, dp, 1e-6, {0, -g, 0}), ps);
+    solver->keepBoundaryForces(true);
+    for (int k = 0; k < 5; ++k) BOOST_REQUIRE(solver->step(1e-3).finite);
+    BoundaryForces all, some;
+    solver->downloadBoundaryForces(all);
+    std::vector<std::uint8_t> wanted;
+    std::size_t expected = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.isFluid(i) || ps.x[i] > 15 * dp || ps.id[i] % 2 != 0) continue;
+        const auto id = std::size_t(ps.id[i]);
+        if (wanted.size() <= id) wanted.resize(id + 1, 0);
+        wanted[id] = 1;
+    }
+    std::map<std::int64_t, std::size_t> allAt;
+    for (std::size_t b = 0; b < all.size(); ++b) {
+        allAt[all.id[b]] = b;
+        const auto id = std::size_t(all.id[b]);
+        if (id < wanted.size() && wanted[id]) ++expected;
+    }
+    solver->keepBoundaryForcesOf(wanted);
+    solver->downloadBoundaryForces(some);
+    BOOST_TEST_MESSAGE(some.size() << " of " << all.size() << " wetted boundary particles wanted");
+    BOOST_REQUIRE(expected > 0u);
+    BOOST_TEST(expected < all.size());
+    BOOST_TEST(some.size() == expected);
+    for (std::size_t b = 0; b < some.size(); ++b) {
+        const auto id = std::size_t(some.id[b]);
+        BOOST_REQUIRE(id < wanted.size());
+        BOOST_TEST(wanted[id] == 1);
+        const std::size_t a = allAt.at(some.id[b]);
+        for (int c = 0; c < 3; ++c) {
+            BOOST_TEST(some.pressure[b][c] == all.pressure[a][c]);
+            BOOST_TEST(some.viscous[b][c] == all.viscous[a][c]);
+            BOOST_TEST(some.position[b][c] == all.position[a][c]);
+        }
+    }
+    // An empty list wants them all again.
+    solver->keepBoundaryForcesOf({});
+    solver->downloadBoundaryForces(some);
+    BOOST_TEST(some.size() == all.size());
 }

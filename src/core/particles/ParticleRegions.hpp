@@ -41,6 +41,8 @@ public:
             if (names_[r] == name) return int(r);
         return -1;
     }
+    /// One past the largest id with a region.
+    std::size_t idCount() const { return byId_.size(); }
     /// The region of the particle with this id, -1 when unknown.
     int regionOf(std::int64_t id) const
     {

@@ -3,6 +3,8 @@
 // pair terms (SphFunctors.hpp), written once for the host and device.
 #pragma once
 
+#include <cstdint>
+
 #include "sph/physics/SphFunctors.hpp"
 
 namespace pcisph {
@@ -82,6 +84,20 @@ struct SetPressureTerm
     {
         const float rho = (wallDensity > 0.f && pv.type[i] != fluidType) ? wallDensity : pv.rho[i];
         pv.pressureTerm[i] = PressureTerm{pv.p[i] / rho, 1.f / rho};
+    }
+};
+
+/// Whether entry k of the kept boundary forces is of a wanted id (keepBoundaryForcesOf):
+/// wanted[id] != 0 for ids below size.
+struct WantedId
+{
+    const long long* id;
+    const std::uint8_t* wanted;
+    long long size;
+    PCISPH_HD bool operator()(int k) const
+    {
+        const long long i = id[k];
+        return i >= 0 && i < size && wanted[i] != 0;
     }
 };
 
