@@ -244,7 +244,7 @@ int main(int argc, char** argv)
         }
         solver->setPhaseTiming(false);
         // A parallel run: each rank's median ms a step, share in exchanges and particles.
-        std::vector<double> rankMs, rankShare;
+        std::vector<double> rankMs, rankShare, rankSetUp, rankSolver;
         std::vector<std::int64_t> rankParticles;
 #ifdef PCISPH_HAVE_MPI
         if (parallel) {
@@ -252,6 +252,8 @@ int main(int argc, char** argv)
             rankMs[std::size_t(comm->rank())] = median(msPerStep);
             comm->sum(rankMs);
             rankShare = parallel->exchangeSharePerRank();
+            rankSetUp = parallel->setUpSharePerRank();
+            rankSolver = parallel->solverStepSharePerRank();
             rankParticles = parallel->particlesPerRank();
         }
 #endif
@@ -282,7 +284,8 @@ int main(int argc, char** argv)
         std::cout << std::right << "\n";
         for (std::size_t k = 0; k < rankMs.size(); ++k)
             std::cout << "  rank " << k << "               " << rankParticles[k] << " particles, " << rankMs[k]
-                      << " ms a step, " << 100 * rankShare[k] << "% of it in exchanges\n";
+                      << " ms a step, " << 100 * rankShare[k] << "% of it in exchanges; " << 100 * rankSetUp[k]
+                      << "% setting up, " << 100 * rankSolver[k] << "% in the solver's step\n";
 
         bool writesJson = args.found("json");
 #ifdef PCISPH_HAVE_MPI
@@ -319,6 +322,8 @@ int main(int argc, char** argv)
                 j.raw("msPerStepPerRank", jsonList(rankMs));
                 j.raw("exchangeSharePerRank", jsonList(rankShare));
                 j.num("exchangeShare", *std::max_element(rankShare.begin(), rankShare.end()));
+                j.raw("setUpSharePerRank", jsonList(rankSetUp));
+                j.raw("solverStepSharePerRank", jsonList(rankSolver));
                 j.raw("particlesPerRank", jsonList(rankParticles));
             }
             const fs::path out = args.get("json");

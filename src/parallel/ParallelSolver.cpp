@@ -171,6 +171,7 @@ StepReport ParallelSolver::step(double dt)
     const auto t0 = std::chrono::steady_clock::now();
     comm_.resetWaitSeconds();
     if (!setUpDone_) {
+        const auto s0 = std::chrono::steady_clock::now();
         const bool balanceDue = balance_.due(steps_, std::int64_t(owned_.count(ParticleType::fluid)), comm_);
         if (balanceDue || !routesUnchanged()) {
             migrate(owned_, decomposition_, comm_, &key_);
@@ -178,6 +179,7 @@ StepReport ParallelSolver::step(double dt)
             keepFluidOnEveryRank();
             setUp();
         }
+        setUpTotal_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
     }
     // The cell each fluid particle sorts into in this step, as the solver finds it.
     std::unordered_map<std::int64_t, std::int64_t> cellOf;
@@ -188,7 +190,9 @@ StepReport ParallelSolver::step(double dt)
             cellOf.emplace(owned_.id[i],
                            std::int64_t(grid_.hash(grid_.coord(owned_.x[i], 0), grid_.coord(owned_.y[i], 1),
                                                    grid_.coord(d3 ? owned_.z[i] : 0.f, 2))));
+    const auto s1 = std::chrono::steady_clock::now();
     StepReport r = local_->step(dt);
+    solverTotal_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - s1).count();
     collectOwned(cellOf);
     ++steps_;
 
@@ -425,10 +429,16 @@ void ParallelSolver::resetPhaseTimes()
     local_->resetPhaseTimes();
 }
 
-std::vector<double> ParallelSolver::exchangeSharePerRank() const
+std::vector<double> ParallelSolver::exchangeSharePerRank() const { return sharePerRank(waitTotal_); }
+
+std::vector<double> ParallelSolver::setUpSharePerRank() const { return sharePerRank(setUpTotal_); }
+
+std::vector<double> ParallelSolver::solverStepSharePerRank() const { return sharePerRank(solverTotal_); }
+
+std::vector<double> ParallelSolver::sharePerRank(double seconds) const
 {
     std::vector<double> share(std::size_t(comm_.size()), 0.0);
-    share[std::size_t(comm_.rank())] = stepTotal_ > 0 ? waitTotal_ / stepTotal_ : 0;
+    share[std::size_t(comm_.rank())] = stepTotal_ > 0 ? seconds / stepTotal_ : 0;
     comm_.sum(share);
     return share;
 }
@@ -437,6 +447,8 @@ void ParallelSolver::resetExchangeShare()
 {
     waitTotal_ = 0;
     stepTotal_ = 0;
+    setUpTotal_ = 0;
+    solverTotal_ = 0;
 }
 
 void ParallelSolver::logRanks() const

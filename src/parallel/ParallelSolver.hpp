@@ -82,6 +82,12 @@ public:
     double exchangeShare() const { return exchangeShare_; }
     /// The share over the steps since the last resetExchangeShare, per rank (rank order).
     std::vector<double> exchangeSharePerRank() const;
+    /// The same for the time spent handing particles to other ranks and setting the
+    /// step's solver up afresh (migrate, rebalance, setUp), and for the serial solver's own
+    /// step (the halo refreshes inside it included); the rest is this class's bookkeeping
+    /// (the particles copied back each step, their keys and cells).
+    std::vector<double> setUpSharePerRank() const;
+    std::vector<double> solverStepSharePerRank() const;
     void resetExchangeShare();
     int ranks() const { return comm_.size(); }
     /// This rank's own particles (no halo copies), as they are now: the piece of a write.
@@ -141,7 +147,9 @@ private:
     std::size_t totalFluid_ = 0, totalBoundary_ = 0;
     std::vector<std::int64_t> perRank_;
     double exchangeShare_ = 0;
-    double waitTotal_ = 0, stepTotal_ = 0; ///< s, since resetExchangeShare
+    double waitTotal_ = 0, stepTotal_ = 0;    ///< s, since resetExchangeShare
+    double setUpTotal_ = 0, solverTotal_ = 0; ///< s, since resetExchangeShare
+    std::vector<double> sharePerRank(double seconds) const;
 };
 
 } // namespace pcisph
