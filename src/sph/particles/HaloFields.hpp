@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include <thrust/copy.h>
@@ -80,7 +81,9 @@ public:
             layoutVersion_ = exchange.layoutVersion();
         }
         const int nSend = int(sendSlots_.size()), nReceive = int(receiveSlots_.size());
-        Vec<T> staged(std::size_t(nSend > nReceive ? nSend : nReceive));
+        Vec<T>& staged = staging<T>();
+        const std::size_t need = std::size_t(nSend > nReceive ? nSend : nReceive);
+        if (staged.size() < need) staged.resize(need);
         thrust::transform(Backend::policy(), thrust::counting_iterator<int>(0), thrust::counting_iterator<int>(nSend),
                           staged.begin(), GatherSlot<T>{raw(field), raw(sendSlots_)});
         std::vector<float> send(std::size_t(nSend) * components);
@@ -119,6 +122,17 @@ private:
         thrust::copy(host.begin(), host.end(), to.begin());
     }
 
+    /// The buffer a refresh of T gathers into and scatters from, kept between refreshes.
+    template <class T> Vec<T>& staging()
+    {
+        if constexpr (std::is_same_v<T, float>) return stagedFloat_;
+        else if constexpr (std::is_same_v<T, Real4>) return stagedReal4_;
+        else {
+            static_assert(std::is_same_v<T, PressureTerm>, "a field of float, Real4 or PressureTerm");
+            return stagedPressureTerm_;
+        }
+    }
+
     static void upload(const std::vector<int>& from, Vec<int>& to)
     {
         to.resize(from.size());
@@ -128,6 +142,9 @@ private:
     ParticleArrays<Backend>& particles_;
     /// The exchange's slots, on the backend, as of its layoutVersion_.
     Vec<int> sendSlots_, receiveSlots_;
+    Vec<float> stagedFloat_;
+    Vec<Real4> stagedReal4_;
+    Vec<PressureTerm> stagedPressureTerm_;
     std::uint64_t layoutVersion_ = ~std::uint64_t(0);
 };
 
