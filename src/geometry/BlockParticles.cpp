@@ -137,9 +137,12 @@ AxisCoords boxAxisCoords(const BlockSpec& s, const Lattice& lat, const Region& r
     for (auto i : order) {
         // A wall off the lattice leaves up to 3/2 dp between its plane and the last lattice
         // node. Across the layers of the face beside it that is a slot through the whole
-        // wall, down which the fluid at the corner is pressed out of the tank: a node in the
-        // middle keeps every spacing within dp.
-        if (!sorted.c.empty() && out.c[i] - sorted.c.back() > dp + tol) {
+        // wall, down which the fluid at the corner is pressed out of the tank: a node goes in
+        // the middle of a gap over 5/4 dp. A smaller one is left as it is: a node in it would
+        // stand about dp/2 from its neighbours, a row of wall twice as dense as the rest
+        // (where a box's extent is off the lattice, across its middle), whose own density
+        // pushes the water off the wall there.
+        if (!sorted.c.empty() && out.c[i] - sorted.c.back() > 1.25 * dp + tol) {
             sorted.c.push_back(0.5 * (sorted.c.back() + out.c[i]));
             sorted.wall.push_back(false);
         }

@@ -213,6 +213,31 @@ BOOST_AUTO_TEST_CASE(offLatticeWallLeavesNoSlotThroughTheFloor)
     BOOST_TEST(positions(r.particles, ParticleType::fluid).size() == 9u * 5u); // the fluid as before
 }
 
+BOOST_AUTO_TEST_CASE(offLatticeSolidBoxKeepsItsWallSpacingNearDp)
+{
+    // SPHERIC Test 2's box at dp 0.02: 8.05 dp long, 20.15 dp wide and 8.05 dp high, filled
+    // by its 20 layers. Where the layers of two faces meet they leave a gap of 1.05 dp; a
+    // node in it would stand 0.525 dp from its neighbours, a denser row across the box.
+    const double dp = 0.02;
+    BlockSpec s = spec(3, dp);
+    const auto box = std::make_shared<BoxShape>(Vec3{0.6635, 0.295, 0.0}, Vec3{0.8245, 0.698, 0.161}, 3);
+    Region obstacle = boundary("obstacle", box, SolidSide::inside, 20);
+    obstacle.faces = {true, true, true, true, false, true};
+    s.regions.push_back(obstacle);
+    const auto b = positions(generateParticles(s).particles, ParticleType::boundary);
+    BOOST_TEST_MESSAGE(b.size() << " particles, the nearest two " << minSelfDistance(b) / dp << " dp apart");
+    BOOST_TEST(minSelfDistance(b) >= 0.95 * dp);
+    // Still closed: every point of the front face (x = 0.8245) has a particle within dp.
+    for (double y = 0.295; y <= 0.698; y += dp / 4)
+        for (double z = 0; z <= 0.161; z += dp / 4) {
+            const Vec3 q{0.8245, y, z};
+            double m = 1e300;
+            for (const Vec3& p : b)
+                if (std::abs(p.x - q.x) < 1e-6) m = std::min(m, norm(p - q));
+            BOOST_TEST(m < dp, "hole at " << q);
+        }
+}
+
 BOOST_AUTO_TEST_CASE(offLatticeObstacleFirstLayerOnTheSurface)
 {
     // A box obstacle whose faces are not on the lattice, in a pool of water.
