@@ -2,7 +2,6 @@
 #include "io/ParticlePieces.hpp"
 
 #include <fstream>
-#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -57,19 +56,6 @@ void writePieceIndex(const fs::path& dir, std::size_t pieces, const fs::path& sh
     } catch (const WriteError& e) {
         throw WriteError((shownAsDir.empty() ? dir : shownAsDir) / parallelParticleFile, e.errorNumber());
     }
-}
-
-void writeParticlePieces(const fs::path& dir, const ParticleSet& particles, const std::vector<std::size_t>& pieceCounts,
-                         const fs::path& shownAsDir)
-{
-    if (std::accumulate(pieceCounts.begin(), pieceCounts.end(), std::size_t(0)) != particles.size())
-        throw std::logic_error("writeParticlePieces: the pieces do not add up to the particles");
-    std::size_t first = 0;
-    for (std::size_t r = 0; r < pieceCounts.size(); ++r) {
-        writeParticlePiece(dir, r, particles.slice(first, pieceCounts[r]), shownAsDir);
-        first += pieceCounts[r];
-    }
-    writePieceIndex(dir, pieceCounts.size(), shownAsDir);
 }
 
 fs::path particleFileIn(const fs::path& timeDir)

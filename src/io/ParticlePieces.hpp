@@ -31,14 +31,6 @@ void writeParticlePiece(const std::filesystem::path& dir, std::size_t rank, cons
 void writePieceIndex(const std::filesystem::path& dir, std::size_t pieces,
                      const std::filesystem::path& shownAsDir = {});
 
-/// Writes `particles` as consecutive pieces of pieceCounts[r] particles each into `dir`
-/// (particles_<r>.vtu), then dir/particles.pvtu naming them, each file through
-/// writeParticles (so each appears complete or not at all; a time is complete once its
-/// .pvtu is there). Errors name the files as in shownAsDir when given. The counts must add
-/// up to the particles (std::logic_error otherwise).
-void writeParticlePieces(const std::filesystem::path& dir, const ParticleSet& particles,
-                         const std::vector<std::size_t>& pieceCounts, const std::filesystem::path& shownAsDir = {});
-
 /// The particle file of a time directory: particles.pvtu where there is one, else
 /// particles.vtu (which need not exist).
 std::filesystem::path particleFileIn(const std::filesystem::path& timeDir);

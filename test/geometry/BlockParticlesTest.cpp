@@ -77,6 +77,23 @@ double minSelfDistance(const std::vector<Vec3>& a)
     return m;
 }
 
+/// The largest distance from a point of the face x = faceX of the box (y in [y0, y1], z in
+/// [z0, z1], sampled every dp/4) to the nearest boundary particle on that face: under dp
+/// when the face has no hole.
+double largestGapOnFace(const std::vector<Vec3>& b, double faceX, double y0, double y1, double z0, double z1, double dp)
+{
+    double worst = 0;
+    for (double y = y0; y <= y1; y += dp / 4)
+        for (double z = z0; z <= z1; z += dp / 4) {
+            const Vec3 q{faceX, y, z};
+            double m = 1e300;
+            for (const Vec3& p : b)
+                if (std::abs(p.x - q.x) < 1e-6) m = std::min(m, norm(p - q));
+            worst = std::max(worst, m);
+        }
+    return worst;
+}
+
 } // namespace
 
 BOOST_AUTO_TEST_CASE(neighbourCountsOfTheLattice)
@@ -228,14 +245,7 @@ BOOST_AUTO_TEST_CASE(offLatticeSolidBoxKeepsItsWallSpacingNearDp)
     BOOST_TEST_MESSAGE(b.size() << " particles, the nearest two " << minSelfDistance(b) / dp << " dp apart");
     BOOST_TEST(minSelfDistance(b) >= 0.95 * dp);
     // Still closed: every point of the front face (x = 0.8245) has a particle within dp.
-    for (double y = 0.295; y <= 0.698; y += dp / 4)
-        for (double z = 0; z <= 0.161; z += dp / 4) {
-            const Vec3 q{0.8245, y, z};
-            double m = 1e300;
-            for (const Vec3& p : b)
-                if (std::abs(p.x - q.x) < 1e-6) m = std::min(m, norm(p - q));
-            BOOST_TEST(m < dp, "hole at " << q);
-        }
+    BOOST_TEST(largestGapOnFace(b, 0.8245, 0.295, 0.698, 0, 0.161, dp) < dp);
 }
 
 BOOST_AUTO_TEST_CASE(offLatticeObstacleFirstLayerOnTheSurface)
@@ -262,14 +272,7 @@ BOOST_AUTO_TEST_CASE(offLatticeObstacleFirstLayerOnTheSurface)
     }
     for (int k : {0, 1, 2, 3, 5}) BOOST_TEST(onFace[k] > 0u, "face " << k);
     // No hole: every point of a wall face has a particle of that face within dp.
-    for (double y = 0.2951; y <= 0.698; y += dp / 4)
-        for (double z = 0; z <= 0.161; z += dp / 4) {
-            const Vec3 q{0.5123, y, z};
-            double m = 1e300;
-            for (const Vec3& p : b)
-                if (std::abs(p.x - q.x) < 1e-6) m = std::min(m, norm(p - q));
-            BOOST_TEST(m < dp, "hole at " << q);
-        }
+    BOOST_TEST(largestGapOnFace(b, 0.5123, 0.2951, 0.698, 0, 0.161, dp) < dp);
     BOOST_TEST(minSelfDistance(b) >= 0.5 * dp - 1e-6);
     // No fluid inside the obstacle or closer than dp to a boundary particle.
     for (const Vec3& p : f) BOOST_TEST(box->signedDistance(p) >= -1e-6);

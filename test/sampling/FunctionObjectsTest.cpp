@@ -7,12 +7,12 @@
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <thread>
 
 #include "LatticeCases.hpp"
 #include "PostProcessingFile.hpp"
+#include "TempCase.hpp"
 #include "sampling/FunctionObjectList.hpp"
 #include "sph/ParticleSolver.hpp"
 
@@ -21,23 +21,6 @@ using namespace pcisph::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-/// A fresh folder under the system's temporary folder, removed at the end of the test.
-struct TempCase
-{
-    fs::path dir;
-    TempCase()
-    {
-        std::random_device rd;
-        dir = fs::temp_directory_path() / ("pcisph-functionObjects-" + std::to_string(rd()));
-        fs::create_directories(dir / "system");
-    }
-    ~TempCase() { fs::remove_all(dir); }
-    fs::path file(const std::string& name, const std::string& object, const std::string& timeName = "0") const
-    {
-        return dir / "postProcessing" / object / timeName / name;
-    }
-};
 
 Dictionary controlDict(const std::string& functions)
 {

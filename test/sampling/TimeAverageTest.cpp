@@ -4,10 +4,10 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
-#include <random>
 
 #include "LatticeCases.hpp"
 #include "PostProcessingFile.hpp"
+#include "TempCase.hpp"
 #include "sampling/FunctionObjectList.hpp"
 #include "sampling/TimeAverage.hpp"
 #include "sph/ParticleSolver.hpp"
@@ -17,18 +17,6 @@ using namespace pcisph::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct TempCase
-{
-    fs::path dir;
-    TempCase()
-    {
-        std::random_device rd;
-        dir = fs::temp_directory_path() / ("pcisph-timeAverage-" + std::to_string(rd()));
-        fs::create_directories(dir / "system");
-    }
-    ~TempCase() { fs::remove_all(dir); }
-};
 
 Dictionary controlDict(const std::string& functions)
 {
@@ -135,7 +123,7 @@ BOOST_AUTO_TEST_CASE(filtered_probes_read_only_the_window_before_each_row)
     const std::vector<long> sampled = run(functions, layer, 20, 0.001, [](long) { return 1500.0; });
     BOOST_TEST(sampled == (std::vector<long>{5, 6, 7, 8, 9, 10, 15, 16, 17, 18, 19, 20}),
                boost::test_tools::per_element());
-    const auto p = PostProcessingFile::read(tc.dir / "postProcessing" / "filtered" / "0" / "p");
+    const auto p = PostProcessingFile::read(tc.file("p", "filtered"));
     BOOST_TEST(p.times == (std::vector<double>{0.01, 0.02}), boost::test_tools::per_element());
     BOOST_REQUIRE(p.rows.size() == 2u);
     for (const auto& row : p.rows) BOOST_TEST(row.at(0) == 1500.0, boost::test_tools::tolerance(1e-6));
@@ -161,8 +149,8 @@ BOOST_AUTO_TEST_CASE(filtered_probes_give_the_mean_of_a_signal_that_jumps_every_
     // 1000 and 3000 Pa on alternate steps; the window (5, 10] ms holds steps 6..10: three at
     // 1000 (6, 8, 10) and two at 3000.
     run(functions, layer, 10, 0.001, [](long i) { return i % 2 == 0 ? 1000.0 : 3000.0; });
-    const auto filtered = PostProcessingFile::read(tc.dir / "postProcessing" / "filtered" / "0" / "p");
-    const auto raw = PostProcessingFile::read(tc.dir / "postProcessing" / "raw" / "0" / "p");
+    const auto filtered = PostProcessingFile::read(tc.file("p", "filtered"));
+    const auto raw = PostProcessingFile::read(tc.file("p", "raw"));
     BOOST_REQUIRE(filtered.rows.size() == 1u);
     BOOST_REQUIRE(raw.rows.size() == 1u);
     BOOST_TEST(filtered.rows[0][0] == (3 * 1000.0 + 2 * 3000.0) / 5, boost::test_tools::tolerance(1e-6));
@@ -197,8 +185,8 @@ BOOST_AUTO_TEST_CASE(a_dry_step_counts_as_zero_pressure_and_a_window_dry_through
         functions.execute(i <= 10 && i % 2 == 0 ? withPressure(layer, 2000.0) : air, i, t, false);
     }
     functions.finish();
-    const auto p = PostProcessingFile::read(tc.dir / "postProcessing" / "filtered" / "0" / "p");
-    const auto U = PostProcessingFile::read(tc.dir / "postProcessing" / "filtered" / "0" / "U");
+    const auto p = PostProcessingFile::read(tc.file("p", "filtered"));
+    const auto U = PostProcessingFile::read(tc.file("U", "filtered"));
     BOOST_REQUIRE(p.rows.size() == 2u);
     // (5, 10] ms: wet at 6, 8, 10, dry at 7, 9: (3 x 2000 + 2 x 0) / 5
     BOOST_TEST(p.rows[0][0] == 1200.0, boost::test_tools::tolerance(1e-6));

@@ -35,21 +35,15 @@ camera { view front; }
 """
 
 
-def write_particles(path, fluid_lo, fluid_hi, time_value, speed=0.0):
-    """A 2D set: a block of fluid on the lattice of DP, and a wall frame around 0..2 x 0..1."""
+def write_vtu(path, points, fluid_count, u, field_data, raw=False):
+    """A particles.vtu of `points` (float32, n x 3), the first fluid_count of them fluid and
+    the rest walls, with velocity u, p 0, rho 1000 and ids 0..n-1; field_data: (name,
+    value) pairs (an int value as an int array). raw: appended data unencoded."""
     from vtkmodules.util.numpy_support import numpy_to_vtk
     from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIntArray, vtkPoints
     from vtkmodules.vtkCommonDataModel import VTK_VERTEX, vtkCellArray, vtkUnstructuredGrid
     from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
-
-    xs = numpy.arange(fluid_lo[0] + DP / 2, fluid_hi[0], DP)
-    ys = numpy.arange(fluid_lo[1] + DP / 2, fluid_hi[1], DP)
-    fx, fy = [a.ravel() for a in numpy.meshgrid(xs, ys)]
-    wx = numpy.concatenate([numpy.arange(-DP / 2, 2 + DP, DP), numpy.full(50, -DP / 2), numpy.full(50, 2 + DP / 2)])
-    wy = numpy.concatenate([numpy.full(len(wx) - 100, -DP / 2), numpy.linspace(0, 1, 50), numpy.linspace(0, 1, 50)])
-    x, y = numpy.concatenate([fx, wx]), numpy.concatenate([fy, wy])
-    n, nf = len(x), len(fx)
-    points = numpy.stack([x, y, numpy.zeros(n)], axis=1).astype(numpy.float32)
+    n = len(points)
     grid = vtkUnstructuredGrid()
     p = vtkPoints()
     p.SetData(numpy_to_vtk(points, deep=1))
@@ -59,18 +53,15 @@ def write_particles(path, fluid_lo, fluid_hi, time_value, speed=0.0):
         cells.InsertNextCell(1)
         cells.InsertCellPoint(i)
     grid.SetCells(VTK_VERTEX, cells)
-    kind = numpy.concatenate([numpy.zeros(nf), numpy.ones(n - nf)]).astype(numpy.int32)
-    u = numpy.zeros((n, 3), dtype=numpy.float32)
-    u[:nf, 0] = speed
+    kind = numpy.concatenate([numpy.zeros(fluid_count), numpy.ones(n - fluid_count)]).astype(numpy.int32)
     arrays = {"U": u, "p": numpy.zeros(n, numpy.float32), "rho": numpy.full(n, 1000, numpy.float32),
               "type": kind, "id": numpy.arange(n, dtype=numpy.int64)}
     for name, a in arrays.items():
         v = numpy_to_vtk(a, deep=1)
         v.SetName(name)
         grid.GetPointData().AddArray(v)
-    for name, value, cls in (("TimeValue", time_value, vtkDoubleArray), ("dp", DP, vtkDoubleArray),
-                             ("h", 1.15 * DP, vtkDoubleArray), ("dimension", 2, vtkIntArray)):
-        a = cls()
+    for name, value in field_data:
+        a = vtkIntArray() if isinstance(value, int) else vtkDoubleArray()
         a.SetName(name)
         a.InsertNextValue(value)
         grid.GetFieldData().AddArray(a)
@@ -78,17 +69,30 @@ def write_particles(path, fluid_lo, fluid_hi, time_value, speed=0.0):
     w = vtkXMLUnstructuredGridWriter()
     w.SetFileName(path)
     w.SetInputData(grid)
-    w.SetDataModeToAppended()
-    w.EncodeAppendedDataOff()
+    if raw:
+        w.SetDataModeToAppended()
+        w.EncodeAppendedDataOff()
     assert w.Write() == 1
+
+
+def write_particles(path, fluid_lo, fluid_hi, time_value, speed=0.0):
+    """A 2D set: a block of fluid on the lattice of DP, and a wall frame around 0..2 x 0..1."""
+    xs = numpy.arange(fluid_lo[0] + DP / 2, fluid_hi[0], DP)
+    ys = numpy.arange(fluid_lo[1] + DP / 2, fluid_hi[1], DP)
+    fx, fy = [a.ravel() for a in numpy.meshgrid(xs, ys)]
+    wx = numpy.concatenate([numpy.arange(-DP / 2, 2 + DP, DP), numpy.full(50, -DP / 2), numpy.full(50, 2 + DP / 2)])
+    wy = numpy.concatenate([numpy.full(len(wx) - 100, -DP / 2), numpy.linspace(0, 1, 50), numpy.linspace(0, 1, 50)])
+    x, y = numpy.concatenate([fx, wx]), numpy.concatenate([fy, wy])
+    n, nf = len(x), len(fx)
+    points = numpy.stack([x, y, numpy.zeros(n)], axis=1).astype(numpy.float32)
+    u = numpy.zeros((n, 3), dtype=numpy.float32)
+    u[:nf, 0] = speed
+    write_vtu(path, points, nf, u, (("TimeValue", time_value), ("dp", DP), ("h", 1.15 * DP), ("dimension", 2)),
+              raw=True)
 
 
 def write_block_3d(path):
     """40 x 40 x 20 fluid particles of dp 0.025 in an open box: a floor of two layers, sides of one."""
-    from vtkmodules.util.numpy_support import numpy_to_vtk
-    from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIntArray, vtkPoints
-    from vtkmodules.vtkCommonDataModel import VTK_VERTEX, vtkCellArray, vtkUnstructuredGrid
-    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
     dp = 0.025
     g = numpy.arange(-2, 42) * dp + dp / 2
     fx, fy, fz = [a.ravel() for a in numpy.meshgrid(g[2:42], g[2:42], g[2:22], indexing="ij")]
@@ -105,35 +109,9 @@ def write_block_3d(path):
     wall = numpy.concatenate(walls)
     points = numpy.concatenate([numpy.stack([fx, fy, fz], 1), wall]).astype(numpy.float32)
     n, nf = len(points), len(fx)
-    grid = vtkUnstructuredGrid()
-    p = vtkPoints()
-    p.SetData(numpy_to_vtk(points, deep=1))
-    grid.SetPoints(p)
-    cells = vtkCellArray()
-    for i in range(n):
-        cells.InsertNextCell(1)
-        cells.InsertCellPoint(i)
-    grid.SetCells(VTK_VERTEX, cells)
     u = numpy.zeros((n, 3), dtype=numpy.float32)
     u[:nf, 0] = fz * 4  # a gradient over the height: the picture has shades to compare
-    arrays = {"U": u, "p": numpy.zeros(n, numpy.float32), "rho": numpy.full(n, 1000, numpy.float32),
-              "type": numpy.concatenate([numpy.zeros(nf), numpy.ones(n - nf)]).astype(numpy.int32),
-              "id": numpy.arange(n, dtype=numpy.int64)}
-    for name, a in arrays.items():
-        v = numpy_to_vtk(a, deep=1)
-        v.SetName(name)
-        grid.GetPointData().AddArray(v)
-    for name, value, cls in (("TimeValue", 0.0, vtkDoubleArray), ("dp", dp, vtkDoubleArray),
-                             ("dimension", 3, vtkIntArray)):
-        a = cls()
-        a.SetName(name)
-        a.InsertNextValue(value)
-        grid.GetFieldData().AddArray(a)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    w = vtkXMLUnstructuredGridWriter()
-    w.SetFileName(path)
-    w.SetInputData(grid)
-    assert w.Write() == 1
+    write_vtu(path, points, nf, u, (("TimeValue", 0.0), ("dp", dp), ("dimension", 3)))
 
 
 def make_case(name, times, render_dict=DICT):

@@ -64,9 +64,9 @@ public:
     void reordered(HaloExchange& exchange)
     {
         const int n = particles_.count;
-        std::vector<long long> id(static_cast<std::size_t>(n));
+        std::vector<std::int64_t> id(static_cast<std::size_t>(n));
         thrust::copy(particles_.id.begin(), particles_.id.begin() + n, id.begin());
-        exchange.reordered(std::vector<std::int64_t>(id.begin(), id.end()));
+        exchange.reordered(id);
     }
 
     /// The halo entries of `field` (T: floats only, e.g. float, Real4) become the owners'.
