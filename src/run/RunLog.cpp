@@ -4,10 +4,31 @@
 #include <cmath>
 #include <iomanip>
 #include <ostream>
+#include <sstream>
+#include <string>
 
 #include "run/ParticleDiagnostics.hpp"
+#include "sph/LatticeStability.hpp"
 
 namespace pcisph {
+
+namespace {
+
+/// Whether the kernel's square or cubic lattice at this h comes apart under pressure, and how
+/// fast at 1 kPa (sigma ~ sqrt(p) / dp; doc/physics.md, section 2a).
+std::string latticeUnderPressure(const ParticleSolver& solver, const SphSettings& settings)
+{
+    const SmoothingKernel kernel(settings.kernel, settings.dimension, float(settings.h()));
+    const LatticeStability s = latticeStability(kernel, latticePrototype(kernel, settings.dimension, settings.dp));
+    if (s.stable()) return "stable under pressure";
+    std::ostringstream os;
+    os << std::setprecision(3) << "comes apart under pressure at this kernel and h: a transverse wave grows e-fold in "
+       << 1e3 / s.growthRate(solver.particleMass(), settings.rho0, 1e3)
+       << " ms at 1 kPa (faster as sqrt(p)); doc/physics.md, section 2a";
+    return os.str();
+}
+
+} // namespace
 
 void logSetup(std::ostream& os, const ParticleSolver& solver, const SphSettings& settings, const TimeControl& runTime,
               std::size_t particlesRead, const std::string& backendNote, const std::string& restart)
@@ -15,6 +36,7 @@ void logSetup(std::ostream& os, const ParticleSolver& solver, const SphSettings&
     os << "Backend  : " << solver.backendDescription() << (backendNote.empty() ? "" : " (" + backendNote + ")") << '\n'
        << "Solver   : " << nameOf(settings.solver) << ", kernel " << nameOf(settings.kernel) << ", h = " << settings.h()
        << " m, particle mass " << solver.particleMass() << " kg\n"
+       << "Lattice  : " << latticeUnderPressure(solver, settings) << '\n'
        << "Walls    : slip " << nameOf(settings.wallSlip) << ", pressure " << nameOf(settings.wallPressure) << '\n'
        << "Particles: " << solver.fluidCount() << " fluid, " << solver.boundaryCount() << " boundary, from "
        << runTime.startTimeName() << "/particles.vtu\n";

@@ -36,6 +36,8 @@ sph_backend_test(GeneratedLattice GeneratedLatticeTest.cpp unit pcisphGeometry)
 
 pcisph_add_test(NAME sph_SmoothingKernel SOURCES kernels/SmoothingKernelTest.cpp LIBS pcisphCore LABELS unit)
 target_include_directories(sph_SmoothingKernel PRIVATE ${PROJECT_SOURCE_DIR}/src)
+pcisph_add_test(NAME sph_LatticeStability SOURCES LatticeStabilityTest.cpp LIBS pcisphCore LABELS unit)
+target_include_directories(sph_LatticeStability PRIVATE ${PROJECT_SOURCE_DIR}/src)
 pcisph_add_test(NAME sph_SphSettings SOURCES SphSettingsTest.cpp LIBS pcisphSph LABELS unit)
 # The adaptive time step of pcisphFoam (host only).
 pcisph_add_test(NAME sph_TimeStepControl SOURCES TimeStepControlTest.cpp LIBS pcisphCore LABELS unit)

@@ -105,6 +105,23 @@ struct SmoothingKernel
         }
     }
 
+    /// d2W/dr2, 1/m^(D+2); zero for r >= 2h. For the lattice's stability under pressure
+    /// (sph/LatticeStability.hpp), on the host.
+    float d2Wdr2(float r) const
+    {
+        const float q = r * invH;
+        if (q >= 2.f) return 0.f;
+        const float s = gradSigma * invH;
+        switch (type) {
+        case KernelType::cubicSpline: return q < 1.f ? s * (-3.f + 4.5f * q) : s * 1.5f * (2.f - q);
+        case KernelType::WendlandC2: {
+            const float t = 1.f - 0.5f * q;
+            return s * t * t * (10.f * q - 5.f);
+        }
+        default: return s * (-9.f / 4.f + q * (19.f / 4.f - q * (15.f / 8.f)));
+        }
+    }
+
     /// W(r) of the kernel T (== type): for loops that chose T beforehand (withLoopTraits).
     template <KernelType T> PCISPH_HD float W(float r) const
     {

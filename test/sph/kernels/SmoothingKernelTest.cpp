@@ -85,6 +85,21 @@ BOOST_AUTO_TEST_CASE(derivativeMatchesFiniteDifferences)
         }
 }
 
+BOOST_AUTO_TEST_CASE(secondDerivativeMatchesFiniteDifferencesOfTheFirst)
+{
+    for (KernelType t : allKernels)
+        for (int dim : {2, 3}) {
+            const SmoothingKernel k(t, dim, 1.0f);
+            for (double r = 0.05; r < 1.95; r += 0.05) {
+                const double e = 1e-3;
+                const double fd = (double(k.dWdr(float(r + e))) - k.dWdr(float(r - e))) / (2 * e);
+                BOOST_TEST_INFO(kernelTypeName(t) << " " << dim << "D r = " << r);
+                BOOST_TEST(std::abs(k.d2Wdr2(float(r)) - fd) < 2e-3 * std::abs(k.d2Wdr2(0)));
+            }
+            BOOST_TEST(k.d2Wdr2(2.f) == 0.f);
+        }
+}
+
 BOOST_AUTO_TEST_CASE(compactSupportAndMonotone)
 {
     for (KernelType t : allKernels)
