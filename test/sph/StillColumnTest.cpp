@@ -4,9 +4,15 @@
 // after 0.3 s below 1% of sqrt(g H). It does not: the lattice fills with particle noise
 // (doc/validation/damBreak3D-walls.md, section 12), the expected failure. The tutorial's
 // Wendland C2 kernel keeps it at most half the Liu quartic's, which is why the tutorial
-// takes it.
+// takes it. The noise is the cubic lattice coming apart under its own pressure
+// (sph/LatticeStability.hpp): a column periodic across, on a floor, grows the predicted
+// transverse wave at the predicted rate with either kernel.
 #define BOOST_TEST_MODULE sphStillColumn
 #include "SphTestSupport.hpp"
+
+#include <cmath>
+
+#include "sph/LatticeStability.hpp"
 
 using namespace pcisph;
 using namespace pcisph::test;
@@ -62,7 +68,73 @@ Motion hold(KernelType kernel, double endTime)
     return out;
 }
 
+/// The mean horizontal speed of the lowest three fluid layers of a column periodic in x and
+/// y (n x n x nz particles on a floor of 3 layers), from the lattice at rest, at each of
+/// `times` (s); its lattice's growth rate at their pressure in `predicted` (1/s).
+std::vector<double> bottomSpeeds(KernelType kernel, const std::vector<double>& times, double& predicted)
+{
+    SphSettings s = testSettings(3, dp, 1e-6, {0, 0, -g});
+    s.kernel = kernel;
+    s.viscosity = ViscosityModel::laminar;
+    s.wallPressure = WallPressure::extrapolated;
+    s.periodic = {true, true, false};
+    s.domainGiven = true;
+    s.domainMin = Vec3{0.5 * dp, 0.5 * dp, -4 * dp};
+    s.domainMax = Vec3{(n + 0.5) * dp, (n + 0.5) * dp, (nz + 8) * dp};
+    ParticleSet set;
+    set.dimension = 3;
+    set.dp = dp;
+    addLattice(set, 3, dp, n, n, nz, {dp, dp, dp}, ParticleType::fluid);
+    addLattice(set, 3, dp, n, n, 3, {dp, dp, -2 * dp}, ParticleType::boundary);
+    auto solver = makeParticleSolver(backendUnderTest(), s, set);
+    const SmoothingKernel k(kernel, 3, float(s.h()));
+    // the middle of the three layers, z = 2 dp, lies (nz - 1.5) dp below the surface
+    const double p = s.rho0 * g * (nz - 1.5) * dp;
+    predicted = latticeStability(k, latticePrototype(k, 3, dp)).growthRate(solver->particleMass(), s.rho0, p);
+    std::vector<double> out;
+    double t = 0;
+    for (double until : times) {
+        while (t < until - 1e-12) {
+            const double dt = std::min({solver->stableDeltaT(0.4), 5e-4, until - t});
+            BOOST_TEST_REQUIRE(solver->step(dt).finite);
+            t += dt;
+        }
+        ParticleSet state;
+        solver->download(state);
+        double sum = 0;
+        int count = 0;
+        for (std::size_t i = 0; i < state.size(); ++i) {
+            if (!state.isFluid(i) || state.position(i).z > 3.5 * dp) continue;
+            sum += std::hypot(state.velocity(i).x, state.velocity(i).y);
+            ++count;
+        }
+        out.push_back(sum / count);
+    }
+    return out;
+}
+
 } // namespace
+
+// Grown from round-off to where it leads, the wave is e^4 to e^5 larger over each window,
+// before it saturates.
+BOOST_AUTO_TEST_CASE(aColumnsLatticeComesApartAtThePredictedRate)
+{
+    struct Window
+    {
+        KernelType kernel;
+        double from, to;
+    };
+    for (const Window& w : {Window{KernelType::LiuQuartic, 0.08, 0.12}, Window{KernelType::WendlandC2, 0.2, 0.3}}) {
+        double predicted = 0;
+        const std::vector<double> v = bottomSpeeds(w.kernel, {w.from, w.to}, predicted);
+        const double measured = std::log(v[1] / v[0]) / (w.to - w.from);
+        BOOST_TEST_MESSAGE(kernelTypeName(w.kernel) << ": the bottom layers' horizontal speed " << v[0] << " -> "
+                                                    << v[1] << " m/s over " << w.from << "-" << w.to
+                                                    << " s, growth " << measured << " 1/s, predicted " << predicted);
+        BOOST_TEST_INFO(kernelTypeName(w.kernel));
+        BOOST_TEST(measured == predicted, boost::test_tools::tolerance(0.2));
+    }
+}
 
 BOOST_AUTO_TEST_CASE(aStillColumnStaysStillWithTheTutorialsKernel, *boost::unit_test::expected_failures(1))
 {
