@@ -68,8 +68,7 @@ inline void latticeStiffness(const SmoothingKernel& kernel, const LatticePrototy
         const double along = kernel.d2Wdr2(float(r)), across = kernel.dWdr(float(r)) / r;
         const double e[3] = {x.x / r, x.y / r, x.z / r};
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-                m[i][j] += w * ((along - across) * e[i] * e[j] + (i == j ? across : 0));
+            for (int j = 0; j < 3; ++j) m[i][j] += w * ((along - across) * e[i] * e[j] + (i == j ? across : 0));
     }
 }
 

@@ -128,9 +128,9 @@ BOOST_AUTO_TEST_CASE(aColumnsLatticeComesApartAtThePredictedRate)
         double predicted = 0;
         const std::vector<double> v = bottomSpeeds(w.kernel, {w.from, w.to}, predicted);
         const double measured = std::log(v[1] / v[0]) / (w.to - w.from);
-        BOOST_TEST_MESSAGE(kernelTypeName(w.kernel) << ": the bottom layers' horizontal speed " << v[0] << " -> "
-                                                    << v[1] << " m/s over " << w.from << "-" << w.to
-                                                    << " s, growth " << measured << " 1/s, predicted " << predicted);
+        BOOST_TEST_MESSAGE(kernelTypeName(w.kernel)
+                           << ": the bottom layers' horizontal speed " << v[0] << " -> " << v[1] << " m/s over "
+                           << w.from << "-" << w.to << " s, growth " << measured << " 1/s, predicted " << predicted);
         BOOST_TEST_INFO(kernelTypeName(w.kernel));
         BOOST_TEST(measured == predicted, boost::test_tools::tolerance(0.2));
     }
