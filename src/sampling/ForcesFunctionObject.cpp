@@ -4,6 +4,7 @@
 
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace pcisph {
 
@@ -75,11 +76,25 @@ ForceAndMoment ForcesFunctionObject::integrate(const BoundaryForces& f) const
     return s;
 }
 
-void ForcesFunctionObject::write(const ParticleSampler&, double time)
+void ForcesFunctionObject::sampleStage(int, const ParticleSampler&, const std::vector<PartialValues>&,
+                                       PartialValues& out)
 {
     if (!forces_) throw std::logic_error("forces '" + name() + "': no boundary forces were handed over");
     const ForceAndMoment s = integrate(*forces_);
     forces_.reset();
+    out = PartialValues{};
+    for (const Vec3& v : {s.pressureForce, s.viscousForce, s.pressureMoment, s.viscousMoment})
+        out.sums.insert(out.sums.end(), {v.x, v.y, v.z});
+}
+
+void ForcesFunctionObject::complete(const std::vector<PartialValues>& combined, double time, bool)
+{
+    const double* v = combined[0].sums.data();
+    ForceAndMoment s;
+    for (Vec3* sum : {&s.pressureForce, &s.viscousForce, &s.pressureMoment, &s.viscousMoment}) {
+        *sum = Vec3{v[0], v[1], v[2]};
+        v += 3;
+    }
     last_ = s;
     const auto row = [&](const std::string& file, Vec3 pressure, Vec3 viscous) {
         std::ofstream& os = this->file(file);

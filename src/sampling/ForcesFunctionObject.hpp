@@ -36,8 +36,12 @@ public:
     /// The particles of its patches.
     bool markBoundaryForceIds(std::vector<std::uint8_t>& wantedById) const override;
 
-    /// The row of `time` from the forces handed over last (setBoundaryForces).
-    void write(const ParticleSampler& sampler, double time) override;
+    /// One stage: the sums (ForceAndMoment) over the forces handed over last
+    /// (setBoundaryForces): a rank's own boundary particles in a parallel run.
+    void sampleStage(int stage, const ParticleSampler& sampler, const std::vector<PartialValues>& combined,
+                     PartialValues& out) override;
+    /// The row of `time` from the sums of every rank.
+    void complete(const std::vector<PartialValues>& combined, double time, bool row) override;
     /// Reads no particles: no boxes, and true (not "every particle").
     bool addRegion(std::vector<Box>&) const override { return true; }
 

@@ -53,6 +53,13 @@ void FunctionObject::endRow(std::ostream& os)
     if (!os) throw WriteError(dir_, errno, "a row of function object '" + name_ + "'");
 }
 
+void FunctionObject::evaluateStages(const ParticleSampler& sampler, double time, bool row)
+{
+    std::vector<PartialValues> values(static_cast<std::size_t>(stages()));
+    for (int s = 0; s < stages(); ++s) sampleStage(s, sampler, values, values[std::size_t(s)]);
+    complete(values, time, row);
+}
+
 void writeTimeValue(std::ostream& os, double t)
 {
     std::ostringstream s;

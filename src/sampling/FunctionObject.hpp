@@ -1,5 +1,6 @@
 // FunctionObject: one entry of controlDict `functions`: its time control, its output folder
-// and files, and the row it writes from a sampled particle set.
+// and files, and the row it writes from a sampled particle set, computed in stages whose
+// values add up over any partition of the particles (the ranks of a parallel run).
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "core/dictionary/Dictionary.hpp"
+#include "sampling/PartialValues.hpp"
 #include "sampling/ParticleSampler.hpp"
 #include "sampling/WriteControl.hpp"
 #include "sph/ParticleSolver.hpp"
@@ -38,13 +40,29 @@ public:
     const WriteControl& control() const { return control_; }
     const std::filesystem::path& outputDir() const { return dir_; }
 
-    /// Writes the row of `time` from the sampled state.
-    virtual void write(const ParticleSampler& sampler, double time) = 0;
+    /// Writes the row of `time` from the sampled state: its stages one after the other on
+    /// the sampler's particles, then complete().
+    virtual void write(const ParticleSampler& sampler, double time) { evaluateStages(sampler, time, true); }
+
+    /// A row in stages that each rank of a parallel run takes on its own particles: stage s
+    /// computes the PartialValues of the particles at hand from those and from the values of
+    /// the stages before, combined over the ranks (combined[0..s-1]); once the last stage's
+    /// values are combined, rank 0 writes the row from them (complete). The number of stages;
+    /// 0 for an object that cannot be split so (it reads every rank's particles at once, and
+    /// a parallel run gathers them on rank 0 for its write()).
+    virtual int stages() const { return 1; }
+    virtual void sampleStage(int stage, const ParticleSampler& sampler, const std::vector<PartialValues>& combined,
+                             PartialValues& out) = 0;
+    /// The row of `time` (row true) or the accumulation of a step that writes none (row
+    /// false, see accumulate) from the combined values of every stage.
+    virtual void complete(const std::vector<PartialValues>& combined, double time, bool row) = 0;
+
     /// The window before each row whose every step the object reads (s; a probe's
     /// timeAverage); 0 when it reads the steps of its rows alone.
     virtual double sampleLead() const { return 0; }
-    /// Reads a step that writes no row (one within sampleLead() before a row).
-    virtual void accumulate(const ParticleSampler&, double) {}
+    /// Reads a step that writes no row (one within sampleLead() before a row): the stages,
+    /// then complete() with row false.
+    virtual void accumulate(const ParticleSampler& sampler, double time) { evaluateStages(sampler, time, false); }
     /// Whether the object reads a step whose row is not due: a row within sampleLead().
     bool accumulating(double time) const { return sampleLead() > 0 && control_.rowWithin(time, sampleLead()); }
     /// Adds the boxes whose particles write() reads (point or line plus the kernel
@@ -75,6 +93,9 @@ protected:
     virtual void writeHeader(const std::string& fileName, std::ostream& os) const = 0;
     /// Ends a row and flushes it, so a crash or a reader mid-run sees whole rows.
     void endRow(std::ostream& os);
+    /// The stages on the particles of one sampler, each stage's values taken as combined,
+    /// then complete(): a serial run's row.
+    void evaluateStages(const ParticleSampler& sampler, double time, bool row);
 
 private:
     std::string name_;

@@ -1,7 +1,9 @@
 // FunctionObjectList: the function objects of a controlDict `functions { ... }` (probes,
 // interfaceHeight, surgeFront, forces), evaluated by pcisphFoam during the run and by sampleGauges
 // on written time directories, writing postProcessing/<name>/<startTime>/ in OpenFOAM's
-// layouts. The keys of each type are documented in etc/caseDicts/functions/.
+// layouts. The keys of each type are documented in etc/caseDicts/functions/. On the ranks of
+// a parallel run (distribute) each rank samples its own particles and rank 0 writes the rows
+// from the values of all of them (ParallelSampling).
 #pragma once
 
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include "core/OrderedBackgroundQueue.hpp"
 #include "core/dictionary/Dictionary.hpp"
 #include "core/particles/ParticleSet.hpp"
+#include "sampling/PartialValues.hpp"
 #include "sampling/SampleContext.hpp"
 
 namespace pcisph {
@@ -21,6 +24,7 @@ class FunctionObject;   // one function object; defined in FunctionObject.hpp
 struct ParticleRequest; // what a sampler asks the solver for (sph/ParticleSolver.hpp)
 struct BoundaryForces;  // the force of the fluid on each boundary particle (sph/ParticleSolver.hpp)
 class ParticleTransfer; // a copy from the solver that completes later (sph/ParticleSolver.hpp)
+class ParallelSampling; // a parallel run's rounds of stages (sampling/ParallelSampling.hpp)
 
 class FunctionObjectList
 {
@@ -55,7 +59,9 @@ public:
     /// The particles the function objects due at this step read (call when due() is
     /// true): the boxes around their gauges (points and lines plus the kernel support), or
     /// every particle when one of them needs all (surgeFront). A solver copies just those
-    /// (ParticleSolver::download / downloadLater).
+    /// (ParticleSolver::download / downloadLater). A rank of a parallel run: those the
+    /// objects sampled in stages read of its own particles (surgeFront's come from
+    /// gathers()).
     ParticleRequest request(long timeIndex, double time, bool writeTime) const;
     /// Whether a function object reads the boundary forces (forces): the solver then keeps
     /// them (ParticleSolver::keepBoundaryForces).
@@ -78,11 +84,32 @@ public:
     /// The same with the particles of a copy from the solver that completes on that thread
     /// (ParticleSolver::downloadLater of request()), so that the loop does not wait for it.
     void executeInBackground(std::unique_ptr<ParticleTransfer> transfer, long timeIndex, double time, bool writeTime);
-    /// Waits for the evaluation in the background, if any; throws its error.
+    /// Waits for the evaluation in the background, if any; throws its error. A rank of a
+    /// parallel run: collective, it completes every round still pending first.
     void finish();
-    /// The objects due at a step are told that they ran, without running: a rank of a
-    /// parallel run other than the one that samples keeps the same schedule.
-    void skip(long timeIndex, double time, bool writeTime) { takeDue(timeIndex, time, writeTime); }
+
+    /// Makes the list a rank's of a parallel run: every rank evaluates the due objects that
+    /// are sampled in stages on its own particles, `combine` (collective) combines the
+    /// ranks' values, and rank 0 (`master`) alone writes. Call before the first step.
+    void distribute(CombineRanks combine, bool master);
+    bool distributed() const { return parallel_ != nullptr; }
+    /// Whether an object due at this step reads every rank's fluid at once (surgeFront: its
+    /// bodies of fluid run across the subdomains' faces): the ranks gather their fluid on
+    /// rank 0 for it (collective, before executeOnRanks).
+    bool gathers(long timeIndex, double time, bool writeTime) const;
+    /// A rank of a parallel run (every rank calls it at the same steps): the objects due,
+    /// on the sampling thread; those sampled in stages on this rank's own particles of
+    /// request(), which `own` gives (null when they read none), their values combined at
+    /// the next poll(); on rank 0 those that gather on `gathered` (every rank's fluid; the
+    /// set is swapped with the one the call before handed over).
+    void executeOnRanks(std::unique_ptr<ParticleTransfer> own, ParticleSet& gathered, long timeIndex, double time,
+                        bool writeTime);
+    /// A rank of a parallel run, once a step from the main loop (collective while a round is
+    /// pending, which it is on every rank alike): combines the ranks' values of the rounds
+    /// pending and goes on with them (their next stage, rank 0's rows). Nothing in a serial
+    /// run.
+    void poll();
+
     /// Evaluates every function object whatever its writeControl (sampleGauges on written
     /// times, as OpenFOAM's postProcess does).
     void executeAll(const ParticleSet& particles, double time);
@@ -96,6 +123,8 @@ public:
         FunctionObject* object;
         bool row;
     };
+    /// The boxes the objects read: empty when one of them needs every particle.
+    static std::vector<Box> regionOf(const std::vector<Taken>& objects);
 
 private:
     /// The objects that read a step, the time control of those that write a row told so.
@@ -115,6 +144,9 @@ private:
     /// The sampling thread (one job at a time: rows in time order), started at the first
     /// executeInBackground.
     std::unique_ptr<OrderedBackgroundQueue> queue_;
+    /// A parallel run's rounds (distribute); null in a serial run.
+    std::unique_ptr<ParallelSampling> parallel_;
+    bool master_ = true;
 };
 
 } // namespace pcisph

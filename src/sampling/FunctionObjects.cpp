@@ -1,15 +1,15 @@
-// The function objects (probes, interfaceHeight, surgeFront) and the list that runs them.
+// The function objects probes, interfaceHeight and surgeFront, and FunctionObject::make.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include "sampling/ForcesFunctionObject.hpp"
 #include "sampling/FunctionObject.hpp"
-#include "sampling/FunctionObjectList.hpp"
 #include "sampling/TimeAverage.hpp"
 #include "sph/ParticleSolver.hpp"
 
@@ -82,9 +82,39 @@ public:
         }
     }
 
-    void write(const ParticleSampler& sampler, double time) override
+    /// One stage: the sums of each probe (sumsPerProbe a probe).
+    void sampleStage(int, const ParticleSampler& sampler, const std::vector<PartialValues>&,
+                     PartialValues& out) override
     {
-        std::vector<PointSample> samples = sampleAll(sampler);
+        out.sums.clear();
+        out.sums.reserve(sumsPerProbe * locations_.size());
+        for (const Vec3& x : locations_) {
+            const PointSums s = sampler.pointSums(x);
+            out.sums.insert(out.sums.end(), {s.kernelSum, s.p, s.rho, s.U.x, s.U.y, s.U.z, s.boundarySum});
+        }
+    }
+
+    void complete(const std::vector<PartialValues>& combined, double time, bool row) override
+    {
+        std::vector<PointSample> samples;
+        samples.reserve(locations_.size());
+        for (std::size_t i = 0; i < locations_.size(); ++i) {
+            const double* v = &combined[0].sums[sumsPerProbe * i];
+            PointSums sums;
+            sums.kernelSum = v[0];
+            sums.p = v[1];
+            sums.rho = v[2];
+            sums.U = Vec3{v[3], v[4], v[5]};
+            sums.boundarySum = v[6];
+            samples.push_back(ParticleSampler::pointSample(sums, dryThreshold_));
+        }
+        if (!row) {
+            if (!average_) return;
+            // A step after a gap in the sampling (the first of a window) holds from the
+            // window's start: the step before it lies before that start.
+            add(samples, std::max(lastSampleTime_, control().windowStart(time, average_->window())), time);
+            return;
+        }
         if (average_) {
             // The row's own step: its interval reaches back to the step before, clipped to
             // the window.
@@ -112,14 +142,6 @@ public:
 
     double sampleLead() const override { return average_ ? average_->window() : 0.0; }
 
-    void accumulate(const ParticleSampler& sampler, double time) override
-    {
-        if (!average_) return;
-        // A step after a gap in the sampling (the first of a window) holds from the window's
-        // start: the step before it lies before that start.
-        add(sampleAll(sampler), std::max(lastSampleTime_, control().windowStart(time, average_->window())), time);
-    }
-
     bool addRegion(std::vector<Box>& boxes) const override
     {
         constexpr double inf = std::numeric_limits<double>::infinity();
@@ -146,18 +168,12 @@ protected:
     }
 
 private:
+    /// Each probe's sums (PointSums): kernelSum, p, rho, U (3), boundarySum.
+    static constexpr std::size_t sumsPerProbe = 7;
     /// Each probe's values in TimeAverage: p with a dry step's as 0 Pa (the air's gauge
     /// pressure, as a pressure sensor reads it), whether wet (1 or 0), then rho and the three
     /// components of U, NaN when dry (left out of their means).
     static constexpr std::size_t valuesPerProbe = 6;
-
-    std::vector<PointSample> sampleAll(const ParticleSampler& sampler) const
-    {
-        std::vector<PointSample> samples;
-        samples.reserve(locations_.size());
-        for (const Vec3& x : locations_) samples.push_back(sampler.sample(x, dryThreshold_));
-        return samples;
-    }
 
     void add(const std::vector<PointSample>& samples, double t0, double time)
     {
@@ -189,7 +205,8 @@ public:
                           const std::string& startTimeName, const SampleContext& context)
         : FunctionObject(name, dict, caseDir, startTimeName),
           support_(2.001 * context.h), // the kernel support, with room for float rounding
-          twoD_(context.dimension == 2)
+          twoD_(context.dimension == 2), dp_(context.dp), kernelSupport_(context.smoothingKernel().support()),
+          cellVolume_(std::pow(context.dp, context.dimension))
     {
         dict.checkKeywords(withCommon({"locations", "direction"}));
         locations_ = readPoints(dict, "locations");
@@ -199,29 +216,53 @@ public:
         direction_ = readDirection(dict, "direction", g > 0 ? -context.g / g : Vec3{0, 0, 1});
     }
 
+    /// Two stages: where each line runs (LineExtent, maxima), then the kernel sums at the
+    /// points of its integral, which follow from where it runs on all the ranks.
+    int stages() const override { return 2; }
+
+    void sampleStage(int stage, const ParticleSampler& sampler, const std::vector<PartialValues>& combined,
+                     PartialValues& out) override
+    {
+        out = PartialValues{};
+        for (std::size_t i = 0; i < locations_.size(); ++i) {
+            LineNeighbours near = sampler.lineNeighbours(inPlane(locations_[i]), direction_);
+            if (stage == 0) {
+                const LineExtent& e = near.extent;
+                out.maxima.insert(out.maxima.end(), {e.wall, -e.lowest, e.top});
+                continue;
+            }
+            std::vector<double> fluidW, boundaryW;
+            sampler.lineSums(near, linePoints(combined[0], i), fluidW, boundaryW);
+            out.sums.insert(out.sums.end(), fluidW.begin(), fluidW.end());
+            out.sums.insert(out.sums.end(), boundaryW.begin(), boundaryW.end());
+        }
+    }
+
+    void complete(const std::vector<PartialValues>& combined, double time, bool) override
+    {
+        std::vector<InterfaceHeight> heights;
+        const double* sums = combined[1].sums.data();
+        for (std::size_t i = 0; i < locations_.size(); ++i) {
+            const LinePoints points = linePoints(combined[0], i);
+            const std::size_t n = points.count();
+            heights.push_back(ParticleSampler::interfaceFrom(inPlane(locations_[i]), direction_, points, sums, sums + n,
+                                                             cellVolume_));
+            sums += 2 * n;
+        }
+        writeRow(heights, time);
+    }
+
+    /// The same on one set of particles, each line's neighbours found once.
     void write(const ParticleSampler& sampler, double time) override
     {
         std::vector<InterfaceHeight> heights;
         for (const Vec3& x : locations_) heights.push_back(sampler.interfaceHeight(x, direction_));
-        std::ofstream& h = file("height.dat");
-        writeTimeValue(h, time);
-        for (const InterfaceHeight& ih : heights) {
-            writeScalar(h, ih.hB);
-            writeScalar(h, ih.hL);
-        }
-        endRow(h);
-        std::ofstream& p = file("position.dat");
-        writeTimeValue(p, time);
-        for (const InterfaceHeight& ih : heights) writeVector(p, ih.position);
-        endRow(p);
+        writeRow(heights, time);
     }
 
     bool addRegion(std::vector<Box>& boxes) const override
     {
-        for (Vec3 x : locations_) {
-            if (twoD_) x.z = 0; // sampled in the plane z = 0
-            boxes.push_back(ParticleSampler::columnBox(x, direction_, support_));
-        }
+        for (Vec3 x : locations_) boxes.push_back(ParticleSampler::columnBox(inPlane(x), direction_, support_));
         return true;
     }
 
@@ -243,10 +284,45 @@ protected:
     }
 
 private:
+    void writeRow(const std::vector<InterfaceHeight>& heights, double time)
+    {
+        std::ofstream& h = file("height.dat");
+        writeTimeValue(h, time);
+        for (const InterfaceHeight& ih : heights) {
+            writeScalar(h, ih.hB);
+            writeScalar(h, ih.hL);
+        }
+        endRow(h);
+        std::ofstream& p = file("position.dat");
+        writeTimeValue(p, time);
+        for (const InterfaceHeight& ih : heights) writeVector(p, ih.position);
+        endRow(p);
+    }
+
+    Vec3 inPlane(Vec3 x) const
+    {
+        if (twoD_) x.z = 0;
+        return x;
+    }
+
+    /// The points of location i's integral, from the combined extents of stage 0.
+    LinePoints linePoints(const PartialValues& extents, std::size_t i) const
+    {
+        const double* m = &extents.maxima[3 * i];
+        LineExtent e;
+        e.wall = m[0];
+        e.lowest = -m[1];
+        e.top = m[2];
+        return ParticleSampler::linePoints(e, dp_, kernelSupport_);
+    }
+
     std::vector<Vec3> locations_;
     Vec3 direction_;
     double support_;
     bool twoD_;
+    double dp_;            ///< m
+    double kernelSupport_; ///< 2h, m
+    double cellVolume_;    ///< dp^D, m^D
 };
 
 // ---- surgeFront --------------------------------------------------------------------------
@@ -267,6 +343,18 @@ public:
             dict.error("linkDistance", "linkDistance must be a positive length in metres");
         settings_.stripWidth = dict.getOrDefault<double>("stripWidth", 2.0 * context.h);
         if (!(settings_.stripWidth > 0)) dict.error("stripWidth", "stripWidth must be a positive length in metres");
+    }
+
+    /// No stages: the bodies of fluid are chains of particles closer than linkDistance, which
+    /// run across the subdomains' faces; a parallel run gathers the fluid on rank 0.
+    int stages() const override { return 0; }
+    void sampleStage(int, const ParticleSampler&, const std::vector<PartialValues>&, PartialValues&) override
+    {
+        throw std::logic_error("surgeFront '" + name() + "' is not sampled in stages");
+    }
+    void complete(const std::vector<PartialValues>&, double, bool) override
+    {
+        throw std::logic_error("surgeFront '" + name() + "' is not sampled in stages");
     }
 
     void write(const ParticleSampler& sampler, double time) override
@@ -309,209 +397,6 @@ std::unique_ptr<FunctionObject> FunctionObject::make(const std::string& name, co
     if (type == "forces") return std::make_unique<ForcesFunctionObject>(name, dict, caseDir, startTimeName, context);
     dict.error("type",
                "unknown function object type '" + type + "'; expected probes, interfaceHeight, surgeFront or forces");
-}
-
-// ---- the list ----------------------------------------------------------------------------
-
-FunctionObjectList::FunctionObjectList() = default;
-FunctionObjectList::~FunctionObjectList() = default;
-FunctionObjectList::FunctionObjectList(FunctionObjectList&&) noexcept = default;
-FunctionObjectList& FunctionObjectList::operator=(FunctionObjectList&&) noexcept = default;
-
-FunctionObjectList::FunctionObjectList(const Dictionary& controlDict, const fs::path& caseDir,
-                                       const std::string& startTimeName, const SampleContext& context)
-    : context_(context)
-{
-    if (!controlDict.found("functions")) return;
-    if (!controlDict.isDict("functions"))
-        controlDict.error("functions", "'functions' must be a dictionary of function objects");
-    (void)context.smoothingKernel(); // an unknown kernel name fails here, not at the first row
-    const Dictionary& functions = controlDict.subDict("functions");
-    for (const std::string& name : functions.keywords()) {
-        if (!functions.isDict(name))
-            functions.error(name, "'" + name +
-                                      "' is not a function object; expected 'name { type probes|"
-                                      "interfaceHeight|surgeFront|forces; ... }'");
-        auto object = FunctionObject::make(name, functions.subDict(name), caseDir, startTimeName, context);
-        if (object->enabled()) objects_.push_back(std::move(object));
-    }
-}
-
-std::vector<std::string> FunctionObjectList::names() const
-{
-    std::vector<std::string> n;
-    for (const auto& o : objects_) n.push_back(o->name());
-    return n;
-}
-
-void FunctionObjectList::select(const std::vector<std::string>& names)
-{
-    for (const std::string& wanted : names) {
-        const bool there = std::any_of(objects_.begin(), objects_.end(),
-                                       [&](const auto& o) { return o->name() == wanted; });
-        if (!there) {
-            std::string list;
-            for (const auto& o : objects_) list += (list.empty() ? "" : ", ") + o->name();
-            throw InputError("no function object '" + wanted + "' in the functions of the case" +
-                             (list.empty() ? std::string(" (there are none)") : "; there are: " + list));
-        }
-    }
-    objects_.erase(
-        std::remove_if(objects_.begin(), objects_.end(),
-                       [&](const auto& o) { return std::find(names.begin(), names.end(), o->name()) == names.end(); }),
-        objects_.end());
-}
-
-bool FunctionObjectList::due(long timeIndex, double time, bool writeTime) const
-{
-    bool any = false;
-    // Every control sees the step (writeTime counting), so no early exit.
-    for (const auto& o : objects_) any = o->control().due(timeIndex, time, writeTime) || o->accumulating(time) || any;
-    return any;
-}
-
-namespace {
-using Taken = FunctionObjectList::Taken;
-
-/// The objects that read a step, whether or not the row is due.
-std::vector<Taken> taken(const std::vector<std::unique_ptr<FunctionObject>>& objects, long timeIndex, double time,
-                         bool writeTime)
-{
-    std::vector<Taken> out;
-    for (const auto& o : objects) {
-        const bool row = o->control().due(timeIndex, time, writeTime);
-        if (row || o->accumulating(time)) out.push_back(Taken{o.get(), row});
-    }
-    return out;
-}
-
-/// The particles the function objects read: empty when one of them needs all.
-std::vector<Box> regionOf(const std::vector<Taken>& objects)
-{
-    std::vector<Box> boxes;
-    for (const Taken& t : objects)
-        if (!t.object->addRegion(boxes)) return {};
-    return boxes;
-}
-
-void evaluate(const std::vector<Taken>& objects, const ParticleSampler& sampler, double time)
-{
-    for (const Taken& t : objects) {
-        if (t.row) t.object->write(sampler, time);
-        else t.object->accumulate(sampler, time);
-    }
-}
-} // namespace
-
-ParticleRequest FunctionObjectList::request(long timeIndex, double time, bool writeTime) const
-{
-    const std::vector<Taken> due = taken(objects_, timeIndex, time, writeTime);
-    ParticleRequest r{regionOf(due)};
-    r.particles = std::any_of(due.begin(), due.end(), [](const Taken& t) { return t.object->readsParticles(); });
-    r.boundaryForces = std::any_of(due.begin(), due.end(),
-                                   [](const Taken& t) { return t.object->readsBoundaryForces(); });
-    return r;
-}
-
-bool FunctionObjectList::readsBoundaryForces() const
-{
-    return std::any_of(objects_.begin(), objects_.end(), [](const auto& o) { return o->readsBoundaryForces(); });
-}
-
-std::vector<std::uint8_t> FunctionObjectList::boundaryForceIds() const
-{
-    std::vector<std::uint8_t> wanted;
-    for (const auto& o : objects_)
-        if (o->readsBoundaryForces() && !o->markBoundaryForceIds(wanted)) return {};
-    return wanted;
-}
-
-void FunctionObjectList::setBoundaryForces(std::shared_ptr<const BoundaryForces> forces)
-{
-    boundaryForces_ = std::move(forces);
-}
-
-void FunctionObjectList::handOverBoundaryForces(const std::vector<Taken>& due)
-{
-    for (const Taken& t : due)
-        if (t.object->readsBoundaryForces()) t.object->setBoundaryForces(boundaryForces_);
-    boundaryForces_.reset();
-}
-
-std::vector<Taken> FunctionObjectList::takeDue(long timeIndex, double time, bool writeTime)
-{
-    std::vector<Taken> due = taken(objects_, timeIndex, time, writeTime);
-    for (const Taken& t : due)
-        if (t.row) t.object->control().executed(timeIndex, time);
-    handOverBoundaryForces(due);
-    return due;
-}
-
-void FunctionObjectList::execute(const ParticleSet& particles, long timeIndex, double time, bool writeTime)
-{
-    finish();
-    const std::vector<Taken> due = takeDue(timeIndex, time, writeTime);
-    if (due.empty()) return;
-    // Binning only the particles near the gauges keeps sampling every step cheap on large sets.
-    const ParticleSampler sampler(particles, context_, regionOf(due));
-    evaluate(due, sampler, time);
-}
-
-void FunctionObjectList::executeInBackground(ParticleSet& particles, long timeIndex, double time, bool writeTime)
-{
-    finish();
-    std::vector<Taken> due = takeDue(timeIndex, time, writeTime);
-    if (due.empty()) return;
-    // The caller's set is swapped with the one the job before read, which is then free.
-    if (!sampled_) sampled_ = std::make_unique<ParticleSet>();
-    std::swap(particles, *sampled_);
-    submit(std::move(due), nullptr, time);
-}
-
-void FunctionObjectList::executeInBackground(std::unique_ptr<ParticleTransfer> transfer, long timeIndex, double time,
-                                             bool writeTime)
-{
-    finish();
-    std::vector<Taken> due = takeDue(timeIndex, time, writeTime);
-    if (due.empty()) return;
-    if (!sampled_) sampled_ = std::make_unique<ParticleSet>();
-    submit(std::move(due), std::move(transfer), time);
-}
-
-void FunctionObjectList::submit(std::vector<Taken> due, std::shared_ptr<ParticleTransfer> transfer, double time)
-{
-    if (!queue_) queue_ = std::make_unique<OrderedBackgroundQueue>(1);
-    // The job holds what it reads by value or by stable pointer (the objects and the set
-    // live on the heap), so the list may be moved meanwhile.
-    OrderedBackgroundQueue::Job job;
-    job.work = [transfer = std::move(transfer), set = sampled_.get(), context = context_, due = std::move(due), time] {
-        if (transfer) transfer->complete(*set);
-        const ParticleSampler sampler(*set, context, regionOf(due));
-        evaluate(due, sampler, time);
-    };
-    queue_->submit(std::move(job));
-}
-
-void FunctionObjectList::finish()
-{
-    if (queue_) queue_->finish();
-}
-
-void FunctionObjectList::executeAll(const ParticleSet& particles, double time)
-{
-    if (objects_.empty()) return;
-    std::vector<Taken> all;
-    for (const auto& o : objects_) all.push_back(Taken{o.get(), true});
-    handOverBoundaryForces(all);
-    const ParticleSampler sampler(particles, context_, regionOf(all));
-    evaluate(all, sampler, time);
-}
-
-double FunctionObjectList::nextSampleTime(double time) const
-{
-    double next = std::numeric_limits<double>::infinity();
-    for (const auto& o : objects_) next = std::min(next, o->control().nextTime(time));
-    return next;
 }
 
 } // namespace pcisph

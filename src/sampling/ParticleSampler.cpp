@@ -19,12 +19,7 @@ constexpr double minFreeFraction = 0.1;
 
 Vec3 normalised(Vec3 v) { return v / norm(v); }
 
-/// Particles near a line: s along it and the squared distance from it, m and m2.
-struct OnLine
-{
-    double s, across2;
-    bool operator<(const OnLine& o) const { return s < o.s; }
-};
+using OnLine = LineNeighbours::OnLine;
 
 /// sum_j W(|x - x_j|) over the particles of `near` (sorted by s) within the support of the
 /// point at s on the line. Points come in increasing s: `first` is the first particle
@@ -97,28 +92,39 @@ Vec3 ParticleSampler::up() const
 
 PointSample ParticleSampler::sample(Vec3 x, double dryThreshold) const
 {
+    return pointSample(pointSums(x), dryThreshold);
+}
+
+PointSums ParticleSampler::pointSums(Vec3 x) const
+{
     x = inPlane(x);
     const ParticleSet& ps = *particles_;
-    PointSample s;
-    double p = 0, rho = 0;
-    Vec3 U;
+    PointSums s;
     fluid_.forEachWithin(x, support_, [&](std::size_t j, double r) {
         // A zero or negative density in a file would give an infinite volume; take rho0.
         const double rhoJ = ps.rho[j] > 0 ? double(ps.rho[j]) : context_.rho0;
         const double vw = mass_ / rhoJ * double(kernel_.W(float(r)));
         s.kernelSum += vw;
-        p += vw * ps.p[j];
-        rho += vw * ps.rho[j];
-        U = U + vw * ps.velocity(j);
+        s.p += vw * ps.p[j];
+        s.rho += vw * ps.rho[j];
+        s.U = s.U + vw * ps.velocity(j);
     });
     boundary_.forEachWithin(x, support_,
                             [&](std::size_t, double r) { s.boundarySum += cellVolume_ * double(kernel_.W(float(r))); });
+    return s;
+}
+
+PointSample ParticleSampler::pointSample(const PointSums& sums, double dryThreshold)
+{
+    PointSample s;
+    s.kernelSum = sums.kernelSum;
+    s.boundarySum = sums.boundarySum;
     s.wetness = s.kernelSum / std::max(1.0 - s.boundarySum, minFreeFraction);
     s.wet = s.kernelSum > 0 && s.wetness >= dryThreshold;
     if (s.wet) {
-        s.p = p / s.kernelSum;
-        s.rho = rho / s.kernelSum;
-        s.U = U / s.kernelSum;
+        s.p = sums.p / s.kernelSum;
+        s.rho = sums.rho / s.kernelSum;
+        s.U = sums.U / s.kernelSum;
     } else {
         s.p = s.rho = nan;
         s.U = {nan, nan, nan};
@@ -139,6 +145,16 @@ double ParticleSampler::liquidFraction(Vec3 x) const
 InterfaceHeight ParticleSampler::interfaceHeight(Vec3 location, Vec3 up) const
 {
     location = inPlane(location);
+    LineNeighbours near = lineNeighbours(location, up);
+    const LinePoints points = linePoints(near.extent, context_.dp, support_);
+    std::vector<double> fluidW, boundaryW;
+    lineSums(near, points, fluidW, boundaryW);
+    return interfaceFrom(location, up, points, fluidW.data(), boundaryW.data(), cellVolume_);
+}
+
+LineNeighbours ParticleSampler::lineNeighbours(Vec3 location, Vec3 up) const
+{
+    location = inPlane(location);
     up = normalised(up);
     const ParticleSet& ps = *particles_;
     const double dp = context_.dp;
@@ -152,65 +168,86 @@ InterfaceHeight ParticleSampler::interfaceHeight(Vec3 location, Vec3 up) const
         s = dot(d, up);
         return norm(d - s * up);
     };
-    double start = -std::numeric_limits<double>::infinity();
-    double lowest = std::numeric_limits<double>::infinity();
+    LineNeighbours near;
+    LineExtent& e = near.extent;
     boundary_.forEachInCellsOf(columnBox(location, up, dp), [&](std::size_t b) {
         double s;
         if (alongAndAcross(b, s) > dp) return;
-        lowest = std::min(lowest, s);
+        e.lowest = std::min(e.lowest, s);
         // At or below the location; a location on the wall's surface counts it even when
         // the float positions put the first layer a hair above.
-        if (s <= 0.25 * dp) start = std::max(start, s);
+        if (s <= 0.25 * dp) e.wall = std::max(e.wall, s);
     });
     // The top of the water near the line: nothing is integrated above it. The particles
-    // within 2h of the line, sorted along it, are all the liquid fraction reads: each point
-    // of the integral then visits the few within 2h of it along the line.
-    double top = -std::numeric_limits<double>::infinity();
-    std::vector<OnLine> fluidNear, boundaryNear;
+    // within 2h of the line, sorted along it (lineSums), are all the liquid fraction reads:
+    // each point of the integral then visits the few within 2h of it along the line.
     fluid_.forEachInCellsOf(columnBox(location, up, support_), [&](std::size_t j) {
         double s;
         const double across = alongAndAcross(j, s);
         if (across > support_) return;
-        lowest = std::min(lowest, s);
-        top = std::max(top, s);
-        fluidNear.push_back({s, across * across});
+        e.lowest = std::min(e.lowest, s);
+        e.top = std::max(e.top, s);
+        near.fluid.push_back({s, across * across});
     });
-    top += support_;
     boundary_.forEachInCellsOf(columnBox(location, up, support_), [&](std::size_t b) {
         double s;
         const double across = alongAndAcross(b, s);
-        if (across <= support_) boundaryNear.push_back({s, across * across});
+        if (across <= support_) near.boundary.push_back({s, across * across});
     });
-    std::sort(fluidNear.begin(), fluidNear.end());
-    std::sort(boundaryNear.begin(), boundaryNear.end());
-    std::size_t fluidFirst = 0, boundaryFirst = 0;
-    // liquidFraction(location + s up), from the particles near the line.
-    auto fractionAt = [&](double s) {
-        const double fluidW = kernelSumOnLine(fluidNear, fluidFirst, s, support_, kernel_);
-        const double boundaryW = kernelSumOnLine(boundaryNear, boundaryFirst, s, support_, kernel_);
-        const double free = std::max(1.0 - cellVolume_ * boundaryW, minFreeFraction);
-        return std::min(1.0, cellVolume_ * fluidW / free);
-    };
+    return near;
+}
 
-    InterfaceHeight result;
+LinePoints ParticleSampler::linePoints(const LineExtent& e, double dp, double support)
+{
+    LinePoints points;
+    const double top = e.top + support;
+    double start = e.wall;
     if (std::isfinite(start)) start += 0.5 * dp;
-    else start = std::isfinite(lowest) ? std::min(lowest, 0.0) : 0.0;
-
+    else start = std::isfinite(e.lowest) ? std::min(e.lowest, 0.0) : 0.0;
+    points.start = start;
     // The integral of the liquid fraction, trapezoidal in steps of at most dp/4 (the
     // fraction varies over h, so this resolves the surface to well under dp/10).
-    double hB = 0;
     if (top > start) {
-        const long n = std::max(1L, long(std::ceil((top - start) / (0.25 * dp))));
-        const double ds = (top - start) / double(n);
-        double previous = fractionAt(start);
-        for (long i = 1; i <= n; ++i) {
-            const double next = fractionAt(start + double(i) * ds);
-            hB += 0.5 * (previous + next) * ds;
+        points.intervals = std::max(1L, long(std::ceil((top - start) / (0.25 * dp))));
+        points.step = (top - start) / double(points.intervals);
+    }
+    return points;
+}
+
+void ParticleSampler::lineSums(LineNeighbours& near, const LinePoints& points, std::vector<double>& fluidW,
+                               std::vector<double>& boundaryW) const
+{
+    std::sort(near.fluid.begin(), near.fluid.end());
+    std::sort(near.boundary.begin(), near.boundary.end());
+    std::size_t fluidFirst = 0, boundaryFirst = 0;
+    for (long i = 0; i < long(points.count()); ++i) {
+        const double s = points.at(i);
+        fluidW.push_back(kernelSumOnLine(near.fluid, fluidFirst, s, support_, kernel_));
+        boundaryW.push_back(kernelSumOnLine(near.boundary, boundaryFirst, s, support_, kernel_));
+    }
+}
+
+InterfaceHeight ParticleSampler::interfaceFrom(Vec3 location, Vec3 up, const LinePoints& points, const double* fluidW,
+                                               const double* boundaryW, double cellVolume)
+{
+    up = normalised(up);
+    // The liquid fraction at the line's point i, from the kernel sums there.
+    auto fractionAt = [&](long i) {
+        const double free = std::max(1.0 - cellVolume * boundaryW[i], minFreeFraction);
+        return std::min(1.0, cellVolume * fluidW[i] / free);
+    };
+    double hB = 0;
+    if (points.intervals > 0) {
+        double previous = fractionAt(0);
+        for (long i = 1; i <= points.intervals; ++i) {
+            const double next = fractionAt(i);
+            hB += 0.5 * (previous + next) * points.step;
             previous = next;
         }
     }
+    InterfaceHeight result;
     result.hB = hB;
-    result.hL = hB + start;
+    result.hL = hB + points.start;
     result.position = location + result.hL * up;
     return result;
 }

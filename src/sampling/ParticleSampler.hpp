@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "core/Vec3.hpp"
@@ -43,6 +44,54 @@ struct PointSample
     double p = 0;           ///< Pa, NaN when dry
     double rho = 0;         ///< kg/m3, NaN when dry
     Vec3 U;                 ///< m/s, NaN when dry
+};
+
+/// The sums sample() reads at a point, over the fluid particles j within the support (V_j =
+/// m / rho_j) and the boundary particles b: sums over any partition of the particles add up
+/// to those over all of them (the ranks of a parallel run each add their own).
+struct PointSums
+{
+    double kernelSum = 0;   ///< sum_j V_j W_j
+    double p = 0;           ///< sum_j p_j V_j W_j, Pa
+    double rho = 0;         ///< sum_j rho_j V_j W_j, kg/m3
+    Vec3 U;                 ///< sum_j U_j V_j W_j, m/s
+    double boundarySum = 0; ///< sum_b dp^D W_b
+};
+
+/// Where the particles near the line of interfaceHeight() lie along it (s from the
+/// location, m): the highest boundary particle within dp of the line at or below the
+/// location (wall), the lowest particle near it, the highest fluid particle within 2h of it.
+/// Each is a maximum or a minimum over the particles: -inf or +inf when there is none.
+struct LineExtent
+{
+    double wall = -std::numeric_limits<double>::infinity();
+    double lowest = std::numeric_limits<double>::infinity();
+    double top = -std::numeric_limits<double>::infinity();
+};
+
+/// The points at which interfaceHeight() integrates the liquid fraction along its line: from
+/// `start` (s from the location, m) in `intervals` steps of `step` (m); none when the line
+/// holds no water.
+struct LinePoints
+{
+    double start = 0;
+    double step = 0;
+    long intervals = 0;
+    std::size_t count() const { return intervals > 0 ? std::size_t(intervals) + 1 : 0; }
+    double at(long i) const { return i == 0 ? start : start + double(i) * step; }
+};
+
+/// The particles within 2h of an interface line, by their place along it (s, m) and their
+/// squared distance from it (m2), and the line's extent from them.
+struct LineNeighbours
+{
+    struct OnLine
+    {
+        double s, across2;
+        bool operator<(const OnLine& o) const { return s < o.s; }
+    };
+    std::vector<OnLine> fluid, boundary;
+    LineExtent extent;
 };
 
 /// Free-surface height along a line (OpenFOAM's interfaceHeight).
@@ -86,8 +135,12 @@ public:
     /// The box around a sample point within the kernel support of it (all z in 2D).
     Box pointBox(Vec3 x) const;
 
-    /// The fields at x (in 2D, x.z is taken as 0).
+    /// The fields at x (in 2D, x.z is taken as 0): pointSample(pointSums(x)).
     PointSample sample(Vec3 x, double dryThreshold = 0.5) const;
+    /// The sums over the set's particles near x that sample() reads.
+    PointSums pointSums(Vec3 x) const;
+    /// The fields from the sums of every particle near a point (of all ranks).
+    static PointSample pointSample(const PointSums& sums, double dryThreshold);
 
     /// Liquid volume fraction at x in [0, 1]: sum_j dp^D W_j over fluid divided by
     /// max(1 - B(x), 0.1). Each particle counts with the lattice cell it stands for, not
@@ -106,6 +159,20 @@ public:
     /// unit area, spray included) above the wall. hL = hB minus the distance from the start
     /// to the location; position = start + hB up.
     InterfaceHeight interfaceHeight(Vec3 location, Vec3 up) const;
+    /// interfaceHeight() in parts that sums and extremes over any partition of the particles
+    /// combine into: the particles of the set near the line and its extent from them; the
+    /// points of the integral from the extent of all the particles (dp the lattice spacing,
+    /// support the kernel's, m); the kernel sums of the set's particles near the line at
+    /// each point, sum_j W (fluid and boundary, one each a point, appended); the interface
+    /// from the sums of all the particles (cellVolume dp^D). lineNeighbours takes `location`
+    /// in the plane z = 0 in 2D, as interfaceHeight() does (interfaceFrom wants it so); each
+    /// normalises `up`.
+    LineNeighbours lineNeighbours(Vec3 location, Vec3 up) const;
+    static LinePoints linePoints(const LineExtent& extent, double dp, double support);
+    void lineSums(LineNeighbours& near, const LinePoints& points, std::vector<double>& fluidW,
+                  std::vector<double>& boundaryW) const;
+    static InterfaceHeight interfaceFrom(Vec3 location, Vec3 up, const LinePoints& points, const double* fluidW,
+                                         const double* boundaryW, double cellVolume);
 
     /// Front and column height of the main body: fluid particles are linked when closer than
     /// linkDistance (default the kernel support 2h: a particle farther than that from every
