@@ -178,6 +178,17 @@ int runParallelCase(const ArgList& args, Communicator& comm, std::chrono::steady
     rank.anyRank = [&comm](bool stop) { return comm.max(stop ? 1.0 : 0.0) > 0; };
     rank.downloadPiece = [&solver](ParticleSet& piece) { solver.downloadOwned(piece); };
     rank.regions = std::move(regions);
+    // The function objects: each rank samples its own particles, the ranks' sums and maxima
+    // combined in the main loop (the sampling thread never calls MPI), rank 0 writes.
+    rank.combine = [&comm](PartialValues& values) {
+        if (!values.sums.empty()) comm.sum(values.sums);
+        if (!values.maxima.empty()) comm.max(values.maxima);
+    };
+    rank.downloadOwnedLater = [&solver](const ParticleRequest& request) { return solver.downloadOwnedLater(request); };
+    rank.downloadOwnedBoundaryForces = [&solver](BoundaryForces& forces) {
+        solver.downloadOwnedBoundaryForces(forces);
+    };
+    rank.gatherFluid = [&solver](ParticleSet& fluid) { solver.gatherFluidOnMaster(fluid); };
     ParticleSet state;
     SolverRun run(runTime, settings, solver, functions, writer, std::move(rank), state, started, std::cout);
     while (run.loop()) {}

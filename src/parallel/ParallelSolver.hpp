@@ -18,11 +18,12 @@
 // without fluid (the owned particles then come to the host, are handed to their ranks and
 // a solver is made afresh).
 // The step's report, the stable time step and the particle counts are those of all ranks.
-// The downloads gather the owned particles on rank 0 (the others get none), for the
-// function objects and the diagnostics there; downloadOwned gives a rank its own, the piece
-// it writes. saveState / restoreState give back the start of the step on every rank: the
-// solver's snapshot covers a changed particle count, the routes are kept on the host, and a
-// solver set up afresh during the step is dropped for the one it replaced.
+// The downloads of ParticleSolver gather the owned particles on rank 0 (the others get
+// none), for the diagnostics there; downloadOwned gives a rank its own, the piece it writes,
+// and the function objects sample each rank's own (downloadOwnedLater,
+// downloadOwnedBoundaryForces) but for surgeFront, which reads the fluid gathered on rank 0. saveState / restoreState
+// give back the start of the step on every rank: the solver's snapshot covers a changed particle count, the routes are
+// kept on the host, and a solver set up afresh during the step is dropped for the one it replaced.
 //
 // The same sums as a serial run's, in the same order: the subdomains' bounds are faces of
 // the solver's cells (Decomposition::snapToCells), so all the particles of a cell are on
@@ -102,6 +103,16 @@ public:
     /// This rank's own particles (no halo copies), as they are now: the piece of a write.
     /// Not collective; on rank 0 it logs the rank line, as download does.
     void downloadOwned(ParticleSet& out) const;
+    /// This rank's own particles of a request (the function objects sampled on every rank),
+    /// the copy completing later as downloadLater's does. Not collective.
+    std::unique_ptr<ParticleTransfer> downloadOwnedLater(const ParticleRequest& request);
+    /// The forces on this rank's own boundary particles (a halo copy's see only part of
+    /// their fluid). Not collective.
+    void downloadOwnedBoundaryForces(BoundaryForces& out) const;
+    /// Every rank's own fluid on rank 0, positions and ids alone (at rest, p and rho 0), in
+    /// rank order; the others get none. Collective: for surgeFront, whose bodies of fluid run
+    /// across the subdomains' faces. On rank 0 it logs the rank line, as download does.
+    void gatherFluidOnMaster(ParticleSet& out) const;
 
     /// What crossed between the backend and the host, over all ranks since the start: the
     /// solvers set up (once at the start, again only where the bounds moved), the steps,

@@ -50,6 +50,54 @@ void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps, std::vecto
     }
 }
 
+std::vector<char> packPositions(const ParticleSet& ps, const std::vector<std::size_t>& indices)
+{
+    std::vector<char> bytes(indices.size() * packedPositionBytes);
+    char* at = bytes.data();
+    auto put = [&at](const auto& value) {
+        std::memcpy(at, &value, sizeof(value));
+        at += sizeof(value);
+    };
+    for (std::size_t i : indices) {
+        for (const std::vector<float>* f : {&ps.x, &ps.y, &ps.z}) put((*f)[i]);
+        put(ps.id[i]);
+    }
+    return bytes;
+}
+
+void unpackPositions(const std::vector<char>& bytes, ParticleType type, ParticleSet& ps)
+{
+    if (bytes.size() % packedPositionBytes != 0)
+        throw std::runtime_error("a position message of " + std::to_string(bytes.size()) +
+                                 " bytes is not a whole number of particles");
+    const std::size_t n = bytes.size() / packedPositionBytes;
+    const std::size_t first = ps.size();
+    ps.resize(first + n);
+    const char* at = bytes.data();
+    auto get = [&at](auto& value) {
+        std::memcpy(&value, at, sizeof(value));
+        at += sizeof(value);
+    };
+    for (std::size_t i = first; i < first + n; ++i) {
+        for (std::vector<float>* f : {&ps.x, &ps.y, &ps.z}) get((*f)[i]);
+        get(ps.id[i]);
+        ps.type[i] = std::int32_t(type);
+    }
+}
+
+BoundaryForces ownedOf(const BoundaryForces& forces)
+{
+    BoundaryForces out;
+    for (std::size_t i = 0; i < forces.size(); ++i) {
+        if (isHaloId(forces.id[i])) continue;
+        out.id.push_back(forces.id[i]);
+        out.position.push_back(forces.position[i]);
+        out.pressure.push_back(forces.pressure[i]);
+        out.viscous.push_back(forces.viscous[i]);
+    }
+    return out;
+}
+
 std::vector<char> packBoundaryForces(const BoundaryForces& forces)
 {
     std::vector<char> bytes;

@@ -24,6 +24,17 @@ std::vector<char> packParticles(const ParticleSet& ps, const std::vector<std::si
 /// throws std::runtime_error.
 void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps, std::vector<std::int64_t>* key = nullptr);
 
+/// Bytes of one particle's position record: x, y, z (floats) and id.
+constexpr std::size_t packedPositionBytes = 3 * sizeof(float) + sizeof(std::int64_t);
+
+/// The positions and ids of the particles `indices` of `ps`, in that order.
+std::vector<char> packPositions(const ParticleSet& ps, const std::vector<std::size_t>& indices);
+
+/// Appends the particles of `bytes` (records of packPositions) to `ps`, of type `type`, at
+/// rest, with p and rho 0; a length that is not a whole number of records throws
+/// std::runtime_error.
+void unpackPositions(const std::vector<char>& bytes, ParticleType type, ParticleSet& ps);
+
 /// An empty set with the time, dp, h and dimension of `ps`.
 ParticleSet emptyLike(const ParticleSet& ps);
 
@@ -33,6 +44,9 @@ ParticleSet ownedOf(const ParticleSet& ps);
 /// The forces on the boundary particles with owned ids (>= 0; a halo copy sees only part of
 /// its fluid) as bytes: id, position, pressure and viscous force (doubles) a particle.
 std::vector<char> packBoundaryForces(const BoundaryForces& forces);
+
+/// The forces on the boundary particles of `forces` with owned ids.
+BoundaryForces ownedOf(const BoundaryForces& forces);
 
 /// Appends the forces of `bytes` (packBoundaryForces) to `out`.
 void unpackBoundaryForces(const std::vector<char>& bytes, BoundaryForces& out);

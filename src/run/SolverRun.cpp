@@ -42,7 +42,10 @@ SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, Particle
                      std::chrono::steady_clock::time_point started, std::ostream& log)
     : runTime_(runTime), settings_(settings), solver_(solver), functions_(functions), writer_(writer),
       master_(rank.master), anyRank_(std::move(rank.anyRank)), downloadPiece_(std::move(rank.downloadPiece)),
-      particles_(particles), log_(log), dtControl_(timeStepSettings(runTime, settings)),
+      downloadOwnedLater_(std::move(rank.downloadOwnedLater)),
+      downloadOwnedBoundaryForces_(std::move(rank.downloadOwnedBoundaryForces)),
+      gatherFluid_(std::move(rank.gatherFluid)), particles_(particles), log_(log),
+      dtControl_(timeStepSettings(runTime, settings)),
       guardedStep_(solver, dtControl_, settings, log,
                    [this](ParticleSet& lastGood) {
                        if (runTime_.timeIndex() <= writtenIndex_) return;
@@ -52,6 +55,7 @@ SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, Particle
       summary_(started), regions_(rank.regions.empty() ? ParticleRegions::of(particles) : std::move(rank.regions))
 {
     StopSignals::install();
+    if (rank.combine) functions_.distribute(std::move(rank.combine), master_);
     solver_.keepBoundaryForces(functions_.readsBoundaryForces());
     if (functions_.readsBoundaryForces()) solver_.keepBoundaryForcesOf(functions_.boundaryForceIds());
     guardedStep_.checkStart(particles_);
@@ -74,15 +78,19 @@ bool SolverRun::loop()
     logStep(log_, runTime_, settings_, solver_, step.report, step.notes);
     summary_.step(stepSeconds, step.report, runTime_.timeName(), settings_.solver == SolverMethod::PCISPH);
 
-    // A parallel run's time in flight goes into place once every rank's piece is written.
+    // A parallel run's time in flight goes into place once every rank's piece is written,
+    // and its function objects' values of the steps before are combined over the ranks.
     t0 = RunSummary::Clock::now();
     guardWrite([this] { writer_.poll(); }, runTime_.timeName());
     summary_.writing(RunSummary::secondsSince(t0));
+    t0 = RunSummary::Clock::now();
+    functions_.poll();
+    summary_.sampling(RunSummary::secondsSince(t0));
 
     // What is due at the new time, with one copy from the device for it: all particles to
     // write (the function objects then sample those; a parallel run's rank copies its own
-    // particles only, and the function objects ask for theirs, gathered on rank 0), else
-    // the ones the function objects ask for.
+    // particles only, and the function objects ask for theirs), else the ones the function
+    // objects ask for.
     const long index = runTime_.timeIndex();
     // clockTime and cpuTime write times differ between ranks: any rank's is every rank's.
     const bool write = anyRank_ ? anyRank_(runTime_.writeTime()) : runTime_.writeTime();
@@ -118,19 +126,16 @@ bool SolverRun::readControlDictIfModified()
 void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
 {
     const double time = runTime_.value();
-    const ParticleRequest request = functions_.request(timeIndex, time, writeTime);
-    // The forces first: in a parallel run a collective gather, which every rank joins.
-    std::shared_ptr<BoundaryForces> forces;
-    if (request.boundaryForces) {
-        forces = std::make_shared<BoundaryForces>();
-        solver_.downloadBoundaryForces(*forces);
-    }
-    if (!master_) { // another rank samples: the same copies, for the gather, and the same schedule
-        if (!particlesCopied && request.particles) solver_.download(request, sampled_);
-        functions_.skip(timeIndex, time, writeTime);
+    if (functions_.distributed()) {
+        sampleOnRanks(timeIndex, writeTime);
         return;
     }
-    if (forces) functions_.setBoundaryForces(std::move(forces));
+    const ParticleRequest request = functions_.request(timeIndex, time, writeTime);
+    if (request.boundaryForces) {
+        auto forces = std::make_shared<BoundaryForces>();
+        solver_.downloadBoundaryForces(*forces);
+        functions_.setBoundaryForces(std::move(forces));
+    }
     if (particlesCopied) {
         functions_.execute(particles_, timeIndex, time, writeTime);
         return;
@@ -147,6 +152,22 @@ void SolverRun::sample(bool particlesCopied, long timeIndex, bool writeTime)
         solver_.download(sampled_); // surgeFront needs every particle
         functions_.executeInBackground(sampled_, timeIndex, time, writeTime);
     }
+}
+
+void SolverRun::sampleOnRanks(long timeIndex, bool writeTime)
+{
+    const double time = runTime_.value();
+    const ParticleRequest request = functions_.request(timeIndex, time, writeTime);
+    if (request.boundaryForces) {
+        auto forces = std::make_shared<BoundaryForces>();
+        downloadOwnedBoundaryForces_(*forces);
+        functions_.setBoundaryForces(std::move(forces));
+    }
+    if (functions_.gathers(timeIndex, time, writeTime)) gatherFluid_(sampled_);
+    // The copy around the gauges completes on the sampling thread: no wait here.
+    std::unique_ptr<ParticleTransfer> own;
+    if (request.particles) own = downloadOwnedLater_(request);
+    functions_.executeOnRanks(std::move(own), sampled_, timeIndex, time, writeTime);
 }
 
 std::string SolverRun::stoppedAfterFailedWrite(const std::string& timeName) const

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 
 #include "core/particles/ParticleRegions.hpp"
@@ -34,6 +35,15 @@ struct RankLoop
     /// The start particles' regions, by id, the same on every rank (a rank's `particles`
     /// start empty): the pieces written carry them. Empty: those of `particles`.
     ParticleRegions regions;
+    /// The function objects on every rank: each samples its own particles and `combine`
+    /// (collective) combines the ranks' values, rank 0 writes (FunctionObjectList::distribute).
+    CombineRanks combine;
+    /// This rank's own particles of a request, the copy completing later (not collective).
+    std::function<std::unique_ptr<ParticleTransfer>(const ParticleRequest&)> downloadOwnedLater;
+    /// This rank's own boundary forces (not collective).
+    std::function<void(BoundaryForces&)> downloadOwnedBoundaryForces;
+    /// Every rank's fluid on rank 0, the others none (collective): for surgeFront.
+    std::function<void(ParticleSet&)> gatherFluid;
 };
 
 class SolverRun
@@ -49,7 +59,8 @@ public:
               std::ostream& log);
     /// The same for one rank of a parallel run: every rank takes the same steps, downloads
     /// and writes (`writer` is the rank's parallel one: it writes the rank's piece, which
-    /// rank.downloadPiece gives), rank 0 alone samples and logs.
+    /// rank.downloadPiece gives), each rank samples its own particles (rank.combine and the
+    /// downloads of `rank`), rank 0 alone writes the rows and logs.
     SolverRun(TimeControl& runTime, const SphSettings& settings, ParticleSolver& solver, FunctionObjectList& functions,
               TimeWriter& writer, RankLoop rank, ParticleSet& particles, std::chrono::steady_clock::time_point started,
               std::ostream& log);
@@ -79,6 +90,9 @@ private:
     /// The function objects due now, on `particles` when they were copied for the write,
     /// else on the particles they ask for, in the background.
     void sample(bool particlesCopied, long timeIndex, bool writeTime);
+    /// The same on a rank of a parallel run: the rank's own particles and boundary forces
+    /// for the objects sampled in stages, every rank's fluid on rank 0 for surgeFront.
+    void sampleOnRanks(long timeIndex, bool writeTime);
     /// runTime_.readIfModified(); in a parallel run rank 0 looks, and the other ranks read
     /// the file when it found it modified, so that all take the same steps.
     bool readControlDictIfModified();
@@ -93,12 +107,16 @@ private:
     bool master_ = true;                              ///< rank 0 of a parallel run, or the serial run
     std::function<bool(bool)> anyRank_;               ///< a parallel run's
     std::function<void(ParticleSet&)> downloadPiece_; ///< a parallel run's
+    /// A parallel run's: the rank's own particles and forces, the fluid on rank 0.
+    std::function<std::unique_ptr<ParticleTransfer>(const ParticleRequest&)> downloadOwnedLater_;
+    std::function<void(BoundaryForces&)> downloadOwnedBoundaryForces_;
+    std::function<void(ParticleSet&)> gatherFluid_;
     ParticleSet& particles_;
     std::ostream& log_;
     TimeStepControl dtControl_;
     GuardedStep guardedStep_;
-    /// Host copy for the function objects that need every particle, reused from step to
-    /// step and handed to the sampling thread.
+    /// Host copy for the function objects that need every particle (a parallel run's: the
+    /// fluid gathered on rank 0), reused from step to step and handed to the sampling thread.
     ParticleSet sampled_;
     long writtenIndex_ = 0; ///< time index of the newest write; the start time is on disk
     bool stopped_ = false;  ///< a stop signal ended the loop
