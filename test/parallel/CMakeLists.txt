@@ -24,4 +24,7 @@ if(PCISPH_HAVE_MPI)
   # A rank's solver across migrations, retries and rebalances, against the serial run (about
   # a second).
   pcisph_add_mpi_test(parallel_ParallelSolver ParallelSolverTest.cpp 2 3)
+  # The function objects' downloads on each rank, and their rows against the serial run's.
+  pcisph_add_mpi_test(parallel_ParallelDownloads ParallelDownloadsTest.cpp 2 3)
+  target_link_libraries(parallel_ParallelDownloads PRIVATE pcisphSampling)
 endif()

@@ -16,8 +16,10 @@ on the one of $PCISPH_TEST_BACKEND (cuda: every rank shares the host's GPU):
 
 The bounds: a parallel step adds the same terms in the same order as the serial step (cuts
 on cell faces, particles in the serial order; src/parallel/ParallelSolver.hpp), so the only
-difference round-off could make is none; the tests ask for equality, and the hydrostatic
-one states it as the issue's 1e-5 relative on p as well.
+difference round-off could make is none; the tests ask for equality of the particles, and
+the hydrostatic one states it as the issue's 1e-5 relative on p as well. The probes and the
+forces add each rank's own particles and then the ranks' sums, another order than the
+serial run's: 1e-6 of a column's largest value (the reasons where they are compared).
 """
 import json
 import os
@@ -142,6 +144,16 @@ def force_rows(case, start="0"):
                          if line.strip() and not line.startswith("#")])
 
 
+def probe_rows(path):
+    """The header lines of a probes file and its rows as numbers (vectors' brackets dropped)."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    header = [line for line in lines if line.startswith("#")]
+    rows = [[float(v) for v in re.sub(r"[()]", " ", line).split()] for line in lines
+            if line.strip() and not line.startswith("#")]
+    return header, np.array(rows)
+
+
 def hydrostatic():
     serial = make_case(WORK, "tank", endTime="0.1", adjustTimeStep="yes", writeInterval="0.05")
     add_forces(serial)
@@ -171,12 +183,23 @@ def hydrostatic():
                 fail(f"{ranks} ranks, t = {t}: p differs from the serial run's by {worst:.3g} of the largest p")
             if not (np.array_equal(a["x"], b["x"]) and np.array_equal(a["U"], b["U"]) and np.array_equal(a["p"], b["p"])):
                 fail(f"{ranks} ranks, t = {t}: positions, velocities or p not the serial run's bit for bit")
+        # The probes: each rank adds its own particles' Shepard sums and the ranks' sums are
+        # added, so each sum's terms come in another order than the serial run's (some 1e-14
+        # of its size in double); printed with 8 significant digits that can move the last
+        # digit, 1e-7 of the value. So: the same header and times, NaN where it has NaN, and
+        # every value within 1e-6 of its column's largest; a rank's particles left out or
+        # counted twice move a probe by a large part of its value.
         for probe in ("p", "U"):
-            with open(os.path.join(serial, "postProcessing", "pressureProbes", "0", probe)) as f:
-                expected = f.read()
-            with open(os.path.join(case, "postProcessing", "pressureProbes", "0", probe)) as f:
-                if f.read() != expected:
-                    fail(f"{ranks} ranks: postProcessing/pressureProbes/0/{probe} differs from the serial run's")
+            path = os.path.join("postProcessing", "pressureProbes", "0", probe)
+            a, b = probe_rows(os.path.join(serial, path)), probe_rows(os.path.join(case, path))
+            if a[0] != b[0] or a[1].shape != b[1].shape or not np.array_equal(a[1][:, 0], b[1][:, 0]):
+                fail(f"{ranks} ranks: {path} has another header or other rows than the serial run's")
+            if not np.array_equal(np.isnan(a[1]), np.isnan(b[1])):
+                fail(f"{ranks} ranks: {path} is dry (NaN) elsewhere than the serial run's")
+            scale = np.nanmax(np.abs(a[1][:, 1:]), axis=0)
+            worst = np.nanmax(np.abs(a[1][:, 1:] - b[1][:, 1:]) / np.where(scale > 0, scale, 1), initial=0)
+            if worst > 1e-6:
+                fail(f"{ranks} ranks: {path} differs from the serial run's by {worst:.3g} of a column's largest")
         # The forces: the same rows as the serial run's, to the round-off of summing the
         # ranks' boundary particles in another order; the tank carries the water's weight.
         a, b = force_rows(serial), force_rows(case)
@@ -290,7 +313,9 @@ def dam_break_front():
     if out.returncode != 0:
         fail("the run on 2 ranks failed", out)
     # The front and the column height (surgeFront), written every 0.01 s on rank 0 from the
-    # gathered particles: the same numbers as the serial run's, since the particles are.
+    # fluid's positions gathered there: the same numbers as the serial run's, since the
+    # positions are (its bodies of fluid are found from the particles' distances, not from
+    # sums).
     for root, _, files in os.walk(os.path.join(serial, "postProcessing")):
         for f in files:
             mine = os.path.join(case, os.path.relpath(os.path.join(root, f), serial))
