@@ -55,6 +55,9 @@ SolverRun::SolverRun(TimeControl& runTime, const SphSettings& settings, Particle
       summary_(started), regions_(rank.regions.empty() ? ParticleRegions::of(particles) : std::move(rank.regions))
 {
     StopSignals::install();
+    if (anyRank_ && !functions_.empty() &&
+        !(rank.combine && downloadOwnedLater_ && downloadOwnedBoundaryForces_ && gatherFluid_))
+        throw std::logic_error("SolverRun: a parallel run's function objects need RankLoop's combine and downloads");
     if (rank.combine) functions_.distribute(std::move(rank.combine), master_);
     solver_.keepBoundaryForces(functions_.readsBoundaryForces());
     if (functions_.readsBoundaryForces()) solver_.keepBoundaryForcesOf(functions_.boundaryForceIds());
@@ -78,14 +81,10 @@ bool SolverRun::loop()
     logStep(log_, runTime_, settings_, solver_, step.report, step.notes);
     summary_.step(stepSeconds, step.report, runTime_.timeName(), settings_.solver == SolverMethod::PCISPH);
 
-    // A parallel run's time in flight goes into place once every rank's piece is written,
-    // and its function objects' values of the steps before are combined over the ranks.
+    // A parallel run's time in flight goes into place once every rank's piece is written.
     t0 = RunSummary::Clock::now();
     guardWrite([this] { writer_.poll(); }, runTime_.timeName());
     summary_.writing(RunSummary::secondsSince(t0));
-    t0 = RunSummary::Clock::now();
-    functions_.poll();
-    summary_.sampling(RunSummary::secondsSince(t0));
 
     // What is due at the new time, with one copy from the device for it: all particles to
     // write (the function objects then sample those; a parallel run's rank copies its own
@@ -101,7 +100,10 @@ bool SolverRun::loop()
     else if (write || stopNow) solver_.download(particles_);
     summary_.writing(RunSummary::secondsSince(t0));
     t0 = RunSummary::Clock::now();
+    // A parallel run's function objects' values of the steps before are combined over the
+    // ranks at every step: with this step's sampling, or on their own.
     if (due) sample((write || stopNow) && !downloadPiece_, index, write);
+    else functions_.poll();
     summary_.sampling(RunSummary::secondsSince(t0));
     t0 = RunSummary::Clock::now();
     if (write || stopNow) writeState(particles_, !stopNow);

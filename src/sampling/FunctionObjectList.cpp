@@ -225,14 +225,18 @@ void FunctionObjectList::executeOnRanks(std::unique_ptr<ParticleTransfer> own, P
                                         double time, bool writeTime)
 {
     if (!parallel_) throw std::logic_error("FunctionObjectList::executeOnRanks: the list is not distributed");
-    // The sampling thread done (the rounds pending stay so: poll goes on with them), so
-    // that the objects may be told of this step.
+    // The sampling thread done, so that the objects may be told of this step; the rounds
+    // pending go on in the job of this step's round.
     if (!queue_) queue_ = std::make_unique<OrderedBackgroundQueue>(1);
     queue_->finish();
     const std::vector<Taken> due = takeDue(timeIndex, time, writeTime);
-    if (due.empty()) return;
+    if (due.empty()) {
+        parallel_->poll(*queue_);
+        return;
+    }
     std::vector<Taken> inStages = staged(due, true), onMaster = staged(due, false);
     if (!inStages.empty()) parallel_->start(std::move(inStages), std::move(own), time, *queue_);
+    else parallel_->poll(*queue_);
     if (!onMaster.empty() && master_) {
         if (!sampled_) sampled_ = std::make_unique<ParticleSet>();
         std::swap(gathered, *sampled_);

@@ -97,17 +97,18 @@ public:
     /// bodies of fluid run across the subdomains' faces): the ranks gather their fluid on
     /// rank 0 for it (collective, before executeOnRanks).
     bool gathers(long timeIndex, double time, bool writeTime) const;
-    /// A rank of a parallel run (every rank calls it at the same steps): the objects due,
-    /// on the sampling thread; those sampled in stages on this rank's own particles of
-    /// request(), which `own` gives (null when they read none), their values combined at
-    /// the next poll(); on rank 0 those that gather on `gathered` (every rank's fluid; the
-    /// set is swapped with the one the call before handed over).
+    /// A rank of a parallel run (every rank calls it at the same steps; collective): the
+    /// values of the rounds pending combined (as poll), then the objects due, on the
+    /// sampling thread; those sampled in stages on this rank's own particles of request(),
+    /// which `own` gives (null when they read none), their values combined at the next
+    /// executeOnRanks or poll; on rank 0 those that gather on `gathered` (every rank's fluid;
+    /// the set is swapped with the one the call before handed over).
     void executeOnRanks(std::unique_ptr<ParticleTransfer> own, ParticleSet& gathered, long timeIndex, double time,
                         bool writeTime);
-    /// A rank of a parallel run, once a step from the main loop (collective while a round is
-    /// pending, which it is on every rank alike): combines the ranks' values of the rounds
-    /// pending and goes on with them (their next stage, rank 0's rows). Nothing in a serial
-    /// run.
+    /// A rank of a parallel run, at a step where no object is due (collective while a round
+    /// is pending, which it is on every rank alike): combines the ranks' values of the
+    /// rounds pending and goes on with them on the sampling thread (their next stage, rank
+    /// 0's rows). Nothing in a serial run.
     void poll();
 
     /// Evaluates every function object whatever its writeControl (sampleGauges on written

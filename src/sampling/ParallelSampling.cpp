@@ -32,6 +32,7 @@ ParallelSampling::~ParallelSampling() = default;
 void ParallelSampling::start(std::vector<FunctionObjectList::Taken> due, std::shared_ptr<ParticleTransfer> transfer,
                              double time, OrderedBackgroundQueue& queue)
 {
+    std::vector<std::shared_ptr<Round>> earlier = combinePending(queue);
     auto round = std::make_shared<Round>();
     round->due = std::move(due);
     round->time = time;
@@ -44,8 +45,12 @@ void ParallelSampling::start(std::vector<FunctionObjectList::Taken> due, std::sh
         round->particles = std::move(spare_.back());
         spare_.pop_back();
     }
+    // One job: the earlier rounds' next stages and rows first (rows in time order), then
+    // this round's first stage.
     OrderedBackgroundQueue::Job job;
-    job.work = [round, transfer = std::move(transfer), context = context_] {
+    job.work = [earlier = std::move(earlier), round, transfer = std::move(transfer), context = context_,
+                master = master_] {
+        goOn(earlier, master);
         if (transfer) transfer->complete(*round->particles);
         else *round->particles = ParticleSet{};
         round->sampler = std::make_unique<ParticleSampler>(*round->particles, context,
@@ -59,7 +64,16 @@ void ParallelSampling::start(std::vector<FunctionObjectList::Taken> due, std::sh
 
 void ParallelSampling::poll(OrderedBackgroundQueue& queue)
 {
-    if (rounds_.empty()) return;
+    std::vector<std::shared_ptr<Round>> next = combinePending(queue);
+    if (next.empty()) return;
+    OrderedBackgroundQueue::Job job;
+    job.work = [next = std::move(next), master = master_] { goOn(next, master); };
+    queue.submit(std::move(job));
+}
+
+std::vector<std::shared_ptr<ParallelSampling::Round>> ParallelSampling::combinePending(OrderedBackgroundQueue& queue)
+{
+    if (rounds_.empty()) return {};
     queue.finish();
 
     // The values of each round's current stage, of every object that has that stage, in
@@ -83,32 +97,30 @@ void ParallelSampling::poll(OrderedBackgroundQueue& queue)
         maxAt += v.maxima.size();
     });
 
-    // Then, on the sampling thread, each round's next stage (on this rank's particles) and
-    // the rows of its objects whose last stage this was (rank 0).
-    std::vector<std::shared_ptr<Round>> next;
-    for (std::shared_ptr<Round>& r : rounds_) {
+    std::vector<std::shared_ptr<Round>> next(rounds_.begin(), rounds_.end());
+    for (const std::shared_ptr<Round>& r : next) {
         ++r->stage;
         if (r->stage >= r->stages) { // the particles are read no more
             r->sampler.reset();
             spare_.push_back(std::move(r->particles));
         }
-        next.push_back(r);
     }
     rounds_.erase(std::remove_if(rounds_.begin(), rounds_.end(),
                                  [](const std::shared_ptr<Round>& r) { return r->stage >= r->stages; }),
                   rounds_.end());
-    OrderedBackgroundQueue::Job job;
-    job.work = [next = std::move(next), master = master_] {
-        for (const std::shared_ptr<Round>& r : next)
-            for (std::size_t o = 0; o < r->due.size(); ++o) {
-                FunctionObject& object = *r->due[o].object;
-                std::vector<PartialValues>& values = r->values[o];
-                if (r->stage < object.stages())
-                    object.sampleStage(r->stage, *r->sampler, values, values[std::size_t(r->stage)]);
-                else if (r->stage == object.stages() && master) object.complete(values, r->time, r->due[o].row);
-            }
-    };
-    queue.submit(std::move(job));
+    return next;
+}
+
+void ParallelSampling::goOn(const std::vector<std::shared_ptr<Round>>& rounds, bool master)
+{
+    for (const std::shared_ptr<Round>& r : rounds)
+        for (std::size_t o = 0; o < r->due.size(); ++o) {
+            FunctionObject& object = *r->due[o].object;
+            std::vector<PartialValues>& values = r->values[o];
+            if (r->stage < object.stages())
+                object.sampleStage(r->stage, *r->sampler, values, values[std::size_t(r->stage)]);
+            else if (r->stage == object.stages() && master) object.complete(values, r->time, r->due[o].row);
+        }
 }
 
 void ParallelSampling::finish(OrderedBackgroundQueue& queue)
