@@ -1,9 +1,10 @@
 // ParallelSampling: the function objects of one rank of a parallel run, sampled in rounds.
 // A round is the due objects of one step that are sampled in stages (FunctionObject::stages):
 // each rank computes a stage's values from its own particles on the sampling thread; the
-// main loop combines every rank's values at its next step (poll: MPI is called from the
-// main thread only); the next stage then runs on the sampling thread with the combined
-// values, and after the last one rank 0 writes the row from them. Rows stay in time order:
+// main loop combines every rank's values at its next step (when that step's sampling
+// starts, or in poll at a step without: MPI is called from the main thread only); the next
+// stage then runs on the sampling thread with the combined values, and after the last one
+// rank 0 writes the row from them. Rows stay in time order:
 // the rounds go through their stages in the order of the steps, on one thread.
 #pragma once
 
