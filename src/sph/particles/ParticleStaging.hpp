@@ -87,11 +87,21 @@ private:
         ParticleFormat format_;
     };
 
-    /// Room in st for `count` particles.
+    /// n, or more where the room must grow: by a quarter at least, as the solver's arrays
+    /// grow. A subdomain of a parallel run gains particles step after step, and each growth
+    /// of device or pinned host memory waits for the device.
+    static std::size_t roomFor(std::size_t n, std::size_t room)
+    {
+        return n <= room ? room : std::max(n, room + room / 4);
+    }
+
+    /// Room in st for `count` particles (selected and particles grow together).
     static void prepare(HostStaging& st, int count)
     {
-        if (st.selected.size() < std::size_t(count)) st.selected.resize(std::size_t(count));
-        st.particles.reserve(std::size_t(count));
+        const std::size_t room = roomFor(std::size_t(count), st.selected.size());
+        if (room == st.selected.size()) return;
+        st.selected.resize(room);
+        st.particles.reserve(room);
     }
 
     /// st: every particle, packed in the particles' order, behind its event.
@@ -113,7 +123,7 @@ private:
                              HostStaging& st)
     {
         prepare(st, count);
-        if (selectedIndex_.size() < std::size_t(count)) selectedIndex_.resize(std::size_t(count));
+        selectedIndex_.resize(roomFor(std::size_t(count), selectedIndex_.size()));
         Backend::selectFlagged(thrust::counting_iterator<int>(0), thrust::make_transform_iterator(x, regionOf(boxes)),
                                count, raw(selectedIndex_), raw(selectedCount_));
         Backend::forEachParticleOnOneLane(
