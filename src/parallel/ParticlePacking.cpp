@@ -8,16 +8,38 @@
 
 namespace pcisph {
 
+namespace {
+
+/// Writes values one after another from `at`, into room made beforehand.
+struct BytesOut
+{
+    char* at;
+    template <class T> void operator()(const T& value)
+    {
+        std::memcpy(at, &value, sizeof(value));
+        at += sizeof(value);
+    }
+};
+
+/// Reads them back in the same order from `at`.
+struct BytesIn
+{
+    const char* at;
+    template <class T> void operator()(T& value)
+    {
+        std::memcpy(&value, at, sizeof(value));
+        at += sizeof(value);
+    }
+};
+
+} // namespace
+
 std::vector<char> packParticles(const ParticleSet& ps, const std::vector<std::size_t>& indices,
                                 const std::vector<std::int64_t>* key)
 {
     const std::size_t record = packedParticleBytes + (key ? sizeof(std::int64_t) : 0);
     std::vector<char> bytes(indices.size() * record);
-    char* at = bytes.data();
-    auto put = [&at](const auto& value) {
-        std::memcpy(at, &value, sizeof(value));
-        at += sizeof(value);
-    };
+    BytesOut put{bytes.data()};
     for (std::size_t i : indices) {
         for (const std::vector<float>* f : {&ps.x, &ps.y, &ps.z, &ps.ux, &ps.uy, &ps.uz, &ps.p, &ps.rho}) put((*f)[i]);
         put(ps.type[i]);
@@ -37,11 +59,7 @@ void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps, std::vecto
     const std::size_t first = ps.size();
     ps.resize(first + n);
     if (key) key->resize(first + n);
-    const char* at = bytes.data();
-    auto get = [&at](auto& value) {
-        std::memcpy(&value, at, sizeof(value));
-        at += sizeof(value);
-    };
+    BytesIn get{bytes.data()};
     for (std::size_t i = first; i < first + n; ++i) {
         for (std::vector<float>* f : {&ps.x, &ps.y, &ps.z, &ps.ux, &ps.uy, &ps.uz, &ps.p, &ps.rho}) get((*f)[i]);
         get(ps.type[i]);
@@ -53,11 +71,7 @@ void unpackParticles(const std::vector<char>& bytes, ParticleSet& ps, std::vecto
 std::vector<char> packPositions(const ParticleSet& ps, const std::vector<std::size_t>& indices)
 {
     std::vector<char> bytes(indices.size() * packedPositionBytes);
-    char* at = bytes.data();
-    auto put = [&at](const auto& value) {
-        std::memcpy(at, &value, sizeof(value));
-        at += sizeof(value);
-    };
+    BytesOut put{bytes.data()};
     for (std::size_t i : indices) {
         for (const std::vector<float>* f : {&ps.x, &ps.y, &ps.z}) put((*f)[i]);
         put(ps.id[i]);
@@ -73,11 +87,7 @@ void unpackPositions(const std::vector<char>& bytes, ParticleType type, Particle
     const std::size_t n = bytes.size() / packedPositionBytes;
     const std::size_t first = ps.size();
     ps.resize(first + n);
-    const char* at = bytes.data();
-    auto get = [&at](auto& value) {
-        std::memcpy(&value, at, sizeof(value));
-        at += sizeof(value);
-    };
+    BytesIn get{bytes.data()};
     for (std::size_t i = first; i < first + n; ++i) {
         for (std::vector<float>* f : {&ps.x, &ps.y, &ps.z}) get((*f)[i]);
         get(ps.id[i]);
@@ -116,12 +126,8 @@ std::vector<char> packBoundaryForces(const BoundaryForces& forces)
 
 void unpackBoundaryForces(const std::vector<char>& bytes, BoundaryForces& out)
 {
-    std::size_t at = 0;
-    auto get = [&](auto& value) {
-        std::memcpy(&value, bytes.data() + at, sizeof(value));
-        at += sizeof(value);
-    };
-    while (at < bytes.size()) {
+    BytesIn get{bytes.data()};
+    while (get.at < bytes.data() + bytes.size()) {
         std::int64_t id = 0;
         get(id);
         out.id.push_back(id);
