@@ -34,25 +34,38 @@ struct Motion
     bool finite = true;
 };
 
-/// The column from the lattice at rest to endTime (s), steps of at most 0.5 ms.
-Motion hold(KernelType kernel, double endTime)
+/// The tutorial's setting with `kernel`: water's viscosity, no-slip walls with the
+/// extrapolated pressure, the default tolerance.
+SphSettings tutorialSettings(KernelType kernel)
 {
     SphSettings s = testSettings(3, dp, 1e-6, {0, 0, -g});
     s.kernel = kernel;
     s.viscosity = ViscosityModel::laminar;
     s.wallSlip = WallSlip::noSlip;
     s.wallPressure = WallPressure::extrapolated;
-    auto solver = makeParticleSolver(backendUnderTest(), s, tank3D(dp, n, nz, 3, nz + 3));
+    return s;
+}
+
+/// Steps of at most 0.5 ms from t to `until` (s); false at a step that is not finite.
+bool advance(ParticleSolver& solver, double& t, double until)
+{
+    while (t < until - 1e-12) {
+        const double dt = std::min({solver.stableDeltaT(0.4), 5e-4, until - t});
+        if (!solver.step(dt).finite) return false;
+        t += dt;
+    }
+    return true;
+}
+
+/// The column from the lattice at rest to endTime (s).
+Motion hold(KernelType kernel, double endTime)
+{
+    auto solver = makeParticleSolver(backendUnderTest(), tutorialSettings(kernel), tank3D(dp, n, nz, 3, nz + 3));
     Motion out;
     double t = 0;
-    while (t < endTime - 1e-12) {
-        const double dt = std::min({solver->stableDeltaT(0.4), 5e-4, endTime - t});
-        const StepReport r = solver->step(dt);
-        if (!r.finite) {
-            out.finite = false;
-            return out;
-        }
-        t += dt;
+    if (!advance(*solver, t, endTime)) {
+        out.finite = false;
+        return out;
     }
     ParticleSet state;
     solver->download(state);
@@ -73,10 +86,7 @@ Motion hold(KernelType kernel, double endTime)
 /// `times` (s); its lattice's growth rate at their pressure in `predicted` (1/s).
 std::vector<double> bottomSpeeds(KernelType kernel, const std::vector<double>& times, double& predicted)
 {
-    SphSettings s = testSettings(3, dp, 1e-6, {0, 0, -g});
-    s.kernel = kernel;
-    s.viscosity = ViscosityModel::laminar;
-    s.wallPressure = WallPressure::extrapolated;
+    SphSettings s = tutorialSettings(kernel);
     s.periodic = {true, true, false};
     s.domainGiven = true;
     s.domainMin = Vec3{0.5 * dp, 0.5 * dp, -4 * dp};
@@ -94,11 +104,7 @@ std::vector<double> bottomSpeeds(KernelType kernel, const std::vector<double>& t
     std::vector<double> out;
     double t = 0;
     for (double until : times) {
-        while (t < until - 1e-12) {
-            const double dt = std::min({solver->stableDeltaT(0.4), 5e-4, until - t});
-            BOOST_TEST_REQUIRE(solver->step(dt).finite);
-            t += dt;
-        }
+        BOOST_TEST_REQUIRE(advance(*solver, t, until));
         ParticleSet state;
         solver->download(state);
         double sum = 0;

@@ -70,34 +70,38 @@ BOOST_AUTO_TEST_CASE(liuQuarticUsesTheCorrected3DConstant)
     BOOST_TEST(k2.W(0) == float(15.0 / (7 * M_PI * 4) * 2.0 / 3.0), boost::test_tools::tolerance(1e-6f));
 }
 
-BOOST_AUTO_TEST_CASE(derivativeMatchesFiniteDifferences)
+/// derivative(r) against the central difference of f over r in [0.05h, 1.95h], within
+/// 2e-3 of scale, for every kernel in 2D and 3D (h = 1 m).
+template <class F, class D, class S> void matchesCentralDifferences(F f, D derivative, S scale)
 {
     for (KernelType t : allKernels)
         for (int dim : {2, 3}) {
             const SmoothingKernel k(t, dim, 1.0f);
             for (double r = 0.05; r < 1.95; r += 0.05) {
                 const double e = 1e-3;
-                const double fd = (double(k.W(float(r + e))) - k.W(float(r - e))) / (2 * e);
+                const double fd = (double(f(k, float(r + e))) - f(k, float(r - e))) / (2 * e);
                 BOOST_TEST_INFO(kernelTypeName(t) << " " << dim << "D r = " << r);
-                BOOST_TEST(std::abs(k.dWdr(float(r)) - fd) < 2e-3 * k.W(0));
+                BOOST_TEST(std::abs(derivative(k, float(r)) - fd) < 2e-3 * std::abs(scale(k)));
             }
-            BOOST_TEST(k.dWdr(0) == 0.f);
         }
+}
+
+BOOST_AUTO_TEST_CASE(derivativeMatchesFiniteDifferences)
+{
+    matchesCentralDifferences([](const SmoothingKernel& k, float r) { return k.W(r); },
+                              [](const SmoothingKernel& k, float r) { return k.dWdr(r); },
+                              [](const SmoothingKernel& k) { return k.W(0); });
+    for (KernelType t : allKernels)
+        for (int dim : {2, 3}) BOOST_TEST(SmoothingKernel(t, dim, 1.0f).dWdr(0) == 0.f);
 }
 
 BOOST_AUTO_TEST_CASE(secondDerivativeMatchesFiniteDifferencesOfTheFirst)
 {
+    matchesCentralDifferences([](const SmoothingKernel& k, float r) { return k.dWdr(r); },
+                              [](const SmoothingKernel& k, float r) { return k.d2Wdr2(r); },
+                              [](const SmoothingKernel& k) { return k.d2Wdr2(0); });
     for (KernelType t : allKernels)
-        for (int dim : {2, 3}) {
-            const SmoothingKernel k(t, dim, 1.0f);
-            for (double r = 0.05; r < 1.95; r += 0.05) {
-                const double e = 1e-3;
-                const double fd = (double(k.dWdr(float(r + e))) - k.dWdr(float(r - e))) / (2 * e);
-                BOOST_TEST_INFO(kernelTypeName(t) << " " << dim << "D r = " << r);
-                BOOST_TEST(std::abs(k.d2Wdr2(float(r)) - fd) < 2e-3 * std::abs(k.d2Wdr2(0)));
-            }
-            BOOST_TEST(k.d2Wdr2(2.f) == 0.f);
-        }
+        for (int dim : {2, 3}) BOOST_TEST(SmoothingKernel(t, dim, 1.0f).d2Wdr2(2.f) == 0.f);
 }
 
 BOOST_AUTO_TEST_CASE(compactSupportAndMonotone)
